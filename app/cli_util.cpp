@@ -1,0 +1,42 @@
+#include "app/cli_util.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+namespace mimi {
+
+namespace {
+void print_plain(const nlohmann::json& value, const std::string& prefix) {
+  if (value.is_object()) {
+    for (const auto& [key, item] : value.items())
+      print_plain(item, prefix.empty() ? key : prefix + "." + key);
+    return;
+  }
+  std::cout << prefix << ": " << value.dump() << "\n";
+}
+}  // namespace
+
+void print_report(const nlohmann::json& report, bool as_json) {
+  if (as_json)
+    std::cout << report.dump() << std::endl;
+  else
+    print_plain(report, "");
+}
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".part";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw UsageError("cannot write " + path);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw UsageError("cannot write " + path);
+    }
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace mimi

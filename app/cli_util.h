@@ -1,0 +1,22 @@
+// Small helpers shared by the subcommands: usage errors and JSON/plain output.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace mimi {
+
+// Bad input named by the user (a flag, a file, a field). main() prints it as one line and exits 2.
+// Libraries report bad data with std::invalid_argument, which main() treats the same way.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Prints the report: exactly one JSON object on stdout with --json, else "key: value" lines.
+void print_report(const nlohmann::json& report, bool as_json);
+
+// Writes text to path through a temporary file and a rename, so no partial file is left behind.
+void write_file_atomically(const std::string& path, const std::string& bytes);
+
+}  // namespace mimi

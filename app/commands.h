@@ -1,0 +1,24 @@
+// The mimi subcommands. Each add_*_command registers its CLI11 subcommand and returns what
+// main() runs once parsing picked it.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace mimi {
+
+struct Subcommand {
+  CLI::App* cli = nullptr;
+  std::function<int()> run;  // returns the process exit status
+};
+
+Subcommand add_pilot_command(CLI::App& app);
+Subcommand add_render_command(CLI::App& app);
+Subcommand add_bench_command(CLI::App& app);
+
+// Benchmarks behind `mimi bench WHAT`; each returns its JSON report.
+nlohmann::json bench_envs();
+
+}  // namespace mimi

@@ -1,0 +1,54 @@
+// mimi: one executable, one subcommand per job. Bad input exits 2 with one line on stderr.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <vector>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+
+int main(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("mimi");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+
+  CLI::App app{"MIMI Studio: human-in-the-loop interface co-adaptation by mutual information"};
+  app.set_version_flag("--version", MIMI_VERSION);
+  app.require_subcommand(1, 1);
+  std::vector<mimi::Subcommand> subcommands = {
+      mimi::add_pilot_command(app),
+      mimi::add_render_command(app),
+      mimi::add_bench_command(app),
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "mimi: error: " << e.what() << " (see mimi --help)\n";
+    return 2;
+  }
+
+  for (const auto& sub : subcommands) {
+    if (!sub.cli->parsed()) continue;
+    try {
+      return sub.run();
+    } catch (const mimi::UsageError& e) {
+      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "mimi " << sub.cli->get_name() << ": internal error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 2;
+}

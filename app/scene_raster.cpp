@@ -1,0 +1,72 @@
+#include "app/scene_raster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace mimi {
+
+namespace {
+// Fixed-point sub-pixel precision for OpenCV's anti-aliased drawing.
+constexpr int kShift = 4;
+constexpr double kSub = 1 << kShift;
+
+struct WorldToPixels {
+  double scale, offset_x, offset_y, height;
+  cv::Point at(const Eigen::Vector2f& p) const {
+    return {static_cast<int>(std::lround((offset_x + p.x() * scale) * kSub)),
+            static_cast<int>(std::lround((height - (offset_y + p.y() * scale)) * kSub))};
+  }
+  int thickness(float world_width) const {
+    return std::max(1, static_cast<int>(std::lround(world_width * scale)));
+  }
+};
+
+cv::Scalar bgr(Color c) { return cv::Scalar(c.b, c.g, c.r); }
+
+std::vector<cv::Point> pixels(const WorldToPixels& w, const std::vector<Eigen::Vector2f>& points) {
+  std::vector<cv::Point> out;
+  out.reserve(points.size());
+  for (const auto& p : points) out.push_back(w.at(p));
+  return out;
+}
+}  // namespace
+
+cv::Mat rasterize_scene(const Scene& scene, int width, int height) {
+  cv::Mat image(height, width, CV_8UC3, bgr(scene.background));
+  const Eigen::Vector2f extent = scene.world_max - scene.world_min;
+  const double scale = std::min(width / extent.x(), height / extent.y());
+  const WorldToPixels w{scale, (width - extent.x() * scale) / 2 - scene.world_min.x() * scale,
+                        (height - extent.y() * scale) / 2 - scene.world_min.y() * scale,
+                        static_cast<double>(height)};
+
+  for (const SceneItem& item : scene.items) {
+    if (const auto* poly = std::get_if<ScenePolygon>(&item)) {
+      const std::vector<cv::Point> pts = pixels(w, poly->points);
+      if (poly->filled) cv::fillPoly(image, std::vector{pts}, bgr(poly->fill), cv::LINE_AA, kShift);
+      if (poly->outline_width > 0)
+        cv::polylines(image, std::vector{pts}, true, bgr(poly->outline), w.thickness(poly->outline_width),
+                      cv::LINE_AA, kShift);
+    } else if (const auto* circle = std::get_if<SceneCircle>(&item)) {
+      const int r = static_cast<int>(std::lround(circle->radius * scale * kSub));
+      if (circle->filled) cv::circle(image, w.at(circle->centre), r, bgr(circle->fill), cv::FILLED, cv::LINE_AA, kShift);
+      if (circle->outline_width > 0)
+        cv::circle(image, w.at(circle->centre), r, bgr(circle->outline), w.thickness(circle->outline_width),
+                   cv::LINE_AA, kShift);
+    } else if (const auto* line = std::get_if<ScenePolyline>(&item)) {
+      cv::polylines(image, std::vector{pixels(w, line->points)}, false, bgr(line->color),
+                    w.thickness(line->width), cv::LINE_AA, kShift);
+    } else if (const auto* text = std::get_if<SceneText>(&item)) {
+      // Hershey fonts are about 22 px tall at scale 1; position is the top-left corner.
+      const double font_scale = text->height * scale / 22.0;
+      cv::Point origin = w.at(text->position);
+      origin = {origin.x / static_cast<int>(kSub), origin.y / static_cast<int>(kSub) +
+                                                       static_cast<int>(text->height * scale)};
+      cv::putText(image, text->text, origin, cv::FONT_HERSHEY_SIMPLEX, font_scale, bgr(text->color),
+                  std::max(1, static_cast<int>(font_scale * 2)), cv::LINE_AA);
+    }
+  }
+  return image;
+}
+
+}  // namespace mimi

@@ -1,0 +1,14 @@
+// Draws a Scene into an OpenCV image without a display (for `mimi render`, videos and tests).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "envs/scene.h"
+
+namespace mimi {
+
+// A BGR image of width x height pixels; the scene's world rectangle is fitted inside, aspect
+// kept, centred, y up.
+cv::Mat rasterize_scene(const Scene& scene, int width, int height);
+
+}  // namespace mimi

@@ -1,0 +1,27 @@
+// Seeded random numbers with the same stream on every platform (std:: distributions are not
+// specified bit for bit, so the envs draw from the raw 64-bit generator themselves).
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+namespace mimi {
+
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed = 0) : engine_(seed) {}
+  // Uniform in [0, 1) with 53 random bits.
+  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform(double low, double high) { return low + (high - low) * uniform(); }
+  // Uniform integer in [low, high] (inclusive); the modulo bias is below 2^-50 for small ranges.
+  int uniform_int(int low, int high) {
+    const auto span = static_cast<std::uint64_t>(high - low) + 1;
+    return low + static_cast<int>(engine_() % span);
+  }
+  std::mt19937_64& engine() { return engine_; }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+}  // namespace mimi

@@ -1,0 +1,23 @@
+include(GoogleTest)
+
+# One test executable per library: tests/<lib>/*_test.cpp -> <lib>_tests.
+function(mimi_add_test_suite lib)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${lib}_tests ${sources})
+  target_link_libraries(${lib}_tests PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_definitions(${lib}_tests PRIVATE
+    MIMI_BINARY="$<TARGET_FILE:mimi>"
+    MIMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MIMI_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/testdata")
+  add_dependencies(${lib}_tests mimi)
+  gtest_discover_tests(${lib}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${lib})
+endfunction()
+
+mimi_add_test_suite(envs envs)
+mimi_add_test_suite(estimator estimator)
+mimi_add_test_suite(optimizer optimizer)
+mimi_add_test_suite(engine engine)
+mimi_add_test_suite(app mimi_cli)
