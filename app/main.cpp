@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "app/cli_util.h"
@@ -22,6 +23,16 @@ int main(int argc, char** argv) {
       mimi::add_bench_command(app),
   };
 
+  // CLI11 reports a mistyped subcommand as a missing one; name it instead.
+  auto is_subcommand = [&](const std::string& name) {
+    for (const auto& sub : subcommands)
+      if (sub.cli->get_name() == name) return true;
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !is_subcommand(argv[1])) {
+    std::cerr << "mimi: error: unknown subcommand '" << argv[1] << "' (see mimi --help)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

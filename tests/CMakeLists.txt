@@ -8,6 +8,7 @@ function(mimi_add_test_suite lib)
   endif()
   add_executable(${lib}_tests ${sources})
   target_link_libraries(${lib}_tests PRIVATE ${ARGN} GTest::gtest_main)
+  target_include_directories(${lib}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${lib}_tests PRIVATE
     MIMI_BINARY="$<TARGET_FILE:mimi>"
     MIMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,0 +1,87 @@
+// End to end through the mimi executable: help, errors, pilot, render, bench.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "support/run_mimi.h"
+
+namespace mimi {
+namespace {
+
+using testing::count_lines;
+using testing::run_mimi;
+
+TEST(Cli, HelpListsEverySubcommand) {
+  const auto r = run_mimi("--help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* sub : {"pilot", "render", "bench"})
+    EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
+  for (const char* sub : {"pilot", "render", "bench"}) {
+    const auto h = run_mimi(std::string(sub) + " --help");
+    EXPECT_EQ(h.status, 0) << sub;
+    EXPECT_NE(h.out.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, UnknownSubcommandOrFlagIsOneLineAndExit2) {
+  for (const char* args : {"frobnicate", "", "pilot --wings 3", "pilot --episodes many",
+                           "pilot --task pong", "render", "bench nothing"}) {
+    const auto r = run_mimi(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(count_lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+  EXPECT_NE(run_mimi("frobnicate").err.find("frobnicate"), std::string::npos);
+}
+
+TEST(Cli, PilotPrintsOneJsonObject) {
+  const auto r = run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(count_lines(r.out), 1);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"episodes", "mean_return", "success_rate", "crash_rate", "steps_per_second"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["episodes"], 5);
+  // Seeded: the same command gives the same returns.
+  const auto again = nlohmann::json::parse(run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json").out);
+  EXPECT_EQ(j["mean_return"], again["mean_return"]);
+}
+
+TEST(Cli, CursorPilotIsTheOracle) {
+  const auto r = run_mimi("pilot --task cursor --episodes 10 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["mean_return"].get<double>(), -0.0769, 1e-3);
+  EXPECT_EQ(j["success_rate"], 1.0);
+}
+
+TEST(Cli, RenderWritesAPng) {
+  const auto dir = testing::scratch_dir("render");
+  const auto png = (dir / "frame.png").string();
+  const auto r = run_mimi("render --task lander --seed 2 --steps 50 --out " + png);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const cv::Mat image = cv::imread(png);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 600);
+  EXPECT_EQ(image.rows, 400);
+  EXPECT_FALSE(std::filesystem::exists(png + ".part"));
+
+  const auto cursor = (dir / "cursor.png").string();
+  ASSERT_EQ(run_mimi("render --task cursor --steps 5 --width 300 --height 300 --out " + cursor).status, 0);
+  EXPECT_EQ(cv::imread(cursor).cols, 300);
+}
+
+TEST(Cli, RenderRefusesBadOutputs) {
+  const auto dir = testing::scratch_dir("render_bad");
+  auto r = run_mimi("render --task cursor --out " + (dir / "frame.jpg").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos);
+  r = run_mimi("render --task cursor --out " + (dir / "missing" / "frame.png").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+}  // namespace
+}  // namespace mimi
