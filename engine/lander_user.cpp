@@ -1,0 +1,65 @@
+#include "engine/lander_user.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "envs/lander_pilot.h"
+
+namespace mimi {
+
+namespace {
+constexpr double kErrorSmoothing = 0.05;
+
+double normal(Rng& rng) {
+  const double u1 = 1.0 - rng.uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * rng.uniform());
+}
+}  // namespace
+
+LanderUserProfile lander_user_profile(const std::string& name) {
+  LanderUserProfile p;
+  p.name = name;
+  if (name == "pilot") return p;
+  if (name == "oracle") {
+    p.knows_interface = true;
+    return p;
+  }
+  throw std::invalid_argument("unknown lander user profile '" + name + "' (expected pilot or oracle)");
+}
+
+LanderUser::Matrix24 LanderUser::intuitive_mapping() {
+  Matrix24 m;
+  m << 0.5, 0.5, 0.0, 0.0,  //
+      0.0, 0.0, 0.5, -0.5;
+  return m;
+}
+
+LanderUser::LanderUser(LanderUserProfile profile, std::uint64_t seed)
+    : profile_(std::move(profile)), model_(intuitive_mapping()), rng_(seed) {}
+
+Eigen::Vector4d LanderUser::solve(const Matrix24& m, const Eigen::Vector2d& wanted, double lambda) const {
+  const Eigen::Vector4d rest = Eigen::Vector4d::Constant(profile_.rest);
+  const Eigen::Matrix4d normal_matrix = m.transpose() * m + lambda * Eigen::Matrix4d::Identity();
+  const Eigen::Vector4d c = rest + normal_matrix.ldlt().solve(m.transpose() * (wanted - m * rest));
+  return c.cwiseMax(-1.0).cwiseMin(1.0);
+}
+
+Eigen::Vector4d LanderUser::command(const LunarLander& env, const Matrix24& weights) {
+  const Eigen::Vector2d wanted = lander_pilot_action(env);
+  if (profile_.knows_interface) return solve(weights, wanted, 1e-6);
+  Eigen::Vector4d c = solve(model_, wanted, profile_.comfort);
+  const double sd = profile_.noise_base + profile_.noise_per_error * recent_error_;
+  for (int i = 0; i < 4; ++i) c[i] += sd * normal(rng_);
+  return c.cwiseMax(-1.0).cwiseMin(1.0);
+}
+
+void LanderUser::observe(const Eigen::Vector4d& c, const Eigen::Vector2d& action) {
+  if (profile_.knows_interface) return;
+  const Eigen::Vector2d residual = action - model_ * c;
+  recent_error_ += kErrorSmoothing * (residual.norm() - recent_error_);
+  model_ += profile_.rate * residual * c.transpose();
+}
+
+}  // namespace mimi
