@@ -1,0 +1,183 @@
+#include "estimator/episode_csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <stdexcept>
+
+namespace mimi {
+
+namespace {
+std::string trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+// Splits one CSV line into cells; double quotes protect commas, "" is a quote.
+std::vector<std::string> split_cells(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cells.back() += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        cells.back() += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      cells.emplace_back();
+    } else {
+      cells.back() += ch;
+    }
+  }
+  for (auto& c : cells) c = trim(c);
+  return cells;
+}
+
+// The number in a cell, or why it is not one.
+std::optional<float> parse_number(const std::string& cell, std::string& why) {
+  if (cell.empty()) {
+    why = "empty cell";
+    return std::nullopt;
+  }
+  double v = 0.0;
+  const char* last = cell.data() + cell.size();
+  const auto [ptr, ec] = std::from_chars(cell.data(), last, v);
+  if (ec == std::errc::result_out_of_range || (ec == std::errc() && ptr == last && !std::isfinite(v))) {
+    why = "'" + cell + "' is NaN, Inf or out of range";
+    return std::nullopt;
+  }
+  if (ec != std::errc() || ptr != last) {
+    why = "'" + cell + "' is not a number";
+    return std::nullopt;
+  }
+  const float f = static_cast<float>(v);
+  if (!std::isfinite(f)) {
+    why = "'" + cell + "' is out of float range";
+    return std::nullopt;
+  }
+  return f;
+}
+
+struct Column {
+  std::string name;
+  size_t index;
+};
+
+std::vector<Column> find_columns(const std::vector<std::string>& header,
+                                 const std::vector<std::string>& names, const std::string& path) {
+  std::vector<Column> out;
+  for (const std::string& name : names) {
+    size_t i = 0;
+    while (i < header.size() && header[i] != name) ++i;
+    if (i == header.size()) {
+      std::string all;
+      for (const auto& h : header) all += (all.empty() ? "" : ", ") + h;
+      throw std::invalid_argument(path + ": column '" + name + "' not found (columns: " + all +
+                                  ")");
+    }
+    out.push_back({name, i});
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<std::string> split_column_list(const std::string& list, const std::string& what) {
+  std::vector<std::string> names = split_cells(list);
+  for (const auto& n : names)
+    if (n.empty()) throw std::invalid_argument(what + ": empty column name in '" + list + "'");
+  return names;
+}
+
+CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::string>& x_columns,
+                             const std::vector<std::string>& s_columns,
+                             const std::string& episode_column) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::invalid_argument(path + ": no such file");
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot be opened");
+  std::string line;
+  if (!std::getline(in, line) || trim(line).empty())
+    throw std::invalid_argument(path + ": empty file (a header line is needed)");
+  const std::vector<std::string> header = split_cells(line);
+  const std::vector<Column> xs = find_columns(header, x_columns, path);
+  const std::vector<Column> ss = find_columns(header, s_columns, path);
+  const Column ep_col = find_columns(header, {episode_column}, path)[0];
+
+  CsvEpisodes out;
+  std::set<std::string> finished;  // episodes already closed
+  // The episode being read, row by row; its last row's command is dropped at the end.
+  std::vector<std::vector<float>> commands, states;
+  std::string current, pending_error;  // pending: a bad command cell, fatal unless the row is last
+  auto close_episode = [&] {
+    if (states.empty()) return;
+    EpisodeData e;
+    const long steps = static_cast<long>(states.size()) - 1;
+    e.commands.resize(steps, static_cast<long>(xs.size()));
+    e.states.resize(steps + 1, static_cast<long>(ss.size()));
+    for (long t = 0; t <= steps; ++t) {
+      for (size_t c = 0; c < ss.size(); ++c) e.states(t, c) = states[t][c];
+      if (t < steps)
+        for (size_t c = 0; c < xs.size(); ++c) e.commands(t, c) = commands[t][c];
+    }
+    out.episodes.push_back(std::move(e));
+    out.ids.push_back(current);
+    finished.insert(current);
+    commands.clear();
+    states.clear();
+    pending_error.clear();
+  };
+
+  for (long line_no = 2; std::getline(in, line); ++line_no) {
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> cells = split_cells(line);
+    const std::string where = path + " line " + std::to_string(line_no);
+    if (cells.size() != header.size())
+      throw std::invalid_argument(where + ": " + std::to_string(cells.size()) +
+                                  " cells, the header has " + std::to_string(header.size()));
+    const std::string& id = cells[ep_col.index];
+    if (id.empty()) throw std::invalid_argument(where + ", column '" + episode_column + "': empty cell");
+    if (id != current || states.empty()) {
+      close_episode();
+      if (finished.count(id))
+        throw std::invalid_argument(where + ": episode '" + id +
+                                    "' appears again after other episodes; rows of an episode "
+                                    "must be contiguous");
+      current = id;
+    } else if (!pending_error.empty()) {
+      throw std::invalid_argument(pending_error);  // that command was not the episode's last
+    }
+    std::string why;
+    std::vector<float> s_row, x_row;
+    for (const Column& c : ss) {
+      const auto v = parse_number(cells[c.index], why);
+      if (!v) throw std::invalid_argument(where + ", column '" + c.name + "': " + why);
+      s_row.push_back(*v);
+    }
+    for (const Column& c : xs) {
+      const auto v = parse_number(cells[c.index], why);
+      if (!v && pending_error.empty())
+        pending_error = where + ", column '" + c.name + "': " + why;
+      x_row.push_back(v.value_or(0.0f));
+    }
+    states.push_back(std::move(s_row));
+    commands.push_back(std::move(x_row));
+    ++out.rows;
+  }
+  close_episode();
+  if (out.rows == 0) throw std::invalid_argument(path + ": no data rows after the header");
+  return out;
+}
+
+}  // namespace mimi
