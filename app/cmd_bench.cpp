@@ -16,6 +16,8 @@ struct BenchOptions {
 const std::map<std::string, std::function<nlohmann::json()>>& benchmarks() {
   static const std::map<std::string, std::function<nlohmann::json()>> table = {
       {"envs", bench_envs},
+      {"estimator", bench_estimator},
+      {"optimizer", bench_optimizer},
   };
   return table;
 }

@@ -17,8 +17,13 @@ struct Subcommand {
 Subcommand add_pilot_command(CLI::App& app);
 Subcommand add_render_command(CLI::App& app);
 Subcommand add_bench_command(CLI::App& app);
+Subcommand add_score_command(CLI::App& app);
+Subcommand add_propose_command(CLI::App& app);
+Subcommand add_sim_command(CLI::App& app);
 
 // Benchmarks behind `mimi bench WHAT`; each returns its JSON report.
 nlohmann::json bench_envs();
+nlohmann::json bench_estimator();
+nlohmann::json bench_optimizer();
 
 }  // namespace mimi

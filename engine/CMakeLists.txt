@@ -1,3 +1,14 @@
-add_library(engine STATIC interface.cpp cursor_user.cpp lander_user.cpp)
+add_library(engine STATIC
+  command_source.cpp
+  cursor_user.cpp
+  interface.cpp
+  lander_user.cpp
+  recorder.cpp
+  stats.cpp
+  study_config.cpp
+  study_session.cpp
+  task.cpp)
 target_include_directories(engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(engine PUBLIC envs estimator optimizer Eigen3::Eigen)
+target_link_libraries(engine PUBLIC envs estimator optimizer Eigen3::Eigen SQLite::SQLite3
+  nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
+target_compile_definitions(engine PRIVATE MIMI_ENGINE_VERSION="${PROJECT_VERSION}")

@@ -105,4 +105,22 @@ void CursorUser::observe(const Eigen::Vector2d& before, const Eigen::Vector2d& a
   belief_ = wrap_angle(intuitive_angle_ + (inverted_ ? kPi : 0.0) + offset_);
 }
 
+nlohmann::json CursorUser::save() const {
+  return {{"inverted", inverted_},
+          {"offset", offset_},
+          {"belief", belief_},
+          {"recent_error", {recent_error_.x(), recent_error_.y()}},
+          {"expected", {expected_.x(), expected_.y()}},
+          {"rng", rng_.save()}};
+}
+
+void CursorUser::load(const nlohmann::json& state) {
+  inverted_ = state.at("inverted").get<bool>();
+  offset_ = state.at("offset").get<double>();
+  belief_ = state.at("belief").get<double>();
+  recent_error_ = {state.at("recent_error").at(0).get<double>(), state.at("recent_error").at(1).get<double>()};
+  expected_ = {state.at("expected").at(0).get<double>(), state.at("expected").at(1).get<double>()};
+  rng_.load(state.at("rng").get<std::string>());
+}
+
 }  // namespace mimi

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "envs/cursor_env.h"
@@ -56,6 +57,10 @@ class CursorUser {
   // The mismatch the user feels, in [0, pi].
   double felt_mismatch() const;
   const CursorUserProfile& profile() const { return profile_; }
+
+  // The learnt state and the generator, for resuming exactly (the profile is not included).
+  nlohmann::json save() const;
+  void load(const nlohmann::json& state);
 
  private:
   CursorUserProfile profile_;

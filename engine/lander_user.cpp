@@ -62,4 +62,18 @@ void LanderUser::observe(const Eigen::Vector4d& c, const Eigen::Vector2d& action
   model_ += profile_.rate * residual * c.transpose();
 }
 
+nlohmann::json LanderUser::save() const {
+  return {{"model", std::vector<double>(model_.data(), model_.data() + model_.size())},
+          {"recent_error", recent_error_},
+          {"rng", rng_.save()}};
+}
+
+void LanderUser::load(const nlohmann::json& state) {
+  const auto model = state.at("model").get<std::vector<double>>();
+  if (model.size() != 8) throw std::invalid_argument("lander user state: model needs 8 numbers");
+  model_ = Eigen::Map<const Matrix24>(model.data());
+  recent_error_ = state.at("recent_error").get<double>();
+  rng_.load(state.at("rng").get<std::string>());
+}
+
 }  // namespace mimi

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "envs/lunar_lander.h"
@@ -51,6 +52,11 @@ class LanderUser {
 
   const Matrix24& model() const { return model_; }
   double recent_error() const { return recent_error_; }
+  const LanderUserProfile& profile() const { return profile_; }
+
+  // The learnt model and the generator, for resuming exactly (the profile is not included).
+  nlohmann::json save() const;
+  void load(const nlohmann::json& state);
 
  private:
   Eigen::Vector4d solve(const Matrix24& m, const Eigen::Vector2d& wanted, double lambda) const;

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <string>
 
 namespace mimi {
 
@@ -19,6 +21,16 @@ class Rng {
     return low + static_cast<int>(engine_() % span);
   }
   std::mt19937_64& engine() { return engine_; }
+  // The generator's whole state as text, and back (for exact resume).
+  std::string save() const {
+    std::ostringstream out;
+    out << engine_;
+    return out.str();
+  }
+  void load(const std::string& state) {
+    std::istringstream in(state);
+    in >> engine_;
+  }
 
  private:
   std::mt19937_64 engine_;

@@ -1,13 +1,17 @@
 // Runs the mimi executable from a test and captures what it printed.
 #pragma once
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace mimi::testing {
 
@@ -46,6 +50,30 @@ inline CommandResult run_mimi(const std::string& args) {
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return result;
+}
+
+// Starts mimi with args in the background (stdout and stderr to /dev/null); returns its pid.
+inline pid_t spawn_mimi(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    std::vector<char*> argv{const_cast<char*>(MIMI_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(MIMI_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Waits for pid; its exit status, or -1 when a signal ended it.
+inline int wait_for(pid_t pid) {
+  int raw = 0;
+  ::waitpid(pid, &raw, 0);
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
 // Lines of text, without the empty last one.

@@ -1,0 +1,151 @@
+// mimi sim: a whole study session headless, with a simulated user, recorded to SQLite.
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "engine/study_session.h"
+
+namespace mimi {
+
+namespace {
+struct SimOptions {
+  std::string task;  // empty: the config's, else cursor
+  std::string user;
+  double intuitive_angle = 0.0;
+  int participant = 0;
+  std::string order;
+  std::string config;
+  std::uint64_t seed = 0;
+  std::string out;
+  bool resume = false;
+  bool force = false;
+  bool json = false;
+};
+
+std::string log_path_for(const std::string& recording) {
+  return std::filesystem::path(recording).replace_extension(".log").string();
+}
+
+// Logs to stderr and to the log file beside the recording while the session runs.
+class SessionLog {
+ public:
+  explicit SessionLog(const std::string& recording) : previous_(spdlog::default_logger()) {
+    auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_path_for(recording));
+    auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+    auto logger = std::make_shared<spdlog::logger>("session", spdlog::sinks_init_list{console, file});
+    logger->set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%l] %v");
+    logger->flush_on(spdlog::level::info);
+    spdlog::set_default_logger(logger);
+  }
+  ~SessionLog() { spdlog::set_default_logger(previous_); }
+
+ private:
+  std::shared_ptr<spdlog::logger> previous_;
+};
+
+// A one-line progress bar on a terminal; a line per block otherwise.
+void print_progress(const SessionProgress& p) {
+  static int last_block = -1;
+  if (isatty(STDERR_FILENO)) {
+    const int width = 30, filled = p.episodes_total ? width * p.episodes_done / p.episodes_total : width;
+    std::fprintf(stderr, "\r[%s%s] %d/%d episodes, block %d/%d (%s)  ", std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), p.episodes_done, p.episodes_total, p.block + 1,
+                 p.blocks_total, p.phase.c_str());
+    if (p.episodes_done == p.episodes_total) std::fprintf(stderr, "\n");
+  } else if (p.block != last_block) {
+    std::fprintf(stderr, "progress: block %d/%d (%s), %d/%d episodes\n", p.block + 1, p.blocks_total,
+                 p.phase.c_str(), p.episodes_done, p.episodes_total);
+  }
+  last_block = p.block;
+}
+
+std::unique_ptr<CommandSource> source_from(const nlohmann::json& description) {
+  try {
+    return make_sim_source(description.at("task").get<std::string>(), description.at("profile").get<std::string>(),
+                           description.at("intuitive_angle").get<double>(), description.at("seed").get<std::uint64_t>());
+  } catch (const nlohmann::json::exception&) {
+    throw UsageError("the recording's command source is not a simulated user: " + description.dump());
+  }
+}
+
+int run_sim(const SimOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  std::unique_ptr<CommandSource> source;
+  std::unique_ptr<StudySession> session;
+  const bool exists = std::filesystem::exists(o.out);
+  if (o.resume && exists) {
+    Recorder probe = Recorder::open(o.out);
+    source = source_from(probe.session().source);
+  } else {
+    if (exists && !o.force)
+      throw UsageError("--out " + o.out + " exists; pass --resume to continue it or --force to replace it");
+    if (exists) {
+      for (const std::string& p : {o.out, o.out + "-wal", o.out + "-shm", log_path_for(o.out)})
+        std::filesystem::remove(p);
+    }
+  }
+  SessionLog log(o.out);
+  if (o.resume && exists) {
+    session = StudySession::resume(o.out, *source);
+    spdlog::info("resuming {} with the settings it was started with", o.out);
+  } else {
+    if (o.resume) spdlog::info("{} does not exist yet: starting it", o.out);
+    SessionSetup setup;
+    setup.config = o.config.empty() ? default_study_config(o.task.empty() ? "cursor" : o.task)
+                                    : load_study_config(o.config);
+    if (!o.task.empty() && setup.config.task != o.task)
+      throw UsageError("--task " + o.task + " disagrees with the task of " + o.config + " (" + setup.config.task + ")");
+    const std::string task = setup.config.task;
+    const std::string user = o.user.empty() ? (task == "cursor" ? "adaptive" : "pilot") : o.user;
+    setup.seed = o.seed;
+    setup.participant = o.participant;
+    setup.phase_order = o.order;
+    const std::uint64_t user_seed = o.seed * 1000003 + 17;
+    setup.source = {{"kind", "sim"}, {"task", task}, {"profile", user}, {"intuitive_angle", o.intuitive_angle},
+                    {"seed", user_seed}};
+    source = make_sim_source(task, user, o.intuitive_angle, user_seed);
+    session = StudySession::create(o.out, setup, *source);
+    spdlog::info("session {}: task {}, user {}, order {}, seed {}", o.out, task, user, session->setup().phase_order, o.seed);
+  }
+  session->on_progress = print_progress;
+  session->run();
+  nlohmann::json report = to_json(summarize(session->recorder()));
+  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report["recording"] = o.out;
+  print_report(report, o.json);
+  return 0;
+}
+}  // namespace
+
+Subcommand add_sim_command(CLI::App& app) {
+  auto o = std::make_shared<SimOptions>();
+  CLI::App* sub = app.add_subcommand("sim", "Run a whole study session headless with a simulated user");
+  sub->add_option("--task", o->task, "cursor or lander")->check(CLI::IsMember({"cursor", "lander"}));
+  sub->add_option("--user", o->user,
+                  "Simulated user: cursor adaptive|novice|expert|random|oracle (default adaptive), lander "
+                  "pilot|oracle (default pilot)");
+  sub->add_option("--user-intuitive-angle", o->intuitive_angle,
+                  "Cursor: the rotation (rad) the user operates effortlessly");
+  auto* participant = sub->add_option("--participant", o->participant, "Participant number (even: AB, odd: BA)")
+                          ->check(CLI::Range(0, 1000000));
+  sub->add_option("--order", o->order, "Phase order, overriding the participant's")
+      ->check(CLI::IsMember({"AB", "BA"}))
+      ->excludes(participant);
+  sub->add_option("--config", o->config, "Study config (JSON); default: the task's paper protocol");
+  sub->add_option("--seed", o->seed, "Session seed");
+  sub->add_option("--out", o->out, "Recording to write (.sqlite)")->required();
+  sub->add_flag("--resume", o->resume, "Continue the recording from its last committed episode");
+  sub->add_flag("--force", o->force, "Replace an existing recording");
+  sub->add_flag("--json", o->json, "Print one JSON object on stdout");
+  return {sub, [o] { return run_sim(*o); }};
+}
+
+}  // namespace mimi

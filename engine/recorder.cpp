@@ -1,0 +1,376 @@
+#include "engine/recorder.h"
+
+#include "engine/questionnaire.h"
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <stdexcept>
+
+namespace mimi {
+
+namespace {
+constexpr const char* kSchema = R"sql(
+CREATE TABLE session(
+  id INTEGER PRIMARY KEY CHECK (id = 1), task TEXT NOT NULL, config TEXT NOT NULL,
+  seed INTEGER NOT NULL, participant INTEGER NOT NULL, phase_order TEXT NOT NULL,
+  source TEXT NOT NULL, app_version TEXT NOT NULL, started_at TEXT NOT NULL, ended_at TEXT,
+  status TEXT NOT NULL);
+CREATE TABLE blocks(
+  id INTEGER PRIMARY KEY, phase TEXT NOT NULL, phase_index INTEGER NOT NULL,
+  params TEXT NOT NULL, acquisition TEXT NOT NULL, predicted_mean REAL, predicted_std REAL,
+  optimizer_state TEXT, proposal_seconds REAL NOT NULL, mi REAL, mi_std REAL, true_reward REAL,
+  wait_seconds REAL, scored_at TEXT);
+CREATE TABLE episodes(
+  id INTEGER PRIMARY KEY, block_id INTEGER NOT NULL REFERENCES blocks(id), idx INTEGER NOT NULL,
+  seed INTEGER NOT NULL, goal TEXT NOT NULL, success INTEGER NOT NULL, true_reward REAL NOT NULL,
+  length INTEGER NOT NULL, final_state TEXT NOT NULL, source_state TEXT,
+  started_at TEXT NOT NULL, ended_at TEXT NOT NULL, UNIQUE (block_id, idx));
+CREATE TABLE steps(
+  episode_id INTEGER NOT NULL REFERENCES episodes(id), t INTEGER NOT NULL,
+  wall_time REAL NOT NULL, state TEXT NOT NULL, command TEXT NOT NULL, action TEXT NOT NULL,
+  PRIMARY KEY (episode_id, t)) WITHOUT ROWID;
+CREATE TABLE questionnaire(
+  phase TEXT NOT NULL, item INTEGER NOT NULL, question TEXT NOT NULL, likert INTEGER, text TEXT,
+  PRIMARY KEY (phase, item));
+CREATE TABLE events(id INTEGER PRIMARY KEY, time TEXT NOT NULL, kind TEXT NOT NULL, detail TEXT);
+)sql";
+
+// One prepared statement; binds by position from 1, steps, resets.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK)
+      throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db));
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+
+  Statement& bind(int i, long long v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
+  Statement& bind(int i, double v) { return check(sqlite3_bind_double(stmt_, i, v)); }
+  Statement& bind(int i, const std::string& v) {
+    return check(sqlite3_bind_text(stmt_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  Statement& bind(int i, const std::optional<double>& v) {
+    return v ? bind(i, *v) : check(sqlite3_bind_null(stmt_, i));
+  }
+  // Returns true while there is a row to read.
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    return false;
+  }
+  void run() {
+    step();
+    sqlite3_reset(stmt_);
+  }
+  void reset() { sqlite3_reset(stmt_); }
+  long long integer(int col) const { return sqlite3_column_int64(stmt_, col); }
+  double real(int col) const { return sqlite3_column_double(stmt_, col); }
+  bool is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+  std::optional<double> optional_real(int col) const {
+    return is_null(col) ? std::nullopt : std::optional<double>(real(col));
+  }
+  std::string text(int col) const {
+    const auto* p = sqlite3_column_text(stmt_, col);
+    return p ? reinterpret_cast<const char*>(p) : "";
+  }
+
+ private:
+  Statement& check(int rc) {
+    if (rc != SQLITE_OK) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    return *this;
+  }
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+std::string vector_json(const Eigen::VectorXd& v) {
+  return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size())).dump();
+}
+
+Eigen::VectorXd parse_vector(const std::string& text) {
+  const auto values = nlohmann::json::parse(text).get<std::vector<double>>();
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<long>(values.size()));
+}
+
+nlohmann::json parse_json_or_null(const std::string& text) {
+  return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
+}
+
+sqlite3* open_db(const std::string& path, int flags) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
+    const std::string why = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw std::invalid_argument("cannot open recording " + path + ": " + why);
+  }
+  sqlite3_busy_timeout(db, 5000);
+  return db;
+}
+}  // namespace
+
+std::string utc_now() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&seconds, &tm);
+  char buf[40];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  char out[48];
+  std::snprintf(out, sizeof out, "%s.%03dZ", buf, static_cast<int>(ms));
+  return out;
+}
+
+void Recorder::exec(const char* sql) const {
+  char* error = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string why = error ? error : "unknown error";
+    sqlite3_free(error);
+    throw std::runtime_error("sqlite: " + why + " in " + path_);
+  }
+}
+
+Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
+  if (std::filesystem::exists(path))
+    throw std::invalid_argument("recording " + path + " already exists");
+  Recorder r(open_db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE), path);
+  try {
+    r.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
+    r.exec("BEGIN");
+    r.exec(kSchema);
+    r.exec(("PRAGMA user_version=" + std::to_string(kRecordingSchemaVersion)).c_str());
+    Statement insert(r.db_,
+                     "INSERT INTO session(id, task, config, seed, participant, phase_order, source,"
+                     " app_version, started_at, status) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, 'running')");
+    insert.bind(1, s.task).bind(2, s.config.dump()).bind(3, static_cast<long long>(s.seed))
+        .bind(4, static_cast<long long>(s.participant)).bind(5, s.phase_order).bind(6, s.source.dump())
+        .bind(7, s.app_version).bind(8, utc_now());
+    insert.run();
+    r.exec("COMMIT");
+  } catch (...) {
+    sqlite3_close(r.db_);
+    r.db_ = nullptr;
+    std::filesystem::remove(path);
+    std::filesystem::remove(path + "-wal");
+    std::filesystem::remove(path + "-shm");
+    throw;
+  }
+  return r;
+}
+
+Recorder Recorder::open(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw std::invalid_argument("recording " + path + " does not exist");
+  Recorder r(open_db(path, SQLITE_OPEN_READWRITE), path);
+  try {
+    Statement version(r.db_, "PRAGMA user_version");
+    version.step();
+    const long long v = version.integer(0);
+    if (v > kRecordingSchemaVersion)
+      throw std::invalid_argument("recording " + path + " has schema version " + std::to_string(v) +
+                                  ", newer than this mimi reads (" +
+                                  std::to_string(kRecordingSchemaVersion) + ")");
+    if (v < 1) throw std::invalid_argument(path + " is not a MIMI recording");
+    Statement check(r.db_, "PRAGMA quick_check");
+    check.step();
+    if (check.text(0) != "ok") throw std::invalid_argument("recording " + path + " is damaged: " + check.text(0));
+    r.exec("PRAGMA foreign_keys=ON; PRAGMA synchronous=FULL;");
+  } catch (const std::runtime_error& e) {
+    // SQLite's own errors here mean the file is not a database (or is damaged).
+    throw std::invalid_argument("recording " + path + " is damaged or not a MIMI recording (" + e.what() + ")");
+  }
+  return r;
+}
+
+Recorder::~Recorder() {
+  if (db_) sqlite3_close(db_);
+}
+
+Recorder::Recorder(Recorder&& other) noexcept : db_(other.db_), path_(std::move(other.path_)) {
+  other.db_ = nullptr;
+}
+
+SessionRecord Recorder::session() const {
+  Statement q(db_,
+              "SELECT task, config, seed, participant, phase_order, source, app_version, started_at,"
+              " ended_at, status FROM session WHERE id = 1");
+  if (!q.step()) throw std::invalid_argument("recording " + path_ + " has no session row");
+  SessionRecord s;
+  s.task = q.text(0);
+  s.config = nlohmann::json::parse(q.text(1));
+  s.seed = static_cast<std::uint64_t>(q.integer(2));
+  s.participant = static_cast<int>(q.integer(3));
+  s.phase_order = q.text(4);
+  s.source = nlohmann::json::parse(q.text(5));
+  s.app_version = q.text(6);
+  s.started_at = q.text(7);
+  s.ended_at = q.text(8);
+  s.status = q.text(9);
+  return s;
+}
+
+void Recorder::set_status(const std::string& status) {
+  Statement q(db_, "UPDATE session SET status = ?, ended_at = ? WHERE id = 1");
+  q.bind(1, status);
+  if (status == "running")
+    q.bind(2, std::optional<double>());
+  else
+    q.bind(2, utc_now());
+  q.run();
+}
+
+int Recorder::add_block(const BlockRecord& b) {
+  Statement q(db_,
+              "INSERT INTO blocks(phase, phase_index, params, acquisition, predicted_mean,"
+              " predicted_std, optimizer_state, proposal_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  q.bind(1, b.phase).bind(2, static_cast<long long>(b.phase_index)).bind(3, vector_json(b.params))
+      .bind(4, b.acquisition).bind(5, b.predicted_mean).bind(6, b.predicted_std)
+      .bind(7, b.optimizer_state.is_null() ? std::string() : b.optimizer_state.dump())
+      .bind(8, b.proposal_seconds);
+  q.run();
+  return static_cast<int>(sqlite3_last_insert_rowid(db_));
+}
+
+void Recorder::set_block_score(int block_id, double mi, double mi_std, double true_reward, double wait_seconds) {
+  Statement q(db_,
+              "UPDATE blocks SET mi = ?, mi_std = ?, true_reward = ?, wait_seconds = ?, scored_at = ?"
+              " WHERE id = ?");
+  q.bind(1, mi).bind(2, mi_std).bind(3, true_reward).bind(4, wait_seconds).bind(5, utc_now())
+      .bind(6, static_cast<long long>(block_id));
+  q.run();
+}
+
+void Recorder::add_episode(const EpisodeRecord& e) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement ep(db_,
+                 "INSERT INTO episodes(block_id, idx, seed, goal, success, true_reward, length,"
+                 " final_state, source_state, started_at, ended_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    ep.bind(1, static_cast<long long>(e.block_id)).bind(2, static_cast<long long>(e.index))
+        .bind(3, static_cast<long long>(e.seed)).bind(4, vector_json(e.goal))
+        .bind(5, static_cast<long long>(e.success)).bind(6, e.true_reward)
+        .bind(7, static_cast<long long>(e.length)).bind(8, vector_json(e.final_state))
+        .bind(9, e.source_state.is_null() ? std::string() : e.source_state.dump())
+        .bind(10, e.started_at).bind(11, e.ended_at);
+    ep.run();
+    const long long id = sqlite3_last_insert_rowid(db_);
+    Statement st(db_, "INSERT INTO steps(episode_id, t, wall_time, state, command, action) VALUES (?, ?, ?, ?, ?, ?)");
+    for (const StepRecord& s : e.steps) {
+      st.bind(1, id).bind(2, static_cast<long long>(s.t)).bind(3, s.wall_time).bind(4, vector_json(s.state))
+          .bind(5, vector_json(s.command)).bind(6, vector_json(s.action));
+      st.run();
+    }
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+void Recorder::add_questionnaire(const QuestionnaireRecord& a) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement q(db_, "INSERT OR REPLACE INTO questionnaire(phase, item, question, likert, text) VALUES (?, ?, ?, ?, ?)");
+    for (std::size_t i = 0; i < a.likert.size() && i < 4; ++i) {
+      q.bind(1, a.phase).bind(2, static_cast<long long>(i)).bind(3, std::string(kLikertItems[i]))
+          .bind(4, static_cast<long long>(a.likert[i])).bind(5, std::string());
+      q.run();
+    }
+    q.bind(1, a.phase).bind(2, 4LL).bind(3, std::string(kStrategyQuestion))
+        .bind(4, std::optional<double>()).bind(5, a.text);
+    q.run();
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+void Recorder::add_event(const std::string& kind, const std::string& detail) {
+  Statement q(db_, "INSERT INTO events(time, kind, detail) VALUES (?, ?, ?)");
+  q.bind(1, utc_now()).bind(2, kind).bind(3, detail);
+  q.run();
+}
+
+std::vector<BlockRecord> Recorder::blocks() const {
+  Statement q(db_,
+              "SELECT id, phase, phase_index, params, acquisition, predicted_mean, predicted_std,"
+              " optimizer_state, proposal_seconds, mi, mi_std, true_reward, wait_seconds"
+              " FROM blocks ORDER BY id");
+  std::vector<BlockRecord> out;
+  while (q.step()) {
+    BlockRecord b;
+    b.id = static_cast<int>(q.integer(0));
+    b.phase = q.text(1);
+    b.phase_index = static_cast<int>(q.integer(2));
+    b.params = parse_vector(q.text(3));
+    b.acquisition = q.text(4);
+    b.predicted_mean = q.optional_real(5);
+    b.predicted_std = q.optional_real(6);
+    b.optimizer_state = parse_json_or_null(q.text(7));
+    b.proposal_seconds = q.real(8);
+    b.mi = q.optional_real(9);
+    b.mi_std = q.optional_real(10);
+    b.true_reward = q.optional_real(11);
+    b.wait_seconds = q.is_null(12) ? 0.0 : q.real(12);
+    out.push_back(std::move(b));
+  }
+  return out;
+}
+
+std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) const {
+  Statement q(db_,
+              "SELECT id, idx, seed, goal, success, true_reward, length, final_state, source_state,"
+              " started_at, ended_at FROM episodes WHERE block_id = ? ORDER BY idx");
+  q.bind(1, static_cast<long long>(block_id));
+  Statement steps(db_, "SELECT t, wall_time, state, command, action FROM steps WHERE episode_id = ? ORDER BY t");
+  std::vector<EpisodeRecord> out;
+  while (q.step()) {
+    EpisodeRecord e;
+    e.block_id = block_id;
+    e.index = static_cast<int>(q.integer(1));
+    e.seed = static_cast<std::uint64_t>(q.integer(2));
+    e.goal = parse_vector(q.text(3));
+    e.success = q.integer(4) != 0;
+    e.true_reward = q.real(5);
+    e.length = static_cast<int>(q.integer(6));
+    e.final_state = parse_vector(q.text(7));
+    e.source_state = parse_json_or_null(q.text(8));
+    e.started_at = q.text(9);
+    e.ended_at = q.text(10);
+    if (with_steps) {
+      steps.bind(1, q.integer(0));
+      while (steps.step())
+        e.steps.push_back({static_cast<int>(steps.integer(0)), steps.real(1), parse_vector(steps.text(2)),
+                           parse_vector(steps.text(3)), parse_vector(steps.text(4))});
+      steps.reset();
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::vector<QuestionnaireRecord> Recorder::questionnaires() const {
+  Statement q(db_, "SELECT phase, item, likert, text FROM questionnaire ORDER BY phase, item");
+  std::vector<QuestionnaireRecord> out;
+  while (q.step()) {
+    if (out.empty() || out.back().phase != q.text(0)) out.push_back({q.text(0), {}, ""});
+    if (q.integer(1) < 4)
+      out.back().likert.push_back(static_cast<int>(q.integer(2)));
+    else
+      out.back().text = q.text(3);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> Recorder::events() const {
+  Statement q(db_, "SELECT kind, detail FROM events ORDER BY id");
+  std::vector<std::pair<std::string, std::string>> out;
+  while (q.step()) out.emplace_back(q.text(0), q.text(1));
+  return out;
+}
+
+}  // namespace mimi

@@ -1,0 +1,120 @@
+// One SQLite file per session (WAL mode). A finished episode, with all its steps, is committed in
+// one transaction before the next begins, so a killed session loses at most the episode in
+// progress. The schema (version 1):
+//
+//   session(id=1, task, config JSON, seed, participant, phase_order, source JSON, app_version,
+//           started_at, ended_at, status)             status: running | finished | aborted
+//   blocks(id, phase, phase_index, params JSON, acquisition, predicted_mean, predicted_std,
+//          optimizer_state JSON, proposal_seconds, mi, mi_std, true_reward, wait_seconds,
+//          scored_at)                                  phase: practice | A | B
+//   episodes(id, block_id, idx, seed, goal JSON, success, true_reward, length, final_state JSON,
+//            source_state JSON, started_at, ended_at)
+//   steps(episode_id, t, wall_time, state JSON, command JSON, action JSON)
+//   questionnaire(phase, item, question, likert, text)  item 0..3: Likert 1..7; item 4: text
+//   events(id, time, kind, detail)
+//
+// Vectors are JSON arrays of numbers (exact round trip); times are ISO 8601 UTC, wall_time is
+// seconds since the session started.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mimi {
+
+inline constexpr int kRecordingSchemaVersion = 1;
+
+struct SessionRecord {
+  std::string task;
+  nlohmann::json config;
+  std::uint64_t seed = 0;
+  int participant = 0;
+  std::string phase_order;  // "AB" or "BA"
+  nlohmann::json source;    // what produced the commands, enough to rebuild a simulated user
+  std::string app_version;
+  std::string started_at, ended_at, status;
+};
+
+struct BlockRecord {
+  int id = 0;  // assigned by add_block
+  std::string phase;
+  int phase_index = 0;
+  Eigen::VectorXd params;
+  std::string acquisition;  // "fixed" (practice), "random" (phase A), "initial", "ei", "pi", "lcb"
+  std::optional<double> predicted_mean, predicted_std;
+  nlohmann::json optimizer_state;  // phase B: the optimizer after proposing this block
+  double proposal_seconds = 0.0;
+  std::optional<double> mi, mi_std, true_reward;  // set once scored
+  double wait_seconds = 0.0;  // what the participant waited beyond the between-block screen
+};
+
+struct StepRecord {
+  int t = 0;
+  double wall_time = 0.0;
+  Eigen::VectorXd state, command, action;
+};
+
+struct EpisodeRecord {
+  int block_id = 0;
+  int index = 0;
+  std::uint64_t seed = 0;
+  Eigen::VectorXd goal;
+  bool success = false;
+  double true_reward = 0.0;
+  int length = 0;
+  Eigen::VectorXd final_state;
+  nlohmann::json source_state;  // the command source after this episode (for resume)
+  std::string started_at, ended_at;
+  std::vector<StepRecord> steps;  // empty when read without steps
+};
+
+struct QuestionnaireRecord {
+  std::string phase;
+  std::vector<int> likert;
+  std::string text;
+};
+
+class Recorder {
+ public:
+  // Creates a new recording; throws std::invalid_argument if path exists or cannot be written.
+  static Recorder create(const std::string& path, const SessionRecord& session);
+  // Opens an existing one; throws std::invalid_argument for a missing, damaged or newer file.
+  static Recorder open(const std::string& path);
+  ~Recorder();
+  Recorder(Recorder&& other) noexcept;
+  Recorder& operator=(Recorder&&) = delete;
+  Recorder(const Recorder&) = delete;
+
+  const std::string& path() const { return path_; }
+  SessionRecord session() const;
+  void set_status(const std::string& status);  // also stamps ended_at unless "running"
+
+  int add_block(const BlockRecord& block);
+  void set_block_score(int block_id, double mi, double mi_std, double true_reward, double wait_seconds);
+  // One transaction: the episode row and all its steps.
+  void add_episode(const EpisodeRecord& episode);
+  void add_questionnaire(const QuestionnaireRecord& answers);
+  void add_event(const std::string& kind, const std::string& detail);
+
+  std::vector<BlockRecord> blocks() const;
+  std::vector<EpisodeRecord> episodes(int block_id, bool with_steps) const;
+  std::vector<QuestionnaireRecord> questionnaires() const;
+  std::vector<std::pair<std::string, std::string>> events() const;  // (kind, detail)
+
+ private:
+  Recorder(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+  void exec(const char* sql) const;
+
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+// Current UTC time as ISO 8601 with milliseconds.
+std::string utc_now();
+
+}  // namespace mimi

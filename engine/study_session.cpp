@@ -1,0 +1,361 @@
+#include "engine/study_session.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <stdexcept>
+#include <thread>
+
+#include "engine/stats.h"
+#include "estimator/multi_seed.h"
+#include "optimizer/bayes_optimizer.h"
+
+namespace mimi {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+// Independent streams from one session seed: splitmix64 over (seed, purpose, index).
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t purpose, std::uint64_t index) {
+  std::uint64_t z = seed ^ (purpose * 0x9E3779B97F4A7C15ull) ^ (index * 0xBF58476D1CE4E5B9ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+enum Purpose : std::uint64_t { kEpisode = 1, kRandomInterface = 2, kEstimator = 3, kOptimizer = 4 };
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double unix_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// What the worker hands back for a finished block.
+struct BlockOutcome {
+  double mi = 0, mi_std = 0;
+};
+
+BlockOutcome score_block(const Task& task, const StudyConfig& config, const std::vector<EpisodeRecord>& episodes,
+                         std::uint64_t seed) {
+  std::vector<EpisodeData> data;
+  for (const EpisodeRecord& e : episodes) {
+    if (e.steps.empty()) continue;
+    const int n = static_cast<int>(e.steps.size());
+    const int dx = static_cast<int>(e.steps[0].command.size());
+    const int ds = static_cast<int>(task.mi_features(e.final_state).size());
+    EpisodeData d{Eigen::MatrixXf(n, dx), Eigen::MatrixXf(n + 1, ds)};
+    for (int t = 0; t < n; ++t) {
+      d.commands.row(t) = e.steps[t].command.cast<float>().transpose();
+      d.states.row(t) = task.mi_features(e.steps[t].state).cast<float>().transpose();
+    }
+    d.states.row(n) = task.mi_features(e.final_state).cast<float>().transpose();
+    data.push_back(std::move(d));
+  }
+  EstimatorConfig estimator;
+  estimator.steps = config.estimator_steps;
+  const int threads = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const MultiSeedResult r = score_seeds(build_transitions(data, parse_delta(config.delta)), estimator,
+                                        config.estimator_seeds, seed, threads);
+  if (!std::isfinite(r.mean))
+    throw std::runtime_error("every estimator seed diverged on this block");
+  return {r.mean, r.std};
+}
+
+std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+}  // namespace
+
+std::vector<PlannedBlock> plan_blocks(const StudyConfig& config, const std::string& phase_order) {
+  std::vector<PlannedBlock> plan;
+  if (config.practice_episodes > 0) plan.push_back({"practice", 0, config.practice_episodes});
+  for (char phase : phase_order) {
+    const int n = phase == 'A' ? config.phase_a_interfaces : config.phase_b_interfaces;
+    for (int i = 0; i < n; ++i) plan.push_back({std::string(1, phase), i, config.episodes_per_block});
+  }
+  return plan;
+}
+
+StudySession::StudySession(Recorder recorder, SessionSetup setup, CommandSource& source)
+    : recorder_(std::move(recorder)),
+      setup_(std::move(setup)),
+      source_(source),
+      task_(make_task(setup_.config.task)),
+      interface_(make_task_interface(setup_.config.task)),
+      plan_(plan_blocks(setup_.config, setup_.phase_order)) {
+  for (const PlannedBlock& b : plan_) episodes_total_ += b.episodes;
+}
+
+std::unique_ptr<StudySession> StudySession::create(const std::string& path, SessionSetup setup, CommandSource& source) {
+  if (setup.phase_order.empty()) setup.phase_order = phase_order(setup.config, setup.participant);
+  if (setup.phase_order != "AB" && setup.phase_order != "BA")
+    throw std::invalid_argument("phase order must be AB or BA, got '" + setup.phase_order + "'");
+  make_task_interface(setup.config.task)->set_params(setup.config.practice_params);  // validates
+  SessionRecord s;
+  s.task = setup.config.task;
+  s.config = to_json(setup.config);
+  s.seed = setup.seed;
+  s.participant = setup.participant;
+  s.phase_order = setup.phase_order;
+  s.source = setup.source;
+  s.app_version = MIMI_ENGINE_VERSION;
+  Recorder recorder = Recorder::create(path, s);
+  recorder.add_event("start", "source " + source.name());
+  return std::unique_ptr<StudySession>(new StudySession(std::move(recorder), std::move(setup), source));
+}
+
+std::unique_ptr<StudySession> StudySession::resume(const std::string& path, CommandSource& source) {
+  Recorder recorder = Recorder::open(path);
+  const SessionRecord s = recorder.session();
+  if (s.status == "finished") throw std::invalid_argument("recording " + path + " is already finished");
+  SessionSetup setup;
+  setup.config = parse_study_config(s.config, path + " (session config)");
+  setup.seed = s.seed;
+  setup.participant = s.participant;
+  setup.phase_order = s.phase_order;
+  setup.source = s.source;
+  recorder.set_status("running");
+  recorder.add_event("resume", "source " + source.name());
+  return std::unique_ptr<StudySession>(new StudySession(std::move(recorder), std::move(setup), source));
+}
+
+BlockRecord StudySession::open_block(std::size_t k, const std::vector<BlockRecord>& done) {
+  const PlannedBlock& p = plan_[k];
+  const StudyConfig& c = setup_.config;
+  BlockRecord b;
+  b.phase = p.phase;
+  b.phase_index = p.phase_index;
+  const auto start = Clock::now();
+  const ParamSpace& space = interface_->space();
+  if (p.phase == "practice") {
+    b.params = c.practice_params;
+    b.acquisition = "fixed";
+  } else if (p.phase == "A") {
+    Rng rng(derive_seed(setup_.seed, kRandomInterface, p.phase_index));
+    Eigen::VectorXd u(space.size());
+    for (int i = 0; i < u.size(); ++i) u[i] = rng.uniform();
+    b.params = space.from_unit(u);
+    b.acquisition = "random";
+  } else {
+    // Phase B: a fresh optimizer for its first block, else the previous B block's optimizer told
+    // that block's score. Only phase B's own observations feed its GP.
+    std::optional<BayesOptimizer> opt;
+    if (p.phase_index == 0) {
+      BayesOptions o;
+      o.acquisition = parse_acquisition_choice(c.acquisition);
+      o.n_initial = c.n_initial;
+      o.seed = derive_seed(setup_.seed, kOptimizer, 0);
+      opt.emplace(space, o);
+    } else {
+      const BlockRecord& prev = done.back();
+      if (prev.phase != "B" || !prev.mi) throw std::logic_error("phase B block without a scored predecessor");
+      opt.emplace(BayesOptimizer::from_json(prev.optimizer_state));
+      opt->tell(prev.params, *prev.mi);
+    }
+    const Proposal proposal = opt->ask();
+    b.params = proposal.params;
+    b.acquisition = proposal.acquisition;
+    b.predicted_mean = proposal.predicted_mean;
+    b.predicted_std = proposal.predicted_std;
+    b.optimizer_state = opt->to_json();
+  }
+  b.proposal_seconds = seconds_since(start);
+  b.id = recorder_.add_block(b);
+  return b;
+}
+
+EpisodeRecord StudySession::run_episode(const BlockRecord& block, int index) {
+  EpisodeRecord e;
+  e.block_id = block.id;
+  e.index = index;
+  e.seed = derive_seed(setup_.seed, kEpisode, static_cast<std::uint64_t>(block.id) * 100000 + index);
+  e.started_at = utc_now();
+  task_->reset(e.seed);
+  e.goal = task_->goal();
+  source_.begin_episode();
+  const bool realtime = !source_.simulated();
+  const auto period = std::chrono::milliseconds(setup_.config.step_period_ms);
+  auto next_tick = Clock::now();
+  while (!task_->done()) {
+    if (realtime) {
+      while (paused_ && !abort_) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::this_thread::sleep_until(next_tick);
+      next_tick += period;
+    }
+    if (abort_) break;
+    StepRecord s;
+    s.t = task_->steps();
+    s.wall_time = unix_seconds();
+    s.state = task_->state();
+    s.command = source_.command(*task_, *interface_);
+    s.action = interface_->act(s.command);
+    task_->step(s.action);
+    source_.observe(*task_, s.state, s.command, s.action);
+    e.steps.push_back(std::move(s));
+  }
+  e.final_state = task_->state();
+  e.length = task_->steps();
+  e.success = task_->success();
+  e.true_reward = e.length > 0 ? task_->true_reward() : 0.0;
+  e.source_state = source_.save_state();
+  e.ended_at = utc_now();
+  return e;
+}
+
+void StudySession::report(std::size_t block) {
+  if (on_progress)
+    on_progress({episodes_done_, episodes_total_, static_cast<int>(block), static_cast<int>(plan_.size()),
+                 block < plan_.size() ? plan_[block].phase : ""});
+}
+
+bool StudySession::wait_or_abort(double seconds) {
+  const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+  while (Clock::now() < until && !abort_) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return !abort_;
+}
+
+void StudySession::finish_phase(const std::string& phase) {
+  if (!setup_.config.questionnaire || phase == "practice") return;
+  for (const QuestionnaireRecord& q : recorder_.questionnaires())
+    if (q.phase == phase) return;  // answered before a resume
+  PhaseExperience experience{setup_.config.task, {}};
+  for (const BlockRecord& b : recorder_.blocks())
+    if (b.phase == phase)
+      for (const EpisodeRecord& e : recorder_.episodes(b.id, false)) experience.true_rewards.push_back(e.true_reward);
+  if (const auto answers = source_.answer_questionnaire(experience)) {
+    recorder_.add_questionnaire({phase, {answers->likert.begin(), answers->likert.end()}, answers->strategy});
+  }
+}
+
+bool StudySession::run() {
+  std::vector<BlockRecord> recorded = recorder_.blocks();
+  if (recorded.size() > plan_.size()) throw std::invalid_argument("recording has more blocks than its protocol");
+  std::vector<BlockRecord> done;  // blocks opened so far, in order
+  // A resumed source continues from the last committed episode.
+  for (auto it = recorded.rbegin(); it != recorded.rend(); ++it) {
+    const auto episodes = recorder_.episodes(it->id, false);
+    if (episodes.empty()) continue;
+    source_.load_state(episodes.back().source_state);
+    break;
+  }
+  for (std::size_t k = 0; k < plan_.size(); ++k) {
+    BlockRecord block;
+    std::vector<EpisodeRecord> episodes;
+    if (k < recorded.size()) {
+      block = recorded[k];
+      if (block.phase != plan_[k].phase || block.phase_index != plan_[k].phase_index)
+        throw std::invalid_argument("recording's block " + std::to_string(block.id) + " does not match its protocol");
+      episodes = recorder_.episodes(block.id, true);
+    } else {
+      block = open_block(k, done);
+    }
+    episodes_done_ += static_cast<int>(episodes.size());
+    interface_->set_params(block.params);
+    report(k);
+
+    for (int i = static_cast<int>(episodes.size()); i < plan_[k].episodes; ++i) {
+      EpisodeRecord e = run_episode(block, i);
+      if (abort_) {
+        recorder_.add_event("abort", "during block " + std::to_string(block.id) + ", episode " + std::to_string(i) +
+                                         " (not recorded)");
+        recorder_.set_status("aborted");
+        return false;
+      }
+      recorder_.add_episode(e);
+      episodes.push_back(std::move(e));
+      ++episodes_done_;
+      report(k);
+    }
+
+    if (!block.mi && block.phase != "practice") {
+      // The worker scores the block while the between-block screen shows.
+      const auto pause_start = Clock::now();
+      const std::uint64_t estimator_seed = derive_seed(setup_.seed, kEstimator, block.id);
+      auto outcome = std::async(std::launch::async, score_block, std::cref(*task_), std::cref(setup_.config),
+                                std::cref(episodes), estimator_seed);
+      const double pause = source_.simulated() ? 0.0 : setup_.config.between_block_seconds;
+      if (!wait_or_abort(pause)) {
+        outcome.wait();
+        recorder_.add_event("abort", "between blocks after block " + std::to_string(block.id));
+        recorder_.set_status("aborted");
+        return false;
+      }
+      const auto wait_start = Clock::now();
+      const BlockOutcome scored = outcome.get();
+      const double waited = source_.simulated() ? seconds_since(pause_start) : seconds_since(wait_start);
+      std::vector<double> rewards;
+      for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
+      recorder_.set_block_score(block.id, scored.mi, scored.mi_std, mean(rewards), waited);
+      block.mi = scored.mi;
+      block.mi_std = scored.mi_std;
+      spdlog::info("block {} ({} {}): mi {:.3f} +- {:.3f}, true reward {:.4f}, waited {:.0f} ms", block.id,
+                   block.phase, block.phase_index, scored.mi, scored.mi_std, mean(rewards), 1000 * waited);
+    }
+    done.push_back(block);
+    if (k + 1 == plan_.size() || plan_[k + 1].phase != block.phase) finish_phase(block.phase);
+  }
+  recorder_.add_event("finish", std::to_string(episodes_done_) + " episodes");
+  recorder_.set_status("finished");
+  return true;
+}
+
+SessionSummary summarize(const Recorder& recorder) {
+  const SessionRecord s = recorder.session();
+  SessionSummary out;
+  out.task = s.task;
+  out.user = s.source.is_object() && s.source.contains("profile") ? s.source["profile"].get<std::string>() : s.source.dump();
+  out.order = s.phase_order;
+  out.finished = s.status == "finished";
+  std::vector<double> mis, trues, a_rewards, b_rewards, a_mi, b_mi;
+  double best_mi = -INFINITY;
+  for (const BlockRecord& b : recorder.blocks()) {
+    const auto episodes = recorder.episodes(b.id, false);
+    out.episodes += static_cast<int>(episodes.size());
+    if (b.phase == "practice" || !b.mi) continue;
+    ++out.blocks;
+    mis.push_back(*b.mi);
+    trues.push_back(*b.true_reward);
+    auto& rewards = b.phase == "A" ? a_rewards : b_rewards;
+    for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
+    (b.phase == "A" ? a_mi : b_mi).push_back(*b.mi);
+    if (b.phase == "B") {
+      out.final_params = to_std(b.params);
+      if (*b.mi > best_mi) {
+        best_mi = *b.mi;
+        out.best_params = to_std(b.params);
+      }
+    }
+  }
+  out.a_true_reward = mean(a_rewards);
+  out.a_mi = mean(a_mi);
+  out.b_true_reward = mean(b_rewards);
+  out.b_mi = mean(b_mi);
+  const std::size_t last = std::min<std::size_t>(50, b_rewards.size());
+  out.b_last50_true_reward = mean(std::vector<double>(b_rewards.end() - static_cast<long>(last), b_rewards.end()));
+  out.spearman_mi_true = spearman(mis, trues);
+  return out;
+}
+
+nlohmann::json to_json(const SessionSummary& s) {
+  // JSON has no NaN: an undefined figure (an empty phase, too few blocks) is null.
+  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"task", s.task},
+          {"user", s.user},
+          {"order", s.order},
+          {"blocks", s.blocks},
+          {"episodes", s.episodes},
+          {"finished", s.finished},
+          {"final_params", s.final_params},
+          {"best_params", s.best_params},
+          {"phases",
+           {{"A", {{"true_reward", number(s.a_true_reward)}, {"mi", number(s.a_mi)}}},
+            {"B",
+             {{"true_reward", number(s.b_true_reward)},
+              {"mi", number(s.b_mi)},
+              {"last50_true_reward", number(s.b_last50_true_reward)}}}}},
+          {"spearman_mi_true", number(s.spearman_mi_true)}};
+}
+
+}  // namespace mimi

@@ -1,0 +1,98 @@
+// One participant's study, start to end: practice, phases A and B in the counterbalanced order,
+// questionnaires, recorded episode by episode.
+//
+// Flow. A block is one interface for episodes_per_block episodes. When its last episode is
+// committed, a worker thread scores the block (TUBA estimate averaged over seeds) and, inside
+// phase B, tells the optimizer and asks it for the next interface, while the runner shows the
+// between-block pause; the runner then waits for whatever is left of the fit and records that
+// wait. Everything is a function of the config, the seed and the commands: episode seeds,
+// random interfaces, estimator seeds and the optimizer's state all derive from the session seed
+// and the block, and the command source's state is saved with every episode, so resume()
+// continues a killed session exactly where its last committed episode left it.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/command_source.h"
+#include "engine/interface.h"
+#include "engine/recorder.h"
+#include "engine/study_config.h"
+#include "engine/task.h"
+
+namespace mimi {
+
+struct SessionSetup {
+  StudyConfig config;
+  std::uint64_t seed = 0;
+  int participant = 0;
+  std::string phase_order;  // "AB" or "BA"; empty: from config.order and the participant
+  nlohmann::json source;    // a description of the command source, stored in the recording
+};
+
+// One block of the protocol, before it runs.
+struct PlannedBlock {
+  std::string phase;  // practice | A | B
+  int phase_index = 0;
+  int episodes = 0;
+};
+std::vector<PlannedBlock> plan_blocks(const StudyConfig& config, const std::string& phase_order);
+
+struct SessionProgress {
+  int episodes_done = 0, episodes_total = 0;
+  int block = 0, blocks_total = 0;  // block being run (0-based)
+  std::string phase;
+};
+
+class StudySession {
+ public:
+  // A new recording at path (which must not exist).
+  static std::unique_ptr<StudySession> create(const std::string& path, SessionSetup setup, CommandSource& source);
+  // Continues the recording at path. Throws std::invalid_argument if it cannot be resumed.
+  static std::unique_ptr<StudySession> resume(const std::string& path, CommandSource& source);
+
+  // Runs to the end of the protocol; returns false when aborted (every committed episode stays).
+  bool run();
+  void request_abort() { abort_ = true; }
+  void set_paused(bool paused) { paused_ = paused; }
+
+  const Recorder& recorder() const { return recorder_; }
+  const SessionSetup& setup() const { return setup_; }
+  // Called after every episode (and once at the start) on the runner's thread.
+  std::function<void(const SessionProgress&)> on_progress;
+
+ private:
+  StudySession(Recorder recorder, SessionSetup setup, CommandSource& source);
+  BlockRecord open_block(std::size_t k, const std::vector<BlockRecord>& done);
+  EpisodeRecord run_episode(const BlockRecord& block, int index);
+  void finish_phase(const std::string& phase);
+  void report(std::size_t block);
+  bool wait_or_abort(double seconds);
+
+  Recorder recorder_;
+  SessionSetup setup_;
+  CommandSource& source_;
+  std::unique_ptr<Task> task_;
+  std::unique_ptr<Interface> interface_;
+  std::vector<PlannedBlock> plan_;
+  int episodes_done_ = 0, episodes_total_ = 0;
+  std::atomic<bool> abort_{false}, paused_{false};
+};
+
+// The headline numbers of a recording (what `mimi sim --json` prints, less timing).
+struct SessionSummary {
+  std::string task, user, order;
+  int blocks = 0;    // scored blocks of phases A and B
+  int episodes = 0;  // all recorded episodes, practice included
+  std::vector<double> final_params, best_params;  // the last phase-B interface; the best-MI one
+  double a_true_reward = 0, a_mi = 0, b_true_reward = 0, b_mi = 0, b_last50_true_reward = 0;
+  double spearman_mi_true = 0;  // over the scored blocks of A and B
+  bool finished = false;
+};
+SessionSummary summarize(const Recorder& recorder);
+nlohmann::json to_json(const SessionSummary& summary);
+
+}  // namespace mimi

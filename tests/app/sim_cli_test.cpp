@@ -1,0 +1,110 @@
+// mimi sim end to end: a short session, refusals, bad configs, and SIGKILL at random moments.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "support/recording_text.h"
+#include "support/run_mimi.h"
+
+namespace mimi {
+namespace {
+
+using testing::count_lines;
+using testing::run_mimi;
+
+std::string write_short_config(const std::filesystem::path& dir) {
+  const auto path = dir / "short.json";
+  std::ofstream(path) << R"({"task": "cursor", "practice_episodes": 2, "episodes_per_block": 3,
+    "phase_a_interfaces": 2, "phase_b_interfaces": 4, "n_initial": 2, "estimator_steps": 80,
+    "estimator_seeds": 1, "threads": 1})";
+  return path.string();
+}
+
+TEST(SimCli, ShortSessionPrintsTheSummary) {
+  const auto dir = testing::scratch_dir("sim_short");
+  const std::string out = (dir / "s.sqlite").string();
+  const auto r = run_mimi("sim --config " + write_short_config(dir) + " --seed 3 --out " + out + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(count_lines(r.out), 1);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"task", "user", "order", "blocks", "episodes", "seconds", "final_params", "best_params",
+                          "phases", "spearman_mi_true"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["blocks"], 6);
+  EXPECT_EQ(j["episodes"], 20);
+  EXPECT_EQ(j["user"], "adaptive");
+  EXPECT_TRUE(j["phases"]["B"].contains("last50_true_reward"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "s.log"));
+  EXPECT_NE(testing::read_text(dir / "s.log").find("block 2"), std::string::npos);
+}
+
+TEST(SimCli, RefusesToOverwriteUnlessForced) {
+  const auto dir = testing::scratch_dir("sim_overwrite");
+  const std::string config = write_short_config(dir), out = (dir / "s.sqlite").string();
+  ASSERT_EQ(run_mimi("sim --config " + config + " --out " + out).status, 0);
+  const std::string before = testing::recording_text(out);
+  auto r = run_mimi("sim --config " + config + " --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_EQ(testing::recording_text(out), before);
+  r = run_mimi("sim --config " + config + " --out " + out + " --resume");  // already finished
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(testing::recording_text(out), before);
+  EXPECT_EQ(run_mimi("sim --config " + config + " --seed 9 --out " + out + " --force").status, 0);
+  EXPECT_NE(testing::recording_text(out), before);
+}
+
+TEST(SimCli, BadInputIsOneLineAndExit2) {
+  const auto dir = testing::scratch_dir("sim_bad");
+  std::ofstream(dir / "typo.json") << R"({"phase_b_interfaces": 3, "episodes_per_blok": 4})";
+  std::ofstream(dir / "garbage.sqlite") << "not a database at all, just text";
+  const std::string out = " --out " + (dir / "s.sqlite").string();
+  struct Case {
+    std::string args, mentions;
+  };
+  for (const Case& c : {Case{"sim --config " + (dir / "typo.json").string() + out, "episodes_per_blok"},
+                        Case{"sim --config " + (dir / "none.json").string() + out, "none.json"},
+                        Case{"sim --user wizard" + out, "wizard"},
+                        Case{"sim --task lander --user adaptive" + out, "adaptive"},
+                        Case{"sim --participant 2 --order BA" + out, "order"},
+                        Case{"sim --resume --out " + (dir / "garbage.sqlite").string(), "garbage.sqlite"},
+                        Case{"sim", "--out"}}) {
+    const auto r = run_mimi(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_EQ(count_lines(r.err), 1) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.mentions), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "s.sqlite"));
+}
+
+TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {
+  const auto dir = testing::scratch_dir("sim_sigkill");
+  const std::string config = write_short_config(dir);
+  const std::string whole = (dir / "whole.sqlite").string(), killed = (dir / "killed.sqlite").string();
+  ASSERT_EQ(run_mimi("sim --config " + config + " --seed 4 --out " + whole).status, 0);
+
+  std::mt19937 rng(2024);
+  std::uniform_int_distribution<int> delay_ms(20, 400);
+  int kills = 0, status = -1;
+  for (int attempt = 0; attempt < 60 && status != 0; ++attempt) {
+    const pid_t pid = testing::spawn_mimi({"sim", "--config", config, "--seed", "4", "--out", killed, "--resume"});
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    if (::kill(pid, SIGKILL) == 0) ++kills;
+    status = testing::wait_for(pid);
+  }
+  // Whatever the kills left, one more resume finishes the session.
+  if (status != 0) {
+    const auto r = run_mimi("sim --config " + config + " --seed 4 --out " + killed + " --resume");
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_GE(kills, 3);
+  EXPECT_EQ(testing::recording_text(killed), testing::recording_text(whole));
+}
+
+}  // namespace
+}  // namespace mimi

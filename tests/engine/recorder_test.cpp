@@ -1,0 +1,154 @@
+#include "engine/recorder.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "support/run_mimi.h"
+
+namespace mimi {
+namespace {
+
+SessionRecord session_record() {
+  SessionRecord s;
+  s.task = "cursor";
+  s.config = {{"task", "cursor"}};
+  s.seed = 12345678901234ull;
+  s.participant = 7;
+  s.phase_order = "BA";
+  s.source = {{"kind", "sim"}};
+  s.app_version = "test";
+  return s;
+}
+
+EpisodeRecord episode(int block_id, int index) {
+  EpisodeRecord e;
+  e.block_id = block_id;
+  e.index = index;
+  e.seed = 42;
+  e.goal = Eigen::Vector2d(0.1, 0.9);
+  e.success = true;
+  e.true_reward = -0.0768666;
+  e.length = 2;
+  e.final_state = Eigen::Vector2d(1.0 / 3.0, 0.5);
+  e.source_state = {{"belief", 0.25}};
+  e.started_at = e.ended_at = utc_now();
+  for (int t = 0; t < 2; ++t)
+    e.steps.push_back({t, 1.5 + t, Eigen::Vector2d(0.5, 0.5 + 0.02 * t), Eigen::Vector2d(0.6, 0.8),
+                       Eigen::Vector2d(-0.8, 0.6)});
+  return e;
+}
+
+TEST(Recorder, RoundTripsEverything) {
+  const auto dir = testing::scratch_dir("recorder_roundtrip");
+  const std::string path = (dir / "r.sqlite").string();
+  {
+    Recorder r = Recorder::create(path, session_record());
+    BlockRecord b;
+    b.phase = "B";
+    b.phase_index = 2;
+    b.params = Eigen::VectorXd::Constant(1, 2.0 / 3.0);
+    b.acquisition = "ei";
+    b.predicted_mean = 0.5;
+    b.optimizer_state = {{"observations", 3}};
+    const int id = r.add_block(b);
+    r.add_episode(episode(id, 0));
+    r.set_block_score(id, 1.25, 0.125, -0.08, 0.01);
+    r.add_questionnaire({"B", {7, 6, 5, 4}, "straight lines"});
+    r.add_event("pause", "by the experimenter");
+  }
+  const Recorder r = Recorder::open(path);
+  const SessionRecord s = r.session();
+  EXPECT_EQ(s.seed, 12345678901234ull);
+  EXPECT_EQ(s.participant, 7);
+  EXPECT_EQ(s.phase_order, "BA");
+  EXPECT_EQ(s.status, "running");
+  const auto blocks = r.blocks();
+  ASSERT_EQ(blocks.size(), 1u);
+  EXPECT_EQ(blocks[0].params[0], 2.0 / 3.0);  // exact
+  EXPECT_EQ(*blocks[0].mi, 1.25);
+  EXPECT_EQ(*blocks[0].predicted_mean, 0.5);
+  EXPECT_FALSE(blocks[0].predicted_std.has_value());
+  EXPECT_EQ(blocks[0].optimizer_state["observations"], 3);
+  const auto episodes = r.episodes(blocks[0].id, true);
+  ASSERT_EQ(episodes.size(), 1u);
+  EXPECT_EQ(episodes[0].final_state[0], 1.0 / 3.0);
+  EXPECT_EQ(episodes[0].source_state["belief"], 0.25);
+  ASSERT_EQ(episodes[0].steps.size(), 2u);
+  EXPECT_EQ(episodes[0].steps[1].state[1], 0.5 + 0.02);
+  EXPECT_TRUE(r.episodes(blocks[0].id, false)[0].steps.empty());
+  ASSERT_EQ(r.questionnaires().size(), 1u);
+  EXPECT_EQ(r.questionnaires()[0].likert, (std::vector<int>{7, 6, 5, 4}));
+  EXPECT_EQ(r.questionnaires()[0].text, "straight lines");
+  EXPECT_EQ(r.events().back().first, "pause");
+}
+
+TEST(Recorder, UsesWal) {
+  const auto dir = testing::scratch_dir("recorder_wal");
+  const std::string path = (dir / "r.sqlite").string();
+  Recorder r = Recorder::create(path, session_record());
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_stmt* q = nullptr;
+  sqlite3_prepare_v2(db, "PRAGMA journal_mode", -1, &q, nullptr);
+  ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(q, 0)), "wal");
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+}
+
+TEST(Recorder, RefusesToOverwrite) {
+  const auto dir = testing::scratch_dir("recorder_exists");
+  const std::string path = (dir / "r.sqlite").string();
+  Recorder::create(path, session_record());
+  EXPECT_THROW(Recorder::create(path, session_record()), std::invalid_argument);
+}
+
+TEST(Recorder, MissingDamagedAndNewerFilesAreClearErrors) {
+  const auto dir = testing::scratch_dir("recorder_bad");
+  EXPECT_THROW(Recorder::open((dir / "none.sqlite").string()), std::invalid_argument);
+
+  const std::string garbage = (dir / "garbage.sqlite").string();
+  std::ofstream(garbage) << std::string(5000, 'x');
+  EXPECT_THROW(Recorder::open(garbage), std::invalid_argument);
+
+  const std::string newer = (dir / "newer.sqlite").string();
+  Recorder::create(newer, session_record());
+  sqlite3* db = nullptr;
+  sqlite3_open(newer.c_str(), &db);
+  sqlite3_exec(db, "PRAGMA user_version = 99", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  try {
+    Recorder::open(newer);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("schema version 99"), std::string::npos);
+  }
+
+  // A valid SQLite file that is not a recording.
+  const std::string other = (dir / "other.sqlite").string();
+  sqlite3_open(other.c_str(), &db);
+  sqlite3_exec(db, "CREATE TABLE t(x)", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  EXPECT_THROW(Recorder::open(other), std::invalid_argument);
+}
+
+TEST(Recorder, FailedEpisodeLeavesNothingBehind) {
+  const auto dir = testing::scratch_dir("recorder_atomic");
+  const std::string path = (dir / "r.sqlite").string();
+  Recorder r = Recorder::create(path, session_record());
+  BlockRecord b;
+  b.phase = "A";
+  b.params = Eigen::VectorXd::Zero(1);
+  b.acquisition = "random";
+  const int id = r.add_block(b);
+  r.add_episode(episode(id, 0));
+  EXPECT_ANY_THROW(r.add_episode(episode(id, 0)));  // same index twice: the transaction rolls back
+  EXPECT_EQ(r.episodes(id, true).size(), 1u);
+  EXPECT_EQ(r.episodes(id, true)[0].steps.size(), 2u);
+  r.add_episode(episode(id, 1));  // and the recorder still works
+  EXPECT_EQ(r.episodes(id, false).size(), 2u);
+}
+
+}  // namespace
+}  // namespace mimi

@@ -1,0 +1,35 @@
+#include "engine/stats.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace mimi {
+namespace {
+
+TEST(Stats, MeanAndStandardError) {
+  EXPECT_DOUBLE_EQ(mean({1, 2, 3, 6}), 3.0);
+  EXPECT_TRUE(std::isnan(mean({})));
+  EXPECT_NEAR(standard_error({1, 2, 3, 6}), std::sqrt(14.0 / 3.0 / 4.0), 1e-12);
+  EXPECT_TRUE(std::isnan(standard_error({1})));
+}
+
+TEST(Stats, SpearmanOfMonotoneAndReversedData) {
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {10, 20, 25, 100}), 1.0);
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
+}
+
+TEST(Stats, SpearmanWithTiesUsesAverageRanks) {
+  // ranks a: 1, 2.5, 2.5, 4; b: 1, 2, 3, 4 -> Pearson of the ranks.
+  const double r = spearman({1, 2, 2, 3}, {1, 2, 3, 4});
+  EXPECT_NEAR(r, 4.5 / std::sqrt(4.5 * 5.0), 1e-12);
+}
+
+TEST(Stats, SpearmanUndefinedCases) {
+  EXPECT_TRUE(std::isnan(spearman({1}, {1})));
+  EXPECT_TRUE(std::isnan(spearman({1, 2}, {1, 2, 3})));
+  EXPECT_TRUE(std::isnan(spearman({1, 1, 1}, {1, 2, 3})));
+}
+
+}  // namespace
+}  // namespace mimi

@@ -1,0 +1,93 @@
+#include "engine/study_config.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "support/run_mimi.h"
+
+namespace mimi {
+namespace {
+
+std::string error_of(const nlohmann::json& j) {
+  try {
+    parse_study_config(j, "study.json");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StudyConfig, DefaultsAreThePapers) {
+  const StudyConfig cursor = default_study_config("cursor");
+  EXPECT_EQ(cursor.practice_episodes, 10);
+  EXPECT_EQ(cursor.phase_a_interfaces, 5);
+  EXPECT_EQ(cursor.phase_b_interfaces, 30);
+  EXPECT_EQ(cursor.n_initial, 5);
+  EXPECT_EQ(cursor.episodes_per_block, 10);
+  EXPECT_EQ(cursor.step_period_ms, 75);
+  EXPECT_EQ(cursor.practice_params, Eigen::VectorXd::Zero(1));
+  const StudyConfig lander = default_study_config("lander");
+  EXPECT_EQ(lander.practice_episodes, 5);
+  EXPECT_EQ(lander.phase_a_interfaces, 3);
+  EXPECT_EQ(lander.phase_b_interfaces, 20);
+  EXPECT_EQ(lander.n_initial, 3);
+  EXPECT_EQ(lander.step_period_ms, 20);
+  EXPECT_EQ(lander.practice_params.size(), 8);
+}
+
+TEST(StudyConfig, AssetsSpellOutTheDefaults) {
+  for (const std::string task : {"cursor", "lander"}) {
+    const StudyConfig file = load_study_config(std::string(MIMI_SOURCE_DIR) + "/assets/" + task + "_study.json");
+    EXPECT_EQ(to_json(file), to_json(default_study_config(task))) << task;
+  }
+}
+
+TEST(StudyConfig, KeysOverrideTheTasksDefaults) {
+  const StudyConfig c = parse_study_config({{"task", "lander"}, {"phase_b_interfaces", 4}, {"delta", "end"}}, "x");
+  EXPECT_EQ(c.phase_b_interfaces, 4);
+  EXPECT_EQ(c.phase_a_interfaces, 3);
+  EXPECT_EQ(c.delta, "end");
+  EXPECT_EQ(parse_study_config({{"delta", 5}}, "x").delta, "5");
+  EXPECT_EQ(to_json(parse_study_config(to_json(c), "x")), to_json(c));
+}
+
+TEST(StudyConfig, ErrorsNameTheKey) {
+  EXPECT_NE(error_of({{"phase_b_blocks", 3}}).find("unknown key 'phase_b_blocks'"), std::string::npos);
+  EXPECT_NE(error_of({{"episodes_per_block", "ten"}}).find("episodes_per_block"), std::string::npos);
+  EXPECT_NE(error_of({{"episodes_per_block", 0}}).find("episodes_per_block"), std::string::npos);
+  EXPECT_NE(error_of({{"order", "CD"}}).find("order"), std::string::npos);
+  EXPECT_NE(error_of({{"acquisition", "ucb"}}).find("acquisition"), std::string::npos);
+  EXPECT_NE(error_of({{"delta", 0}}).find("delta"), std::string::npos);
+  EXPECT_NE(error_of({{"task", "pong"}}).find("task"), std::string::npos);
+  EXPECT_NE(error_of({{"practice_params", {1.0, 2.0}}}).find("practice_params"), std::string::npos);
+  EXPECT_NE(error_of({{"between_block_seconds", -1}}).find("between_block_seconds"), std::string::npos);
+  EXPECT_NE(error_of({{"n_initial", 40}}).find("n_initial"), std::string::npos);
+  EXPECT_NE(error_of(nlohmann::json::array()).find("object"), std::string::npos);
+  for (const std::string& e : {error_of({{"x", 1}}), error_of({{"order", 3}})})
+    EXPECT_EQ(e.rfind("study.json", 0), 0u) << e;
+}
+
+TEST(StudyConfig, FilesThatCannotBeRead) {
+  const auto dir = testing::scratch_dir("study_config");
+  EXPECT_THROW(load_study_config((dir / "missing.json").string()), std::invalid_argument);
+  std::ofstream(dir / "bad.json") << "{\"task\": ";
+  try {
+    load_study_config((dir / "bad.json").string());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos);
+  }
+}
+
+TEST(StudyConfig, CounterbalancedByParticipant) {
+  StudyConfig c;
+  EXPECT_EQ(phase_order(c, 0), "AB");
+  EXPECT_EQ(phase_order(c, 1), "BA");
+  EXPECT_EQ(phase_order(c, 12), "AB");
+  c.order = "BA";
+  EXPECT_EQ(phase_order(c, 2), "BA");
+}
+
+}  // namespace
+}  // namespace mimi
