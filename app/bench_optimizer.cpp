@@ -10,84 +10,13 @@
 #include <random>
 
 #include "app/commands.h"
-#include "optimizer/bayes_optimizer.h"
+#include "optimizer/benchmark_problems.h"
 
 namespace mimi {
 
 namespace {
 
-struct Problem {
-  ParamSpace space;
-  std::function<double(const Eigen::VectorXd&)> value;  // noiseless
-  double best_value;
-  double noise_sd;
-};
-
-// The angle function: optimum 1.5 at theta = 0 == 2 pi, observed with noise sd 0.1.
-Problem angle_problem() {
-  return {ParamSpace{{{"theta", 0.0, 2 * std::numbers::pi, true}}},
-          [](const Eigen::VectorXd& x) { return std::cos(x[0]) + 0.5 * std::cos(2 * x[0]); }, 1.5,
-          0.1};
-}
-
-Problem branin_problem() {  // -Branin on [-5, 10] x [0, 15]
-  return {ParamSpace{{{"x1", -5.0, 10.0, false}, {"x2", 0.0, 15.0, false}}},
-          [](const Eigen::VectorXd& x) {
-            const double pi = std::numbers::pi, b = 5.1 / (4 * pi * pi), c = 5 / pi,
-                         t = 1 / (8 * pi);
-            return -(std::pow(x[1] - b * x[0] * x[0] + c * x[0] - 6, 2) +
-                     10 * (1 - t) * std::cos(x[0]) + 10);
-          },
-          -0.397887357729738, 0.0};
-}
-
-// A rippled bowl on [-1, 1]^8 with its top off-centre (8 plain weights, like the lander's).
-Problem eight_d_problem() {
-  ParamSpace space;
-  for (int i = 0; i < 8; ++i) {
-    std::string name = "w";  // (not "w" + to_string: GCC 12 warns falsely, -Wrestrict)
-    space.dims.push_back({name += std::to_string(i), -1.0, 1.0, false});
-  }
-  return {space,
-          [](const Eigen::VectorXd& x) {
-            double f = 0;
-            for (int i = 0; i < 8; ++i) {
-              const double d = x[i] - 0.5 * std::sin(i + 1.0);
-              f += 0.1 * std::cos(2 * std::numbers::pi * d) - d * d;
-            }
-            return f;
-          },
-          0.8, 0.0};
-}
-
-// Simple regret: the optimum minus the true value at the best *observed* point (skopt's res.x).
-double simple_regret(const Problem& p, bool use_bo, std::uint64_t seed, int n) {
-  BayesOptions opt;
-  opt.seed = seed;
-  BayesOptimizer bo(p.space, opt);
-  std::mt19937_64 rng(seed + 1000), noise_rng(seed + 7777);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  double best_y = -INFINITY, regret = 0;
-  for (int k = 0; k < n; ++k) {
-    Eigen::VectorXd x;
-    if (use_bo) {
-      x = bo.ask().params;
-    } else {
-      Eigen::VectorXd u(p.space.size());
-      for (int i = 0; i < u.size(); ++i) u[i] = uniform01(rng);
-      x = p.space.from_unit(u);
-    }
-    const double y = p.value(x) + p.noise_sd * noise(noise_rng);
-    if (use_bo) bo.tell(x, y);
-    if (y > best_y) {
-      best_y = y;
-      regret = p.best_value - p.value(x);
-    }
-  }
-  return regret;
-}
-
-nlohmann::json regret_figures(const Problem& p, int seeds) {
+nlohmann::json regret_figures(const BenchmarkProblem& p, int seeds) {
   double bo = 0, rs = 0;
   for (int s = 0; s < seeds; ++s) {
     bo += simple_regret(p, true, s, 30) / seeds;
@@ -98,7 +27,7 @@ nlohmann::json regret_figures(const Problem& p, int seeds) {
 
 // Median wall time of ask() after n observations: hyperparameter fit (warm-started from the fit
 // one observation earlier, as in a run) plus acquisition maximisation.
-double propose_ms(const Problem& p, int n, int reps) {
+double propose_ms(const BenchmarkProblem& p, int n, int reps) {
   std::vector<double> ms;
   for (int r = 0; r < reps; ++r) {
     BayesOptions opt;
@@ -125,7 +54,7 @@ double propose_ms(const Problem& p, int n, int reps) {
 }  // namespace
 
 nlohmann::json bench_optimizer() {
-  const Problem one = angle_problem(), eight = eight_d_problem();
+  const BenchmarkProblem one = angle_problem(), eight = eight_d_problem();
   nlohmann::json latency;
   for (int n : {5, 10, 30}) {
     latency["1d"][std::to_string(n)] = propose_ms(one, n, 15);

@@ -27,6 +27,7 @@ struct SimOptions {
   std::string out;
   bool resume = false;
   bool force = false;
+  bool pauses = false;
   bool json = false;
 };
 
@@ -108,6 +109,7 @@ int run_sim(const SimOptions& o) {
     setup.seed = o.seed;
     setup.participant = o.participant;
     setup.phase_order = o.order;
+    setup.between_block_pauses = o.pauses;
     const std::uint64_t user_seed = o.seed * 1000003 + 17;
     setup.source = {{"kind", "sim"}, {"task", task}, {"profile", user}, {"intuitive_angle", o.intuitive_angle},
                     {"seed", user_seed}};
@@ -144,6 +146,8 @@ Subcommand add_sim_command(CLI::App& app) {
   sub->add_option("--out", o->out, "Recording to write (.sqlite)")->required();
   sub->add_flag("--resume", o->resume, "Continue the recording from its last committed episode");
   sub->add_flag("--force", o->force, "Replace an existing recording");
+  sub->add_flag("--with-pauses", o->pauses,
+                "Show the between-block screen to the simulated user too, recording the wait beyond it");
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   return {sub, [o] { return run_sim(*o); }};
 }

@@ -14,11 +14,6 @@ constexpr double kErrorSmoothing = 0.1;
 Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
 double angle_of(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
 
-// A standard normal draw from two uniforms (Box-Muller), so the stream is the same everywhere.
-double normal(Rng& rng) {
-  const double u1 = 1.0 - rng.uniform();  // (0, 1]
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * rng.uniform());
-}
 }  // namespace
 
 double wrap_angle(double a) {
@@ -84,7 +79,7 @@ Eigen::Vector2d CursorUser::command(const CursorEnv& env, double theta) {
   const double explore = profile_.explore_base + profile_.explore_per_mismatch * mismatch;
   const double sd = profile_.noise_base + profile_.noise_per_mismatch * mismatch;
   const double hand = rng_.uniform() < explore ? rng_.uniform(0.0, 2.0 * kPi)
-                                               : target - belief_ + sd * normal(rng_);
+                                               : target - belief_ + sd * rng_.normal();
   expected_ = unit(hand + belief_);
   return unit(hand);
 }

@@ -11,11 +11,6 @@ namespace mimi {
 
 namespace {
 constexpr double kErrorSmoothing = 0.05;
-
-double normal(Rng& rng) {
-  const double u1 = 1.0 - rng.uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * rng.uniform());
-}
 }  // namespace
 
 LanderUserProfile lander_user_profile(const std::string& name) {
@@ -51,7 +46,7 @@ Eigen::Vector4d LanderUser::command(const LunarLander& env, const Matrix24& weig
   if (profile_.knows_interface) return solve(weights, wanted, 1e-6);
   Eigen::Vector4d c = solve(model_, wanted, profile_.comfort);
   const double sd = profile_.noise_base + profile_.noise_per_error * recent_error_;
-  for (int i = 0; i < 4; ++i) c[i] += sd * normal(rng_);
+  for (int i = 0; i < 4; ++i) c[i] += sd * rng_.normal();
   return c.cwiseMax(-1.0).cwiseMin(1.0);
 }
 

@@ -50,6 +50,15 @@ double standard_error(const std::vector<double>& values) {
   return std::sqrt(ss / static_cast<double>(values.size() - 1) / static_cast<double>(values.size()));
 }
 
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return kNaN;
+  std::sort(values.begin(), values.end());
+  const double at = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(at));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (at - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
 double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size() || a.size() < 2) return kNaN;
   return pearson(ranks(a), ranks(b));

@@ -275,7 +275,8 @@ bool StudySession::run() {
       const std::uint64_t estimator_seed = derive_seed(setup_.seed, kEstimator, block.id);
       auto outcome = std::async(std::launch::async, score_block, std::cref(*task_), std::cref(setup_.config),
                                 std::cref(episodes), estimator_seed);
-      const double pause = source_.simulated() ? 0.0 : setup_.config.between_block_seconds;
+      const bool pausing = !source_.simulated() || setup_.between_block_pauses;
+      const double pause = pausing ? setup_.config.between_block_seconds : 0.0;
       if (!wait_or_abort(pause)) {
         outcome.wait();
         recorder_.add_event("abort", "between blocks after block " + std::to_string(block.id));
@@ -284,7 +285,8 @@ bool StudySession::run() {
       }
       const auto wait_start = Clock::now();
       const BlockOutcome scored = outcome.get();
-      const double waited = source_.simulated() ? seconds_since(pause_start) : seconds_since(wait_start);
+      // With a pause screen, the wait is what remained after it; without, the whole fit.
+      const double waited = pausing ? seconds_since(wait_start) : seconds_since(pause_start);
       std::vector<double> rewards;
       for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
       recorder_.set_block_score(block.id, scored.mi, scored.mi_std, mean(rewards), waited);
@@ -308,7 +310,7 @@ SessionSummary summarize(const Recorder& recorder) {
   out.user = s.source.is_object() && s.source.contains("profile") ? s.source["profile"].get<std::string>() : s.source.dump();
   out.order = s.phase_order;
   out.finished = s.status == "finished";
-  std::vector<double> mis, trues, a_rewards, b_rewards, a_mi, b_mi;
+  std::vector<double> mis, trues, a_rewards, b_rewards, a_mi, b_mi, waits;
   double best_mi = -INFINITY;
   for (const BlockRecord& b : recorder.blocks()) {
     const auto episodes = recorder.episodes(b.id, false);
@@ -317,6 +319,7 @@ SessionSummary summarize(const Recorder& recorder) {
     ++out.blocks;
     mis.push_back(*b.mi);
     trues.push_back(*b.true_reward);
+    waits.push_back(b.wait_seconds);
     auto& rewards = b.phase == "A" ? a_rewards : b_rewards;
     for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
     (b.phase == "A" ? a_mi : b_mi).push_back(*b.mi);
@@ -335,6 +338,7 @@ SessionSummary summarize(const Recorder& recorder) {
   const std::size_t last = std::min<std::size_t>(50, b_rewards.size());
   out.b_last50_true_reward = mean(std::vector<double>(b_rewards.end() - static_cast<long>(last), b_rewards.end()));
   out.spearman_mi_true = spearman(mis, trues);
+  out.wait_p95_seconds = percentile(waits, 0.95);
   return out;
 }
 
@@ -355,7 +359,8 @@ nlohmann::json to_json(const SessionSummary& s) {
              {{"true_reward", number(s.b_true_reward)},
               {"mi", number(s.b_mi)},
               {"last50_true_reward", number(s.b_last50_true_reward)}}}}},
-          {"spearman_mi_true", number(s.spearman_mi_true)}};
+          {"spearman_mi_true", number(s.spearman_mi_true)},
+          {"wait_p95_seconds", number(s.wait_p95_seconds)}};
 }
 
 }  // namespace mimi

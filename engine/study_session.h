@@ -31,6 +31,9 @@ struct SessionSetup {
   int participant = 0;
   std::string phase_order;  // "AB" or "BA"; empty: from config.order and the participant
   nlohmann::json source;    // a description of the command source, stored in the recording
+  // Show the between-block screen to simulated users too (they never wait otherwise), to measure
+  // what a participant would wait beyond it. Steps still run as fast as possible.
+  bool between_block_pauses = false;
 };
 
 // One block of the protocol, before it runs.
@@ -90,6 +93,7 @@ struct SessionSummary {
   std::vector<double> final_params, best_params;  // the last phase-B interface; the best-MI one
   double a_true_reward = 0, a_mi = 0, b_true_reward = 0, b_mi = 0, b_last50_true_reward = 0;
   double spearman_mi_true = 0;  // over the scored blocks of A and B
+  double wait_p95_seconds = 0;  // 95th percentile of the blocks' waits beyond the pause screen
   bool finished = false;
 };
 SessionSummary summarize(const Recorder& recorder);

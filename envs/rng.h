@@ -2,7 +2,9 @@
 // specified bit for bit, so the envs draw from the raw 64-bit generator themselves).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
@@ -15,6 +17,11 @@ class Rng {
   // Uniform in [0, 1) with 53 random bits.
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   double uniform(double low, double high) { return low + (high - low) * uniform(); }
+  // Standard normal (Box-Muller from two uniforms, so the stream is the same everywhere).
+  double normal() {
+    const double u1 = 1.0 - uniform();  // (0, 1]
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * uniform());
+  }
   // Uniform integer in [low, high] (inclusive); the modulo bias is below 2^-50 for small ranges.
   int uniform_int(int low, int high) {
     const auto span = static_cast<std::uint64_t>(high - low) + 1;

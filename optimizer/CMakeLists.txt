@@ -6,6 +6,7 @@ add_library(optimizer STATIC
   matern_kernel.cpp
   gaussian_process.cpp
   acquisition.cpp
-  bayes_optimizer.cpp)
+  bayes_optimizer.cpp
+  benchmark_problems.cpp)
 target_include_directories(optimizer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(optimizer PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -25,6 +25,13 @@ TEST(Stats, SpearmanWithTiesUsesAverageRanks) {
   EXPECT_NEAR(r, 4.5 / std::sqrt(4.5 * 5.0), 1e-12);
 }
 
+TEST(Stats, PercentileInterpolates) {
+  EXPECT_DOUBLE_EQ(percentile({3, 1, 2, 4}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(percentile({3, 1, 2, 4}, 1.0), 4.0);
+  EXPECT_DOUBLE_EQ(percentile({5}, 0.95), 5.0);
+  EXPECT_TRUE(std::isnan(percentile({}, 0.5)));
+}
+
 TEST(Stats, SpearmanUndefinedCases) {
   EXPECT_TRUE(std::isnan(spearman({1}, {1})));
   EXPECT_TRUE(std::isnan(spearman({1, 2}, {1, 2, 3})));

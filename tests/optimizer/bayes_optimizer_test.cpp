@@ -1,4 +1,5 @@
 #include "optimizer/bayes_optimizer.h"
+#include "optimizer/benchmark_problems.h"
 
 #include <gtest/gtest.h>
 
@@ -18,94 +19,11 @@ ParamSpace space_of(std::vector<ParamDim> dims) {
   return ParamSpace{std::move(dims)};
 }
 
-// The benchmark problems, all maximised. `value` is noiseless; `noise_sd` is added when evaluated.
-struct Problem {
-  ParamSpace space;
-  std::function<double(const Eigen::VectorXd&)> value;
-  double best_value;
-  double noise_sd;
-};
-
-Problem angle_problem() {  // the 1-D angle function, optimum at theta = 0 == 2 pi
-  return {space_of({{"theta", 0.0, kTwoPi, true}}),
-          [](const Eigen::VectorXd& x) { return std::cos(x[0]) + 0.5 * std::cos(2 * x[0]); }, 1.5,
-          0.1};
-}
-
-Problem branin_problem() {
-  return {space_of({{"x1", -5.0, 10.0, false}, {"x2", 0.0, 15.0, false}}),
-          [](const Eigen::VectorXd& x) {
-            const double b = 5.1 / (4 * std::numbers::pi * std::numbers::pi),
-                         c = 5 / std::numbers::pi;
-            const double t = 1 / (8 * std::numbers::pi);
-            return -(std::pow(x[1] - b * x[0] * x[0] + c * x[0] - 6, 2) +
-                     10 * (1 - t) * std::cos(x[0]) + 10);
-          },
-          -0.397887357729738, 0.0};
-}
-
-Problem eight_d_problem() {  // a rippled bowl on [-1, 1]^8 with its top off-centre
-  std::vector<ParamDim> dims;
-  for (int i = 0; i < 8; ++i) {
-    std::string name = "w";  // (not "w" + to_string: GCC 12 warns falsely, -Wrestrict)
-    dims.push_back({name += std::to_string(i), -1.0, 1.0, false});
-  }
-  return {space_of(dims),
-          [](const Eigen::VectorXd& x) {
-            double f = 0;
-            for (int i = 0; i < 8; ++i) {
-              const double d = x[i] - 0.5 * std::sin(i + 1.0);
-              f += 0.1 * std::cos(2 * std::numbers::pi * d) - d * d;
-            }
-            return f;
-          },
-          0.8, 0.0};
-}
-
-// Simple regret after n evaluations: the optimum minus the true value at the best observed point.
-double regret(const Problem& p, const std::vector<std::pair<Eigen::VectorXd, double>>& evals) {
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < evals.size(); ++k)
-    if (evals[k].second > evals[best].second) best = k;
-  return p.best_value - p.value(evals[best].first);
-}
-
-double bo_regret(const Problem& p, std::uint64_t seed, int n, int n_initial = 5) {
-  BayesOptions opt;
-  opt.seed = seed;
-  opt.n_initial = n_initial;
-  BayesOptimizer bo(p.space, opt);
-  std::mt19937_64 noise_rng(seed + 7777);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::vector<std::pair<Eigen::VectorXd, double>> evals;
-  for (int k = 0; k < n; ++k) {
-    const Eigen::VectorXd x = bo.ask().params;
-    const double y = p.value(x) + p.noise_sd * noise(noise_rng);
-    bo.tell(x, y);
-    evals.push_back({x, y});
-  }
-  return regret(p, evals);
-}
-
-double random_regret(const Problem& p, std::uint64_t seed, int n) {
-  std::mt19937_64 rng(seed + 1000);
-  std::mt19937_64 noise_rng(seed + 7777);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::vector<std::pair<Eigen::VectorXd, double>> evals;
-  for (int k = 0; k < n; ++k) {
-    Eigen::VectorXd u(p.space.size());
-    for (int i = 0; i < u.size(); ++i) u[i] = uniform01(rng);
-    const Eigen::VectorXd x = p.space.from_unit(u);
-    evals.push_back({x, p.value(x) + p.noise_sd * noise(noise_rng)});
-  }
-  return regret(p, evals);
-}
-
-void expect_bo_beats_random(const Problem& p, int seeds, double max_bo_regret) {
+void expect_bo_beats_random(const BenchmarkProblem& p, int seeds, double max_bo_regret) {
   double bo = 0, rs = 0;
   for (int s = 0; s < seeds; ++s) {
-    bo += bo_regret(p, s, 30) / seeds;
-    rs += random_regret(p, s, 30) / seeds;
+    bo += simple_regret(p, true, s, 30) / seeds;
+    rs += simple_regret(p, false, s, 30) / seeds;
   }
   std::printf("  mean simple regret after 30 evaluations over %d seeds: BO %.4f, random %.4f\n",
               seeds, bo, rs);
@@ -131,7 +49,7 @@ double wrapped_distance(double a, double b) {
 }
 
 TEST(BayesOptimizer, PeriodicOptimumOnTheSeamIsFoundFromEitherSide) {
-  const Problem p = angle_problem();
+  const BenchmarkProblem p = angle_problem();
   for (const std::vector<double>& start :
        {std::vector<double>{0.8, 1.6, 2.4, 3.2}, std::vector<double>{5.5, 4.7, 3.9, 3.1}}) {
     BayesOptions opt;
