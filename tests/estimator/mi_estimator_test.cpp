@@ -104,6 +104,13 @@ TEST(Estimator, SameSeedSameBitsWhateverTheThreads) {
   EXPECT_NE(serial.fits[0].score, serial.fits[1].score);
 }
 
+// Sanitizers slow every training step about tenfold; the contract is checked in plain builds.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr double kCancelLimitMs = 500.0;
+#else
+constexpr double kCancelLimitMs = 50.0;
+#endif
+
 TEST(Estimator, CancelReturnsWithin50ms) {
   const TransitionSet data = testdata::gaussian_channel(3000, 1.0, 14);
   BackgroundScore job(data, quick(10000000), 4, 0, 2);
@@ -113,7 +120,7 @@ TEST(Estimator, CancelReturnsWithin50ms) {
   job.cancel();
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(ms, 50.0);
+  EXPECT_LT(ms, kCancelLimitMs);
   EXPECT_TRUE(job.get().cancelled);
 }
 
