@@ -136,28 +136,39 @@ void Recorder::exec(const char* sql) const {
 Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
   if (std::filesystem::exists(path))
     throw std::invalid_argument("recording " + path + " already exists");
-  Recorder r(open_db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE), path);
-  try {
-    r.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
-    r.exec("BEGIN");
-    r.exec(kSchema);
-    r.exec(("PRAGMA user_version=" + std::to_string(kRecordingSchemaVersion)).c_str());
-    Statement insert(r.db_,
-                     "INSERT INTO session(id, task, config, seed, participant, phase_order, source,"
-                     " app_version, started_at, status) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, 'running')");
-    insert.bind(1, s.task).bind(2, s.config.dump()).bind(3, static_cast<long long>(s.seed))
-        .bind(4, static_cast<long long>(s.participant)).bind(5, s.phase_order).bind(6, s.source.dump())
-        .bind(7, s.app_version).bind(8, utc_now());
-    insert.run();
-    r.exec("COMMIT");
-  } catch (...) {
-    sqlite3_close(r.db_);
-    r.db_ = nullptr;
-    std::filesystem::remove(path);
-    std::filesystem::remove(path + "-wal");
-    std::filesystem::remove(path + "-shm");
-    throw;
-  }
+  // The new file is built beside its final name and renamed once its session row is committed,
+  // so a process killed meanwhile leaves no half-made recording under that name.
+  const std::string building = path + ".creating";
+  const auto remove_building = [&] {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(building + suffix);
+  };
+  remove_building();
+  {
+    Recorder r(open_db(building, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE), building);
+    try {
+      r.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
+      r.exec("BEGIN");
+      r.exec(kSchema);
+      r.exec(("PRAGMA user_version=" + std::to_string(kRecordingSchemaVersion)).c_str());
+      Statement insert(r.db_,
+                       "INSERT INTO session(id, task, config, seed, participant, phase_order, source,"
+                       " app_version, started_at, status) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, 'running')");
+      insert.bind(1, s.task).bind(2, s.config.dump()).bind(3, static_cast<long long>(s.seed))
+          .bind(4, static_cast<long long>(s.participant)).bind(5, s.phase_order).bind(6, s.source.dump())
+          .bind(7, s.app_version).bind(8, utc_now());
+      insert.run();
+      r.exec("COMMIT");
+    } catch (...) {
+      sqlite3_close(r.db_);
+      r.db_ = nullptr;
+      remove_building();
+      throw;
+    }
+  }  // closing the last connection checkpoints the WAL into the file
+  std::filesystem::rename(building, path);
+  remove_building();
+  Recorder r(open_db(path, SQLITE_OPEN_READWRITE), path);
+  r.exec("PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
   return r;
 }
 
