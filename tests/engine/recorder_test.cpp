@@ -97,6 +97,15 @@ TEST(Recorder, UsesWal) {
   sqlite3_close(db);
 }
 
+TEST(Recorder, ALeftoverOfAKilledCreationIsReplaced) {
+  const auto dir = testing::scratch_dir("recorder_leftover");
+  const std::string path = (dir / "r.sqlite").string();
+  std::ofstream(path + ".creating") << "half a database";
+  Recorder::create(path, session_record());
+  EXPECT_FALSE(std::filesystem::exists(path + ".creating"));
+  EXPECT_EQ(Recorder::open(path).session().participant, 7);
+}
+
 TEST(Recorder, RefusesToOverwrite) {
   const auto dir = testing::scratch_dir("recorder_exists");
   const std::string path = (dir / "r.sqlite").string();
