@@ -8,6 +8,7 @@
 #include "estimator/dense.h"
 #include "estimator/fork_join.h"
 #include "estimator/mi_estimator.h"
+#include "estimator/multi_seed.h"
 #include "estimator/rng.h"
 
 namespace mimi {
@@ -48,7 +49,7 @@ double median(std::vector<double> v) {
 nlohmann::json bench_estimator() {
   const TransitionSet data = bench_data();
   const EstimatorConfig config;  // the paper's settings
-  const int all = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int all = resolve_threads(0);
   constexpr int kFits = 5;
 
   std::vector<double> single, multi;

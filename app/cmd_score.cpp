@@ -40,8 +40,7 @@ int run_score(const ScoreOptions& o) {
                      std::to_string(data.size()) + " transitions (delta " + to_string(delta) +
                      "), " + std::to_string(n_val) + " for validation; at least " +
                      std::to_string(config.min_validation_samples) + " are needed");
-  const int threads =
-      o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = resolve_threads(o.threads);
 
   const MultiSeedResult r = score_seeds(data, config, o.seeds, o.seed, threads);
   if (r.diverged > 0) {

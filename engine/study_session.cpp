@@ -57,9 +57,8 @@ BlockOutcome score_block(const Task& task, const StudyConfig& config, const std:
   }
   EstimatorConfig estimator;
   estimator.steps = config.estimator_steps;
-  const int threads = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const MultiSeedResult r = score_seeds(build_transitions(data, parse_delta(config.delta)), estimator,
-                                        config.estimator_seeds, seed, threads);
+                                        config.estimator_seeds, seed, resolve_threads(config.threads));
   if (!std::isfinite(r.mean))
     throw std::runtime_error("every estimator seed diverged on this block");
   return {r.mean, r.std};

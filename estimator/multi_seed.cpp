@@ -10,6 +10,10 @@
 
 namespace mimi {
 
+int resolve_threads(int requested) {
+  return requested > 0 ? requested : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 MultiSeedResult score_seeds(const TransitionSet& data, const EstimatorConfig& config, int seeds,
                             std::uint64_t first_seed, int threads,
                             const std::atomic<bool>* cancel) {

@@ -22,6 +22,9 @@ struct MultiSeedResult {
   double seconds = 0.0;
 };
 
+// The thread count to use for a request: requested if positive, else every core (at least 1).
+int resolve_threads(int requested);
+
 // Fits seeds first_seed .. first_seed + seeds - 1. With threads > 1 the seeds run concurrently
 // (one fit per thread) when there are at least as many seeds as threads, otherwise one at a time
 // with the threads inside each fit. Either way each seed's score is the bits fit_and_score gives.
