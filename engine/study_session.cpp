@@ -174,7 +174,7 @@ EpisodeRecord StudySession::run_episode(const BlockRecord& block, int index) {
   task_->reset(e.seed);
   e.goal = task_->goal();
   source_.begin_episode();
-  const bool realtime = !source_.simulated();
+  const bool realtime = !source_.simulated() || setup_.paced;
   const auto period = std::chrono::milliseconds(setup_.config.step_period_ms);
   auto next_tick = Clock::now();
   while (!task_->done()) {
@@ -192,6 +192,7 @@ EpisodeRecord StudySession::run_episode(const BlockRecord& block, int index) {
     s.action = interface_->act(s.command);
     task_->step(s.action);
     source_.observe(*task_, s.state, s.command, s.action);
+    if (on_step) on_step(*task_, s);
     e.steps.push_back(std::move(s));
   }
   e.final_state = task_->state();
@@ -203,29 +204,55 @@ EpisodeRecord StudySession::run_episode(const BlockRecord& block, int index) {
   return e;
 }
 
-void StudySession::report(std::size_t block) {
-  if (on_progress)
-    on_progress({episodes_done_, episodes_total_, static_cast<int>(block), static_cast<int>(plan_.size()),
-                 block < plan_.size() ? plan_[block].phase : ""});
+const char* stage_name(SessionStage stage) {
+  switch (stage) {
+    case SessionStage::kInstructions: return "instructions";
+    case SessionStage::kEpisode: return "episode";
+    case SessionStage::kBetweenBlocks: return "between_blocks";
+    case SessionStage::kQuestionnaire: return "questionnaire";
+    case SessionStage::kFinished: return "finished";
+    case SessionStage::kAborted: return "aborted";
+  }
+  return "?";
 }
 
-bool StudySession::wait_or_abort(double seconds) {
-  const auto until = Clock::now() + std::chrono::duration<double>(seconds);
-  while (Clock::now() < until && !abort_) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  return !abort_;
+void StudySession::report(std::size_t block, SessionStage stage, bool next_ready) {
+  if (!on_progress) return;
+  SessionProgress p;
+  p.episodes_done = episodes_done_;
+  p.episodes_total = episodes_total_;
+  p.block = static_cast<int>(block);
+  p.blocks_total = static_cast<int>(plan_.size());
+  p.stage = stage;
+  p.next_ready = next_ready;
+  if (block < plan_.size()) {
+    p.phase = plan_[block].phase;
+    p.phase_block = plan_[block].phase_index;
+    for (const PlannedBlock& b : plan_) p.phase_blocks += b.phase == p.phase;
+  }
+  on_progress(p);
 }
 
-void StudySession::finish_phase(const std::string& phase) {
-  if (!setup_.config.questionnaire || phase == "practice") return;
+bool StudySession::finish_phase(const std::string& phase) {
+  if (!setup_.config.questionnaire || phase == "practice") return true;
   for (const QuestionnaireRecord& q : recorder_.questionnaires())
-    if (q.phase == phase) return;  // answered before a resume
+    if (q.phase == phase) return true;  // answered before a resume
   PhaseExperience experience{setup_.config.task, {}};
   for (const BlockRecord& b : recorder_.blocks())
     if (b.phase == phase)
       for (const EpisodeRecord& e : recorder_.episodes(b.id, false)) experience.true_rewards.push_back(e.true_reward);
-  if (const auto answers = source_.answer_questionnaire(experience)) {
-    recorder_.add_questionnaire({phase, {answers->likert.begin(), answers->likert.end()}, answers->strategy});
-  }
+  std::optional<QuestionnaireAnswers> answers = source_.answer_questionnaire(experience);
+  if (!answers && gate_) answers = gate_->questionnaire(phase);
+  if (abort_) return false;
+  if (answers) recorder_.add_questionnaire({phase, {answers->likert.begin(), answers->likert.end()}, answers->strategy});
+  return true;
+}
+
+bool StudySession::abort_session(std::size_t block, const std::string& where) {
+  recorder_.add_event("abort", where);
+  recorder_.set_status("aborted");
+  report(block, SessionStage::kAborted);
+  return false;
 }
 
 bool StudySession::run() {
@@ -239,6 +266,7 @@ bool StudySession::run() {
     source_.load_state(episodes.back().source_state);
     break;
   }
+  bool instructed = false;  // the instructions of the phase being run were shown in this run
   for (std::size_t k = 0; k < plan_.size(); ++k) {
     BlockRecord block;
     std::vector<EpisodeRecord> episodes;
@@ -252,53 +280,79 @@ bool StudySession::run() {
     }
     episodes_done_ += static_cast<int>(episodes.size());
     interface_->set_params(block.params);
-    report(k);
+    if (on_block) on_block(block);
+    if (k > 0 && plan_[k - 1].phase != plan_[k].phase) instructed = false;
 
+    const int remaining = plan_[k].episodes - static_cast<int>(episodes.size());
+    if (remaining > 0 && gate_ && !instructed) {
+      report(k, SessionStage::kInstructions);
+      if (!gate_->instructions(block.phase) || abort_)
+        return abort_session(k, "at the instructions of phase " + block.phase);
+      instructed = true;
+    }
+    report(k, SessionStage::kEpisode);
     for (int i = static_cast<int>(episodes.size()); i < plan_[k].episodes; ++i) {
       EpisodeRecord e = run_episode(block, i);
-      if (abort_) {
-        recorder_.add_event("abort", "during block " + std::to_string(block.id) + ", episode " + std::to_string(i) +
-                                         " (not recorded)");
-        recorder_.set_status("aborted");
-        return false;
-      }
+      if (abort_)
+        return abort_session(k, "during block " + std::to_string(block.id) + ", episode " + std::to_string(i) +
+                                    " (not recorded)");
       recorder_.add_episode(e);
       episodes.push_back(std::move(e));
       ++episodes_done_;
-      report(k);
+      report(k, SessionStage::kEpisode);
     }
 
     if (!block.mi && block.phase != "practice") {
-      // The worker scores the block while the between-block screen shows.
-      const auto pause_start = Clock::now();
-      const std::uint64_t estimator_seed = derive_seed(setup_.seed, kEstimator, block.id);
-      auto outcome = std::async(std::launch::async, score_block, std::cref(*task_), std::cref(setup_.config),
-                                std::cref(episodes), estimator_seed);
-      const bool pausing = !source_.simulated() || setup_.between_block_pauses;
-      const double pause = pausing ? setup_.config.between_block_seconds : 0.0;
-      if (!wait_or_abort(pause)) {
-        outcome.wait();
-        recorder_.add_event("abort", "between blocks after block " + std::to_string(block.id));
-        recorder_.set_status("aborted");
-        return false;
-      }
-      const auto wait_start = Clock::now();
-      const BlockOutcome scored = outcome.get();
-      // With a pause screen, the wait is what remained after it; without, the whole fit.
-      const double waited = pausing ? seconds_since(wait_start) : seconds_since(pause_start);
-      std::vector<double> rewards;
-      for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
-      recorder_.set_block_score(block.id, scored.mi, scored.mi_std, mean(rewards), waited);
-      block.mi = scored.mi;
-      block.mi_std = scored.mi_std;
-      spdlog::info("block {} ({} {}): mi {:.3f} +- {:.3f}, true reward {:.4f}, waited {:.0f} ms", block.id,
-                   block.phase, block.phase_index, scored.mi, scored.mi_std, mean(rewards), 1000 * waited);
+      if (!score_finished_block(k, block, episodes))
+        return abort_session(k, "between blocks after block " + std::to_string(block.id));
+      if (on_block) on_block(block);
     }
     done.push_back(block);
-    if (k + 1 == plan_.size() || plan_[k + 1].phase != block.phase) finish_phase(block.phase);
+    if (k + 1 == plan_.size() || plan_[k + 1].phase != block.phase) {
+      report(k, SessionStage::kQuestionnaire);
+      if (!finish_phase(block.phase)) return abort_session(k, "at the questionnaire of phase " + block.phase);
+    }
   }
   recorder_.add_event("finish", std::to_string(episodes_done_) + " episodes");
   recorder_.set_status("finished");
+  report(plan_.size() - 1, SessionStage::kFinished);
+  return true;
+}
+
+bool StudySession::score_finished_block(std::size_t k, BlockRecord& block, const std::vector<EpisodeRecord>& episodes) {
+  // The worker scores the block while the between-block screen shows.
+  const auto pause_start = Clock::now();
+  const std::uint64_t estimator_seed = derive_seed(setup_.seed, kEstimator, block.id);
+  auto outcome = std::async(std::launch::async, score_block, std::cref(*task_), std::cref(setup_.config),
+                            std::cref(episodes), estimator_seed);
+  const auto ready = [&] { return outcome.wait_for(std::chrono::seconds(0)) == std::future_status::ready; };
+  const bool pausing = !source_.simulated() || setup_.paced || setup_.between_block_pauses;
+  const double pause = pausing ? setup_.config.between_block_seconds : 0.0;
+  report(k, SessionStage::kBetweenBlocks, false);
+  bool reported_ready = false;
+  const auto until = pause_start + std::chrono::duration<double>(pause);
+  while (Clock::now() < until && !abort_) {
+    if (!reported_ready && ready()) report(k, SessionStage::kBetweenBlocks, reported_ready = true);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (abort_) {
+    outcome.wait();
+    return false;
+  }
+  const auto wait_start = Clock::now();
+  const BlockOutcome scored = outcome.get();
+  // With a pause screen, the wait is what remained after it; without, the whole fit.
+  const double waited = pausing ? seconds_since(wait_start) : seconds_since(pause_start);
+  if (!reported_ready) report(k, SessionStage::kBetweenBlocks, true);
+  std::vector<double> rewards;
+  for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
+  recorder_.set_block_score(block.id, scored.mi, scored.mi_std, mean(rewards), waited);
+  block.mi = scored.mi;
+  block.mi_std = scored.mi_std;
+  block.true_reward = mean(rewards);
+  block.wait_seconds = waited;
+  spdlog::info("block {} ({} {}): mi {:.3f} +- {:.3f}, true reward {:.4f}, waited {:.0f} ms", block.id, block.phase,
+               block.phase_index, scored.mi, scored.mi_std, mean(rewards), 1000 * waited);
   return true;
 }
 

@@ -14,11 +14,13 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/command_source.h"
 #include "engine/interface.h"
+#include "engine/questionnaire.h"
 #include "engine/recorder.h"
 #include "engine/study_config.h"
 #include "engine/task.h"
@@ -34,6 +36,21 @@ struct SessionSetup {
   // Show the between-block screen to simulated users too (they never wait otherwise), to measure
   // what a participant would wait beyond it. Steps still run as fast as possible.
   bool between_block_pauses = false;
+  // Run a simulated source at the step period with the between-block screen, as a person would
+  // see it (the app's --drive sim). Sources with a person are always paced.
+  bool paced = false;
+};
+
+// The person's side of a session: the app shows the phase instructions and the questionnaire and
+// returns when the participant is done. Both are called on the runner's thread and block it; they
+// return early (nullopt / false) once the session is aborted, which the app signals itself.
+class ParticipantGate {
+ public:
+  virtual ~ParticipantGate() = default;
+  // Before the first episode of a phase (practice, A, B) runs, and again after a resume. Returns
+  // false when the session is aborted instead.
+  virtual bool instructions(const std::string& phase) = 0;
+  virtual std::optional<QuestionnaireAnswers> questionnaire(const std::string& phase) = 0;
 };
 
 // One block of the protocol, before it runs.
@@ -44,10 +61,17 @@ struct PlannedBlock {
 };
 std::vector<PlannedBlock> plan_blocks(const StudyConfig& config, const std::string& phase_order);
 
+// Where a session is, for whoever shows it.
+enum class SessionStage { kInstructions, kEpisode, kBetweenBlocks, kQuestionnaire, kFinished, kAborted };
+const char* stage_name(SessionStage stage);
+
 struct SessionProgress {
   int episodes_done = 0, episodes_total = 0;
   int block = 0, blocks_total = 0;  // block being run (0-based)
   std::string phase;
+  int phase_block = 0, phase_blocks = 0;  // the block's place in its phase (0-based) and the count
+  SessionStage stage = SessionStage::kEpisode;
+  bool next_ready = true;  // between blocks: the next interface is ready (the fit has finished)
 };
 
 class StudySession {
@@ -64,22 +88,32 @@ class StudySession {
 
   const Recorder& recorder() const { return recorder_; }
   const SessionSetup& setup() const { return setup_; }
-  // Called after every episode (and once at the start) on the runner's thread.
+  // The person's screens; without one (simulated users) they are skipped.
+  void set_participant(ParticipantGate* gate) { gate_ = gate; }
+
+  // Called on the runner's thread: after every episode and at every change of stage.
   std::function<void(const SessionProgress&)> on_progress;
+  // After every step, with the task in its new state.
+  std::function<void(const Task&, const StepRecord&)> on_step;
+  // When a block opens (not yet scored) and again when its score is recorded.
+  std::function<void(const BlockRecord&)> on_block;
 
  private:
   StudySession(Recorder recorder, SessionSetup setup, CommandSource& source);
   BlockRecord open_block(std::size_t k, const std::vector<BlockRecord>& done);
   EpisodeRecord run_episode(const BlockRecord& block, int index);
-  void finish_phase(const std::string& phase);
-  void report(std::size_t block);
-  bool wait_or_abort(double seconds);
+  bool finish_phase(const std::string& phase);
+  void report(std::size_t block, SessionStage stage, bool next_ready = true);
+  // Scores a finished block on the worker while the between-block screen shows; false if aborted.
+  bool score_finished_block(std::size_t k, BlockRecord& block, const std::vector<EpisodeRecord>& episodes);
+  bool abort_session(std::size_t block, const std::string& where);
 
   Recorder recorder_;
   SessionSetup setup_;
   CommandSource& source_;
   std::unique_ptr<Task> task_;
   std::unique_ptr<Interface> interface_;
+  ParticipantGate* gate_ = nullptr;
   std::vector<PlannedBlock> plan_;
   int episodes_done_ = 0, episodes_total_ = 0;
   std::atomic<bool> abort_{false}, paused_{false};
