@@ -12,13 +12,13 @@ constexpr int kShift = 4;
 constexpr double kSub = 1 << kShift;
 
 struct WorldToPixels {
-  double scale, offset_x, offset_y, height;
+  SceneFit fit;
   cv::Point at(const Eigen::Vector2f& p) const {
-    return {static_cast<int>(std::lround((offset_x + p.x() * scale) * kSub)),
-            static_cast<int>(std::lround((height - (offset_y + p.y() * scale)) * kSub))};
+    const Eigen::Vector2f q = fit.to_pixels(p);
+    return {static_cast<int>(std::lround(q.x() * kSub)), static_cast<int>(std::lround(q.y() * kSub))};
   }
   int thickness(float world_width) const {
-    return std::max(1, static_cast<int>(std::lround(world_width * scale)));
+    return std::max(1, static_cast<int>(std::lround(world_width * fit.scale)));
   }
 };
 
@@ -34,11 +34,8 @@ std::vector<cv::Point> pixels(const WorldToPixels& w, const std::vector<Eigen::V
 
 cv::Mat rasterize_scene(const Scene& scene, int width, int height) {
   cv::Mat image(height, width, CV_8UC3, bgr(scene.background));
-  const Eigen::Vector2f extent = scene.world_max - scene.world_min;
-  const double scale = std::min(width / extent.x(), height / extent.y());
-  const WorldToPixels w{scale, (width - extent.x() * scale) / 2 - scene.world_min.x() * scale,
-                        (height - extent.y() * scale) / 2 - scene.world_min.y() * scale,
-                        static_cast<double>(height)};
+  const WorldToPixels w{fit_scene(scene, static_cast<float>(width), static_cast<float>(height))};
+  const double scale = w.fit.scale;
 
   for (const SceneItem& item : scene.items) {
     if (const auto* poly = std::get_if<ScenePolygon>(&item)) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -55,5 +56,22 @@ struct Scene {
 
   void add(SceneItem item) { items.push_back(std::move(item)); }
 };
+
+// Where a scene lands in a width x height pixel area: the world rectangle fitted inside, aspect
+// kept, centred; pixel y points down. The GUI and the OpenCV rasteriser share it.
+struct SceneFit {
+  float scale = 1.0f;  // pixels per world unit
+  float offset_x = 0.0f, offset_y = 0.0f, height = 0.0f;
+  Eigen::Vector2f to_pixels(const Eigen::Vector2f& p) const {
+    return {offset_x + p.x() * scale, height - (offset_y + p.y() * scale)};
+  }
+};
+
+inline SceneFit fit_scene(const Scene& scene, float width, float height) {
+  const Eigen::Vector2f extent = scene.world_max - scene.world_min;
+  const float scale = std::min(width / extent.x(), height / extent.y());
+  return {scale, (width - extent.x() * scale) / 2 - scene.world_min.x() * scale,
+          (height - extent.y() * scale) / 2 - scene.world_min.y() * scale, height};
+}
 
 }  // namespace mimi

@@ -132,17 +132,33 @@ void BayesOptimizer::tell(const Eigen::VectorXd& params, double reward) {
   observations_.push_back({space_.contains(params) ? params : space_.canonical(params), reward});
 }
 
-GaussianProcess BayesOptimizer::fit_gp() {
+void BayesOptimizer::observation_matrix(Eigen::MatrixXd& X, Eigen::VectorXd& y) const {
   const int n = static_cast<int>(observations_.size());
-  Eigen::MatrixXd X(space_.size(), n);
-  Eigen::VectorXd y(n);
+  X.resize(space_.size(), n);
+  y.resize(n);
   for (int k = 0; k < n; ++k) {
     X.col(k) = space_.to_unit(observations_[k].params);
     y[k] = observations_[k].reward;
   }
+}
+
+GaussianProcess BayesOptimizer::fit_gp() {
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y;
+  observation_matrix(X, y);
   GaussianProcess gp;
   gp.fit_optimized(X, y, kernel_ ? *kernel_ : default_kernel(space_), options_.gp_restarts, rng_);
   kernel_ = gp.kernel();
+  return gp;
+}
+
+GaussianProcess BayesOptimizer::posterior() const {
+  if (observations_.empty()) throw std::logic_error("BayesOptimizer::posterior without observations");
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y;
+  observation_matrix(X, y);
+  GaussianProcess gp;
+  gp.fit(X, y, kernel_ ? *kernel_ : default_kernel(space_));
   return gp;
 }
 

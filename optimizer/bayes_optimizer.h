@@ -73,10 +73,15 @@ class BayesOptimizer {
   const std::vector<Observation>& observations() const { return observations_; }
   // The best observation so far (throws std::logic_error when there is none).
   const Observation& best() const;
+  // The GP over every observation with the hyperparameters of the last fit (the default kernel
+  // before any), without refitting or touching the generator: what a dashboard draws. Throws
+  // std::logic_error when there is no observation.
+  GaussianProcess posterior() const;
   // The hyperparameters of the last fit (nullopt before the first).
   const std::optional<MaternKernel>& hyperparameters() const { return kernel_; }
 
  private:
+  void observation_matrix(Eigen::MatrixXd& X, Eigen::VectorXd& y) const;  // unit-cube columns, rewards
   GaussianProcess fit_gp();
   Proposal propose_with_gp(const GaussianProcess& gp);
 

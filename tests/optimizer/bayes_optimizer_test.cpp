@@ -303,5 +303,27 @@ TEST(BayesOptimizerRobustness, ProposalsStayInsideTheBounds) {
   }
 }
 
+TEST(BayesOptimizer, PosteriorInterpolatesObservationsWithoutChangingProposals) {
+  const ParamSpace space = space_of({{"theta", 0.0, kTwoPi, true}});
+  BayesOptions o;
+  o.n_initial = 2;
+  o.seed = 3;
+  BayesOptimizer opt(space, o), twin(space, o);
+  for (double theta : {0.5, 2.0, 4.0}) {
+    opt.tell(Eigen::VectorXd::Constant(1, theta), std::cos(theta));
+    twin.tell(Eigen::VectorXd::Constant(1, theta), std::cos(theta));
+  }
+  opt.ask();
+  twin.ask();
+  const GaussianProcess gp = opt.posterior();
+  for (double theta : {0.5, 2.0, 4.0}) {
+    const GpPrediction p = gp.predict(space.to_unit(Eigen::VectorXd::Constant(1, theta)));
+    EXPECT_NEAR(p.mean, std::cos(theta), 0.15) << theta;
+  }
+  // Reading the posterior leaves the optimizer's next proposal as it was.
+  EXPECT_TRUE(opt.ask().params.isApprox(twin.ask().params));
+  EXPECT_THROW(BayesOptimizer(space, o).posterior(), std::logic_error);
+}
+
 }  // namespace
 }  // namespace mimi
