@@ -1,12 +1,29 @@
-# mimi_cli: the subcommands (one cmd_*.cpp each) and the headless scene rasteriser.
-# The GUI joins this folder with the desktop-app issue.
+# mimi_cli: the subcommands (one cmd_*.cpp each), the headless scene rasteriser and the GUI.
+find_package(SDL2 REQUIRED)
+find_package(OpenGL REQUIRED)
+
+# Dear ImGui 1.86 comes from Debian as a static library; its SDL2 and OpenGL 3 backends come as
+# sources. They are compiled here without our warnings: they are not our code.
+set(IMGUI_BACKENDS_DIR /usr/share/doc/libimgui-dev/examples/backends)
+add_library(imgui_backends STATIC ${IMGUI_BACKENDS_DIR}/imgui_impl_sdl.cpp ${IMGUI_BACKENDS_DIR}/imgui_impl_opengl3.cpp)
+target_include_directories(imgui_backends SYSTEM PUBLIC /usr/include/imgui /usr/include/imgui/backends)
+target_compile_options(imgui_backends PRIVATE -w)
+target_link_libraries(imgui_backends PUBLIC imgui stb SDL2::SDL2 OpenGL::GL ${CMAKE_DL_LIBS})
+
+file(GLOB gui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
+add_library(mimi_gui STATIC ${gui_sources})
+target_include_directories(mimi_gui PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mimi_gui PUBLIC engine imgui_backends ${OpenCV_LIBS} spdlog::spdlog Threads::Threads)
+target_compile_definitions(mimi_gui PRIVATE MIMI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
-add_library(mimi_cli STATIC ${command_sources} scene_raster.cpp cli_util.cpp)
+add_library(mimi_cli STATIC ${command_sources} scene_raster.cpp cli_util.cpp session_files.cpp)
 target_include_directories(mimi_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mimi_cli PUBLIC envs estimator optimizer engine
+target_link_libraries(mimi_cli PUBLIC envs estimator optimizer engine mimi_gui
   ${OpenCV_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
-target_compile_definitions(mimi_cli PUBLIC MIMI_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(mimi_cli PUBLIC MIMI_VERSION="${PROJECT_VERSION}"
+  MIMI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 add_executable(mimi main.cpp)
 target_link_libraries(mimi PRIVATE mimi_cli)

@@ -1,6 +1,4 @@
 // mimi sim: a whole study session headless, with a simulated user, recorded to SQLite.
-#include <spdlog/sinks/basic_file_sink.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -11,6 +9,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/session_files.h"
 #include "engine/study_session.h"
 
 namespace mimi {
@@ -31,27 +30,6 @@ struct SimOptions {
   bool json = false;
 };
 
-std::string log_path_for(const std::string& recording) {
-  return std::filesystem::path(recording).replace_extension(".log").string();
-}
-
-// Logs to stderr and to the log file beside the recording while the session runs.
-class SessionLog {
- public:
-  explicit SessionLog(const std::string& recording) : previous_(spdlog::default_logger()) {
-    auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_path_for(recording));
-    auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-    auto logger = std::make_shared<spdlog::logger>("session", spdlog::sinks_init_list{console, file});
-    logger->set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%l] %v");
-    logger->flush_on(spdlog::level::info);
-    spdlog::set_default_logger(logger);
-  }
-  ~SessionLog() { spdlog::set_default_logger(previous_); }
-
- private:
-  std::shared_ptr<spdlog::logger> previous_;
-};
-
 // A one-line progress bar on a terminal; a line per block otherwise.
 void print_progress(const SessionProgress& p) {
   static int last_block = -1;
@@ -68,15 +46,6 @@ void print_progress(const SessionProgress& p) {
   last_block = p.block;
 }
 
-std::unique_ptr<CommandSource> source_from(const nlohmann::json& description) {
-  try {
-    return make_sim_source(description.at("task").get<std::string>(), description.at("profile").get<std::string>(),
-                           description.at("intuitive_angle").get<double>(), description.at("seed").get<std::uint64_t>());
-  } catch (const nlohmann::json::exception&) {
-    throw UsageError("the recording's command source is not a simulated user: " + description.dump());
-  }
-}
-
 int run_sim(const SimOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<CommandSource> source;
@@ -88,10 +57,7 @@ int run_sim(const SimOptions& o) {
   } else {
     if (exists && !o.force)
       throw UsageError("--out " + o.out + " exists; pass --resume to continue it or --force to replace it");
-    if (exists) {
-      for (const std::string& p : {o.out, o.out + "-wal", o.out + "-shm", log_path_for(o.out)})
-        std::filesystem::remove(p);
-    }
+    if (exists) remove_recording(o.out);
   }
   SessionLog log(o.out);
   if (o.resume && exists) {
@@ -111,8 +77,7 @@ int run_sim(const SimOptions& o) {
     setup.phase_order = o.order;
     setup.between_block_pauses = o.pauses;
     const std::uint64_t user_seed = o.seed * 1000003 + 17;
-    setup.source = {{"kind", "sim"}, {"task", task}, {"profile", user}, {"intuitive_angle", o.intuitive_angle},
-                    {"seed", user_seed}};
+    setup.source = sim_source_description(task, user, o.intuitive_angle, user_seed);
     source = make_sim_source(task, user, o.intuitive_angle, user_seed);
     session = StudySession::create(o.out, setup, *source);
     spdlog::info("session {}: task {}, user {}, order {}, seed {}", o.out, task, user, session->setup().phase_order, o.seed);

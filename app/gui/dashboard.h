@@ -1,0 +1,33 @@
+// The experimenter's dashboard: an ImGui window over the participant view, toggled by F2 and
+// hidden unless asked for. It shows the blocks' MI and ground-truth reward, for the cursor the
+// GP posterior over theta, the current interface, progress, waits and frame times, and holds
+// pause, resume and abort (with a confirmation).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/gui/gui_window.h"
+#include "app/gui/session_link.h"
+
+namespace mimi {
+
+struct Dashboard {
+  bool visible = false;
+  long blocks_version = -1;
+  std::vector<BlockRecord> blocks;
+  // The GP posterior over theta (cursor), recomputed when the blocks change.
+  std::vector<double> gp_theta, gp_mean, gp_lo, gp_hi, obs_theta, obs_mi;
+};
+
+enum class DashboardAction { kNone, kPause, kResume, kAbort };
+
+// Refreshes the cached blocks from the link and draws the window.
+DashboardAction draw_dashboard(Dashboard& dash, const SessionLink& link, const LiveView& view,
+                               const FrameStats& frames, const std::string& recording, bool paused);
+
+// The GP posterior of the latest phase-B optimizer over a 1-D space, told the newest score:
+// fills the gp_* and obs_* curves (cleared when there is no phase-B block yet or the space is not 1-D).
+void update_posterior_curve(Dashboard& dash);
+
+}  // namespace mimi

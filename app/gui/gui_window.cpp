@@ -1,0 +1,201 @@
+#include "app/gui/gui_window.h"
+
+#include <GL/gl.h>
+#include <imgui_impl_opengl3.h>
+#include <imgui_impl_sdl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <thread>
+
+#include "engine/stats.h"
+
+namespace mimi {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr auto kFramePeriod = std::chrono::microseconds(16667);
+
+// The first font file that exists: the project's assets, then Debian's fonts-dejavu-core.
+std::string find_font(const char* name) {
+  for (const std::string& dir : {std::string(MIMI_ASSETS_DIR) + "/fonts", std::string("/usr/share/fonts/truetype/dejavu")}) {
+    const std::string path = dir + "/" + name;
+    if (std::filesystem::exists(path)) return path;
+  }
+  return "";
+}
+}  // namespace
+
+double FrameStats::fps() const {
+  double total = 0;
+  int n = 0;
+  for (auto it = intervals_ms.rbegin(); it != intervals_ms.rend() && total < 1000.0; ++it, ++n) total += *it;
+  return total > 0 ? 1000.0 * n / total : 0.0;
+}
+
+double FrameStats::percentile_ms(double q) const { return intervals_ms.empty() ? 0.0 : percentile(intervals_ms, q); }
+
+double FrameStats::max_ms() const {
+  return intervals_ms.empty() ? 0.0 : *std::max_element(intervals_ms.begin(), intervals_ms.end());
+}
+
+GuiWindow::GuiWindow(const std::string& title, int width, int height) {
+  if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_TIMER) != 0)
+    throw std::runtime_error(std::string("no display: ") + SDL_GetError());
+  SDL_GL_SetAttribute(SDL_GL_CONTEXT_PROFILE_MASK, SDL_GL_CONTEXT_PROFILE_CORE);
+  SDL_GL_SetAttribute(SDL_GL_CONTEXT_MAJOR_VERSION, 3);
+  SDL_GL_SetAttribute(SDL_GL_CONTEXT_MINOR_VERSION, 3);
+  SDL_GL_SetAttribute(SDL_GL_DOUBLEBUFFER, 1);
+  window_ = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, width, height,
+                             SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);
+  if (!window_) {
+    const std::string error = SDL_GetError();
+    SDL_Quit();
+    throw std::runtime_error("cannot open a window: " + error);
+  }
+  gl_ = SDL_GL_CreateContext(window_);
+  if (!gl_) {
+    const std::string error = SDL_GetError();
+    SDL_DestroyWindow(window_);
+    SDL_Quit();
+    throw std::runtime_error("no OpenGL 3.3 core context: " + error);
+  }
+  SDL_GL_MakeCurrent(window_, gl_);
+  SDL_GL_SetSwapInterval(0);  // the loop paces itself: a vsync that Xvfb lacks must not decide it
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // the layout is the program's, not a file's left from the last run
+  ImGui::StyleColorsDark();
+  ImGuiStyle& style = ImGui::GetStyle();
+  style.WindowRounding = 6.0f;
+  style.FrameRounding = 4.0f;
+  style.FramePadding = ImVec2(10, 6);
+  style.ItemSpacing = ImVec2(10, 8);
+  style.WindowPadding = ImVec2(16, 14);
+  style.Colors[ImGuiCol_WindowBg] = ImColor(gui_colors::kBackground);
+  load_fonts();
+  ImGui_ImplSDL2_InitForOpenGL(window_, gl_);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  frame_start_ = next_frame_ = Clock::now();
+}
+
+GuiWindow::~GuiWindow() {
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplSDL2_Shutdown();
+  ImGui::DestroyContext();
+  SDL_GL_DeleteContext(gl_);
+  SDL_DestroyWindow(window_);
+  SDL_Quit();
+}
+
+void GuiWindow::load_fonts() {
+  ImGuiIO& io = ImGui::GetIO();
+  const std::string regular = find_font("DejaVuSans.ttf"), bold = find_font("DejaVuSans-Bold.ttf");
+  const auto load = [&](const std::string& path, float size) -> ImFont* {
+    if (!path.empty())
+      if (ImFont* f = io.Fonts->AddFontFromFileTTF(path.c_str(), size)) return f;
+    ImFontConfig config;
+    config.SizePixels = size;  // the built-in bitmap font, scaled: legible, if plainer
+    return io.Fonts->AddFontDefault(&config);
+  };
+  fonts_.body = load(regular, 20.0f);
+  fonts_.large = load(regular, 32.0f);
+  fonts_.title = load(bold.empty() ? regular : bold, 52.0f);
+  io.FontDefault = fonts_.body;
+}
+
+bool GuiWindow::poll_events(const std::function<void(const SDL_Event&)>& on_event) {
+  bool open = true;
+  SDL_Event event;
+  while (SDL_PollEvent(&event)) {
+    ImGui_ImplSDL2_ProcessEvent(&event);
+    if (event.type == SDL_QUIT) open = false;
+    if (event.type == SDL_WINDOWEVENT && event.window.event == SDL_WINDOWEVENT_CLOSE &&
+        event.window.windowID == SDL_GetWindowID(window_))
+      open = false;
+    if (on_event) on_event(event);
+  }
+  return open;
+}
+
+void GuiWindow::begin_frame() {
+  const auto now = Clock::now();
+  if (frame_count_ > 0) frames_.intervals_ms.push_back(std::chrono::duration<double, std::milli>(now - frame_start_).count());
+  frame_start_ = now;
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplSDL2_NewFrame();
+  ImGui::NewFrame();
+}
+
+void GuiWindow::end_frame() {
+  ImGui::Render();
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+  glViewport(0, 0, static_cast<int>(display.x * scale.x), static_cast<int>(display.y * scale.y));
+  const ImVec4 bg = ImColor(gui_colors::kBackground);
+  glClearColor(bg.x, bg.y, bg.z, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  if (!screenshot_path_.empty()) {
+    screenshot_failed_ = !write_screenshot(screenshot_path_);
+    screenshot_path_.clear();
+  }
+  SDL_GL_SwapWindow(window_);
+  ++frame_count_;
+  // Sleep to the next frame time; after a stall, start the schedule afresh instead of racing.
+  next_frame_ += kFramePeriod;
+  const auto now = Clock::now();
+  if (next_frame_ < now) next_frame_ = now;
+  std::this_thread::sleep_until(next_frame_);
+}
+
+bool GuiWindow::write_screenshot(const std::string& path) const {
+  int w = 0, h = 0;
+  SDL_GL_GetDrawableSize(window_, &w, &h);
+  cv::Mat rgba(h, w, CV_8UC4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
+  cv::Mat bgr;
+  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+  cv::flip(bgr, bgr, 0);  // OpenGL's rows start at the bottom
+  try {
+    return cv::imwrite(path, bgr);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
+
+void GuiWindow::set_fullscreen(bool on) {
+  fullscreen_ = on;
+  SDL_SetWindowFullscreen(window_, on ? SDL_WINDOW_FULLSCREEN_DESKTOP : 0);
+}
+
+ImVec2 GuiWindow::size() const { return ImGui::GetIO().DisplaySize; }
+
+void centered_text(ImFont* font, ImU32 color, const std::string& text) {
+  ImGui::PushFont(font);
+  const float wrap = ImGui::GetContentRegionAvail().x;
+  const ImVec2 size = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap);
+  ImGui::SetCursorPosX(ImGui::GetCursorPosX() + std::max(0.0f, (wrap - size.x) / 2));
+  ImGui::PushStyleColor(ImGuiCol_Text, color);
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + size.x + 1);
+  ImGui::TextUnformatted(text.c_str());
+  ImGui::PopTextWrapPos();
+  ImGui::PopStyleColor();
+  ImGui::PopFont();
+}
+
+void draw_spinner(ImDrawList* list, ImVec2 centre, float radius, ImU32 color, double seconds) {
+  const float start = static_cast<float>(std::fmod(seconds * 5.0, 2 * M_PI));
+  list->PathArcTo(centre, radius, start, start + 4.5f, 40);
+  list->PathStroke(color, 0, radius * 0.22f);
+}
+
+}  // namespace mimi

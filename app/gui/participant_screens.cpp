@@ -1,0 +1,237 @@
+#include "app/gui/participant_screens.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/gui/scene_draw.h"
+#include "engine/questionnaire.h"
+
+namespace mimi {
+
+namespace {
+constexpr ImGuiWindowFlags kFullWindow = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                                         ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+// A centred column of readable width, starting at a fraction of the window height.
+void begin_column(float top_fraction, float max_width = 900.0f) {
+  const ImVec2 size = ImGui::GetWindowSize();
+  const float width = std::min(max_width, size.x - 80.0f);
+  ImGui::SetCursorPos(ImVec2((size.x - width) / 2, size.y * top_fraction));
+  ImGui::BeginGroup();
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + width);
+  ImGui::Dummy(ImVec2(width, 0));
+}
+void end_column() {
+  ImGui::PopTextWrapPos();
+  ImGui::EndGroup();
+}
+
+void wrapped(ImFont* font, ImU32 color, const std::string& text) {
+  ImGui::PushFont(font);
+  ImGui::PushStyleColor(ImGuiCol_Text, color);
+  ImGui::TextWrapped("%s", text.c_str());
+  ImGui::PopStyleColor();
+  ImGui::PopFont();
+}
+
+// A big button centred in the column.
+bool big_button(const GuiFonts& fonts, const char* label, bool enabled = true) {
+  ImGui::PushFont(fonts.large);
+  const ImVec2 size(std::max(260.0f, ImGui::CalcTextSize(label).x + 60), ImGui::GetFontSize() * 2.0f);
+  ImGui::SetCursorPosX(ImGui::GetCursorPosX() + (ImGui::GetContentRegionAvail().x - size.x) / 2);
+  if (!enabled) ImGui::BeginDisabled();
+  ImGui::PushStyleColor(ImGuiCol_Button, IM_COL32(40, 110, 200, 255));
+  ImGui::PushStyleColor(ImGuiCol_ButtonHovered, IM_COL32(60, 135, 230, 255));
+  const bool pressed = ImGui::Button(label, size);
+  ImGui::PopStyleColor(2);
+  if (!enabled) ImGui::EndDisabled();
+  ImGui::PopFont();
+  return pressed && enabled;
+}
+
+std::string device_instructions(const std::string& task, const std::string& device) {
+  if (device == "keyboard")
+    return "Hold the keys A/D, S/W, J/L and K/I (four pairs) to control the lander. Which key does what is "
+           "not fixed: it changes from block to block, and the system learns from how you play.";
+  if (task == "lander")
+    return "Control the lander with your hand. How your hand moves the lander changes from block to block, "
+           "and the system learns from how you play.";
+  return "Move the mouse to steer the white dot to the green target. The dot moves in a direction set by where "
+         "the pointer is relative to the centre of the window. How the direction is turned changes from block "
+         "to block, and the system learns from how you move.";
+}
+}  // namespace
+
+ImDrawList* begin_participant_window(const char* id) {
+  const ImGuiViewport* viewport = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(viewport->Pos);
+  ImGui::SetNextWindowSize(viewport->Size);
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0.0f);
+  ImGui::Begin(id, nullptr, kFullWindow);
+  ImGui::PopStyleVar();
+  return ImGui::GetWindowDrawList();
+}
+
+void end_participant_window() { ImGui::End(); }
+
+std::string phase_title(const std::string& phase, const std::string& order) {
+  if (phase == "practice") return "Practice";
+  const std::size_t part = order.find(phase);
+  return part == std::string::npos ? "Part" : "Part " + std::to_string(part + 1) + " of " + std::to_string(order.size());
+}
+
+bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std::string& device,
+                       const std::string& phase, const std::string& order, bool simulated) {
+  begin_participant_window("##instructions");
+  begin_column(0.16f);
+  centered_text(fonts.title, gui_colors::kText, phase_title(phase, order));
+  ImGui::Dummy(ImVec2(0, 24));
+  if (phase == "practice")
+    wrapped(fonts.large, gui_colors::kText, "Let's practise first. " + device_instructions(task, device));
+  else
+    wrapped(fonts.large, gui_colors::kText,
+            device_instructions(task, device) + " Each block has 10 rounds; there is a short break between blocks.");
+  ImGui::Dummy(ImVec2(0, 16));
+  wrapped(fonts.large, gui_colors::kMuted, task == "lander" ? "Land softly between the two flags."
+                                                            : "Reach the target as quickly as you can.");
+  ImGui::Dummy(ImVec2(0, 40));
+  bool start = big_button(fonts, "Start");
+  ImGui::Dummy(ImVec2(0, 12));
+  centered_text(fonts.body, gui_colors::kMuted,
+                simulated ? "Simulated participant: starts by itself" : "or press the space bar");
+  if (!simulated && ImGui::IsKeyPressed(ImGuiKey_Space)) start = true;
+  end_column();
+  end_participant_window();
+  return start && !simulated;
+}
+
+void draw_task(const GuiFonts& fonts, const LiveView& view, const std::string& order) {
+  ImDrawList* list = begin_participant_window("##task");
+  const ImVec2 size = ImGui::GetWindowSize();
+  const SessionProgress& p = view.progress;
+  // Status line: the phase and the block, never the interface.
+  std::string status = phase_title(p.phase, order);
+  if (p.phase != "practice")
+    status += "   ·   Block " + std::to_string(p.phase_block + 1) + " of " + std::to_string(p.phase_blocks);
+  ImGui::SetCursorPos(ImVec2(0, 14));
+  centered_text(fonts.large, gui_colors::kMuted, status);
+  // The task area: as large as fits under the status line, centred on the window's centre.
+  const float top = 70.0f;
+  const float half_h = std::min(size.y / 2 - top, size.y / 2 - 20.0f);
+  const float aspect = view.scene.items.empty()
+                           ? 1.0f
+                           : (view.scene.world_max.x() - view.scene.world_min.x()) /
+                                 (view.scene.world_max.y() - view.scene.world_min.y());
+  const float half_w = std::min(size.x / 2 - 20.0f, half_h * aspect);
+  const ImVec2 centre(size.x / 2, size.y / 2);
+  const ImVec2 min(centre.x - half_w, centre.y - half_w / aspect), max(centre.x + half_w, centre.y + half_w / aspect);
+  if (view.scene.items.empty()) {
+    ImGui::SetCursorPos(ImVec2(0, centre.y - 20));
+    centered_text(fonts.large, gui_colors::kMuted, "Get ready");
+  } else {
+    draw_scene(list, view.scene, min, max, fonts.large);
+  }
+  end_participant_window();
+}
+
+void draw_between_blocks(const GuiFonts& fonts, const LiveView& view, double seconds) {
+  ImDrawList* list = begin_participant_window("##between");
+  const SessionProgress& p = view.progress;
+  begin_column(0.30f);
+  centered_text(fonts.title, gui_colors::kText,
+                "Block " + std::to_string(p.phase_block + 1) + " of " + std::to_string(p.phase_blocks) + " done");
+  ImGui::Dummy(ImVec2(0, 28));
+  const bool last = p.phase_block + 1 == p.phase_blocks;
+  if (view.progress.next_ready) {
+    centered_text(fonts.large, gui_colors::kMuted,
+                  last ? "Well done. A few questions follow." : "Take a breath. The next block starts in a moment.");
+  } else {
+    centered_text(fonts.large, gui_colors::kMuted, "Preparing the next block...");
+    ImGui::Dummy(ImVec2(0, 30));
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    draw_spinner(list, ImVec2(at.x + ImGui::GetContentRegionAvail().x / 2, at.y + 30), 26.0f, gui_colors::kAccent,
+                 seconds);
+    ImGui::Dummy(ImVec2(0, 60));
+  }
+  end_column();
+  end_participant_window();
+}
+
+bool QuestionnaireForm::complete() const {
+  return std::all_of(likert.begin(), likert.end(), [](int v) { return v >= 1 && v <= 7; });
+}
+
+bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const std::string& title, bool simulated) {
+  begin_participant_window("##questionnaire");
+  const ImVec2 size = ImGui::GetWindowSize();
+  const float width = std::min(1100.0f, size.x - 60.0f);
+  ImGui::SetCursorPos(ImVec2((size.x - width) / 2, std::max(20.0f, size.y * 0.05f)));
+  ImGui::BeginChild("##form", ImVec2(width, size.y - std::max(20.0f, size.y * 0.05f) - 20), false);
+  centered_text(fonts.title, gui_colors::kText, title);
+  ImGui::Dummy(ImVec2(0, 6));
+  centered_text(fonts.body, gui_colors::kMuted, "1 = strongly disagree, 7 = strongly agree");
+  ImGui::Dummy(ImVec2(0, 10));
+  const float button = std::min(64.0f, (width - 6 * 12.0f) / 7);
+  for (int item = 0; item < 4; ++item) {
+    ImGui::PushID(item);
+    wrapped(fonts.large, gui_colors::kText, kLikertItems[item]);
+    ImGui::PushFont(fonts.large);
+    ImGui::SetCursorPosX(ImGui::GetCursorPosX() + (width - 7 * button - 6 * 12.0f) / 2);
+    for (int v = 1; v <= 7; ++v) {
+      if (v > 1) ImGui::SameLine(0, 12.0f);
+      const bool chosen = form.likert[item] == v;
+      ImGui::PushStyleColor(ImGuiCol_Button, chosen ? IM_COL32(40, 110, 200, 255) : IM_COL32(50, 52, 60, 255));
+      ImGui::PushStyleColor(ImGuiCol_ButtonHovered, chosen ? IM_COL32(60, 135, 230, 255) : IM_COL32(75, 78, 90, 255));
+      ImGui::PushID(v);
+      if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button * 0.8f)) && !simulated) form.likert[item] = v;
+      ImGui::PopID();
+      ImGui::PopStyleColor(2);
+    }
+    ImGui::PopFont();
+    ImGui::Dummy(ImVec2(0, 8));
+    ImGui::PopID();
+  }
+  wrapped(fonts.large, gui_colors::kText, kStrategyQuestion);
+  ImGui::PushFont(fonts.large);
+  const ImGuiInputTextFlags flags = simulated ? ImGuiInputTextFlags_ReadOnly : ImGuiInputTextFlags_None;
+  ImGui::InputTextMultiline("##strategy", form.strategy.data(), form.strategy.size(),
+                            ImVec2(width, ImGui::GetFontSize() * 3.4f), flags);
+  ImGui::PopFont();
+  ImGui::Dummy(ImVec2(0, 12));
+  const bool submit = big_button(fonts, "Submit", form.complete() && !simulated);
+  if (!form.complete()) {
+    ImGui::Dummy(ImVec2(0, 4));
+    centered_text(fonts.body, gui_colors::kMuted, "Please answer all four statements.");
+  } else if (simulated) {
+    ImGui::Dummy(ImVec2(0, 4));
+    centered_text(fonts.body, gui_colors::kMuted, "Simulated participant: submits by itself");
+  }
+  ImGui::EndChild();
+  end_participant_window();
+  return submit;
+}
+
+void draw_thank_you(const GuiFonts& fonts) {
+  begin_participant_window("##thanks");
+  begin_column(0.32f);
+  centered_text(fonts.title, gui_colors::kText, "Thank you!");
+  ImGui::Dummy(ImVec2(0, 28));
+  centered_text(fonts.large, gui_colors::kMuted, "The session is complete. Please let the experimenter know.");
+  end_column();
+  end_participant_window();
+}
+
+void draw_stopped(const GuiFonts& fonts, const std::string& why, const std::string& recording) {
+  begin_participant_window("##stopped");
+  begin_column(0.30f);
+  centered_text(fonts.title, gui_colors::kWarn, "Session stopped");
+  ImGui::Dummy(ImVec2(0, 24));
+  wrapped(fonts.large, gui_colors::kText, why);
+  ImGui::Dummy(ImVec2(0, 16));
+  wrapped(fonts.body, gui_colors::kMuted,
+          "Every finished episode is saved in " + recording + ". Start MIMI Studio again to resume this session.");
+  end_column();
+  end_participant_window();
+}
+
+}  // namespace mimi

@@ -1,0 +1,43 @@
+// The screens a participant sees, each filling the window: the phase instructions, the task, the
+// between-block screen, the questionnaire and the thank-you screen. Large type, high contrast.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "app/gui/gui_window.h"
+#include "app/gui/session_link.h"
+
+namespace mimi {
+
+// The full-window ImGui window the participant screens draw in; returns its draw list.
+ImDrawList* begin_participant_window(const char* id);
+void end_participant_window();
+
+// "Part 1 of 2" style names: participants are not told which phase is which.
+std::string phase_title(const std::string& phase, const std::string& order);
+
+// Returns true when the participant starts the phase (button or space bar).
+bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std::string& device,
+                       const std::string& phase, const std::string& order, bool simulated);
+
+// The task as it is now, with a status line above it. The task area is centred on the window's
+// centre, so the mouse command (from the window centre) starts at the cursor's home.
+void draw_task(const GuiFonts& fonts, const LiveView& view, const std::string& order);
+
+void draw_between_blocks(const GuiFonts& fonts, const LiveView& view, double seconds);
+
+struct QuestionnaireForm {
+  std::string phase;  // the form belongs to this phase; a new phase starts a fresh form
+  std::array<int, 4> likert{0, 0, 0, 0};  // 0: not answered yet, else 1..7
+  std::array<char, 2048> strategy{};
+  bool complete() const;
+};
+// Returns true when the participant submits a complete form.
+bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const std::string& title, bool simulated);
+
+void draw_thank_you(const GuiFonts& fonts);
+// For the experimenter: the session stopped early (abort or error); committed episodes are kept.
+void draw_stopped(const GuiFonts& fonts, const std::string& why, const std::string& recording);
+
+}  // namespace mimi

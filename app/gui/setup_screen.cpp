@@ -1,0 +1,197 @@
+#include "app/gui/setup_screen.h"
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+
+#include "engine/recorder.h"
+
+namespace mimi {
+
+namespace {
+const char* kOrders[] = {"participant", "AB", "BA"};
+
+std::string device_label(const std::string& device) {
+  if (device == "mouse") return "Mouse (direction from the window centre)";
+  if (device == "keyboard") return "Keyboard (A/D, S/W, J/L, K/I)";
+  return "Simulated user (no person needed)";
+}
+
+template <std::size_t N>
+std::string text_of(const std::array<char, N>& buffer) {
+  return std::string(buffer.data(), strnlen(buffer.data(), N));
+}
+
+// The row label in a fixed first column, so the fields line up.
+void label(const char* text) {
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted(text);
+  ImGui::SameLine(220);
+  ImGui::SetNextItemWidth(-1);
+}
+}  // namespace
+
+std::vector<std::string> devices_for(const std::string& task) {
+  if (task == "lander") return {"keyboard", "sim"};
+  return {"mouse", "sim"};
+}
+
+std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir) {
+  std::vector<UnfinishedSession> out;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return out;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (entry.path().extension() != ".sqlite") continue;
+    try {
+      Recorder r = Recorder::open(entry.path().string());
+      const SessionRecord s = r.session();
+      if (s.status == "finished") continue;
+      UnfinishedSession u{entry.path().string(), s.task, s.phase_order, s.status, s.started_at,
+                          s.source.value("device", s.source.value("profile", std::string("?"))), s.participant, 0};
+      for (const BlockRecord& b : r.blocks()) u.episodes += static_cast<int>(r.episodes(b.id, false).size());
+      out.push_back(std::move(u));
+    } catch (const std::exception&) {
+      // Not a recording, or a damaged one: not offered for resuming.
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.started_at > b.started_at; });
+  return out;
+}
+
+StudyConfig form_config(const SetupForm& form) {
+  const std::string path = text_of(form.config_path);
+  StudyConfig config = path.empty() ? default_study_config(form.task) : load_study_config(path);
+  if (config.task != form.task)
+    throw std::invalid_argument("the config " + path + " is for the " + config.task + " task, not " + form.task);
+  return config;
+}
+
+std::string form_order(const SetupForm& form, const StudyConfig& config) {
+  return form.order == "participant" ? phase_order(config, form.participant) : form.order;
+}
+
+SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
+  SetupChoice choice;
+  if (now - form.scanned_at > 2.0) {  // the folder may change under us (another session ended)
+    form.unfinished = find_unfinished_sessions(text_of(form.data_dir));
+    form.scanned_at = now;
+  }
+  const ImGuiViewport* viewport = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(viewport->Pos);
+  ImGui::SetNextWindowSize(viewport->Size);
+  ImGui::Begin("##setup", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+  const float width = std::min(980.0f, viewport->Size.x - 60);
+  ImGui::SetCursorPosX((viewport->Size.x - width) / 2);
+  ImGui::BeginGroup();
+  ImGui::PushFont(fonts.large);
+  ImGui::TextUnformatted("MIMI Studio: new session");
+  ImGui::PopFont();
+  ImGui::TextColored(ImColor(gui_colors::kMuted), "Set up the session, then press Start. F2 shows the experimenter "
+                                                  "dashboard, F11 toggles fullscreen.");
+  ImGui::Dummy(ImVec2(0, 8));
+  ImGui::BeginChild("##fields", ImVec2(width, 330), true);
+  ImGui::PushItemWidth(-1);
+  label("Participant ID");
+  ImGui::InputInt("##participant", &form.participant);
+  label("Task");
+  if (ImGui::BeginCombo("##task", form.task == "cursor" ? "Cursor (2-D, rotation interface)"
+                                                        : "Lunar Lander (linear interface)")) {
+    for (const char* t : {"cursor", "lander"}) {
+      if (ImGui::Selectable(std::strcmp(t, "cursor") == 0 ? "Cursor (2-D, rotation interface)"
+                                                          : "Lunar Lander (linear interface)",
+                            form.task == t)) {
+        form.task = t;
+        form.device = devices_for(t).front();
+        form.config_path.fill(0);
+      }
+    }
+    ImGui::EndCombo();
+  }
+  label("Input device");
+  if (ImGui::BeginCombo("##device", device_label(form.device).c_str())) {
+    for (const std::string& d : devices_for(form.task))
+      if (ImGui::Selectable(device_label(d).c_str(), form.device == d)) form.device = d;
+    ImGui::EndCombo();
+  }
+  // The order: filled in from the participant number, can be overridden.
+  std::string config_error;
+  StudyConfig config;
+  try {
+    config = form_config(form);
+  } catch (const std::exception& e) {
+    config_error = e.what();
+  }
+  const std::string from_participant =
+      config_error.empty() ? "From participant number: " + phase_order(config, form.participant) : "From participant number";
+  label("A/B order");
+  if (ImGui::BeginCombo("##order", form.order == "participant" ? from_participant.c_str() : form.order.c_str())) {
+    for (const char* o : kOrders)
+      if (ImGui::Selectable(std::strcmp(o, "participant") == 0 ? from_participant.c_str() : o, form.order == o))
+        form.order = o;
+    ImGui::EndCombo();
+  }
+  label("Study config");
+  ImGui::InputTextWithHint("##config", form.task == "cursor" ? "the paper's cursor study" : "the paper's lander study",
+                           form.config_path.data(), form.config_path.size());
+  label("Data folder");
+  ImGui::InputText("##data", form.data_dir.data(), form.data_dir.size());
+  label("Seed");
+  ImGui::InputInt("##seed", &form.seed);
+  ImGui::SameLine();
+  ImGui::PopItemWidth();
+  ImGui::NewLine();
+  ImGui::TextColored(ImColor(gui_colors::kMuted), "Seed -1 uses the participant number.");
+  ImGui::EndChild();
+
+  // Validation, in the window.
+  std::string problem = config_error;
+  if (problem.empty() && (form.participant < 0 || form.participant > 1000000))
+    problem = "The participant ID must be between 0 and 1000000.";
+  if (problem.empty() && text_of(form.data_dir).empty()) problem = "Choose a data folder for the recording.";
+  if (problem.empty() && form.seed < -1) problem = "The seed must be -1 or a non-negative number.";
+  ImGui::Dummy(ImVec2(0, 6));
+  if (!problem.empty()) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", problem.c_str());
+  if (!form.message.empty()) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", form.message.c_str());
+  if (problem.empty() && form.message.empty())
+    ImGui::TextColored(ImColor(gui_colors::kGood), "Ready: %d practice episodes, then phases %s.",
+                       config.practice_episodes, form_order(form, config).c_str());
+  ImGui::Dummy(ImVec2(0, 4));
+  ImGui::PushFont(fonts.large);
+  if (!problem.empty()) ImGui::BeginDisabled();
+  if (ImGui::Button("Start", ImVec2(220, 0))) choice.start = true;
+  if (!problem.empty()) ImGui::EndDisabled();
+  ImGui::PopFont();
+
+  ImGui::Dummy(ImVec2(0, 14));
+  ImGui::TextUnformatted("Unfinished sessions in the data folder");
+  if (form.unfinished.empty()) {
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "None.");
+  } else if (ImGui::BeginTable("##unfinished", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg,
+                               ImVec2(width, 0))) {
+    for (const char* h : {"participant", "task", "device", "episodes", "started", ""}) ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    for (const UnfinishedSession& u : form.unfinished) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::Text("%d (%s)", u.participant, u.order.c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(u.task.c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(u.source.c_str());
+      ImGui::TableNextColumn();
+      ImGui::Text("%d", u.episodes);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(u.started_at.c_str());
+      ImGui::TableNextColumn();
+      ImGui::PushID(u.path.c_str());
+      if (ImGui::SmallButton("Resume")) choice.resume_path = u.path;
+      ImGui::PopID();
+    }
+    ImGui::EndTable();
+  }
+  ImGui::EndGroup();
+  ImGui::End();
+  return choice;
+}
+
+}  // namespace mimi

@@ -1,0 +1,52 @@
+// The experimenter's setup screen: participant, task, input device, A/B order, data folder, seed,
+// the unfinished sessions of that folder to resume, and Start. Validation messages show in the
+// window; nothing starts until the choices make a valid session.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "app/gui/gui_window.h"
+#include "engine/study_config.h"
+
+namespace mimi {
+
+// A recording in the data folder that has not finished (running when killed, or aborted).
+struct UnfinishedSession {
+  std::string path, task, order, status, started_at, source;
+  int participant = 0, episodes = 0;
+};
+// The unfinished recordings of dir, newest first; files that are not recordings are skipped.
+std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir);
+
+struct SetupForm {
+  int participant = 0;
+  std::string task = "cursor";
+  std::string device = "mouse";  // mouse | keyboard | sim
+  std::string order = "participant";  // participant | AB | BA
+  std::array<char, 512> config_path{};  // empty: the task's default protocol
+  std::array<char, 512> data_dir{};
+  int seed = -1;  // -1: the participant number
+  std::string message;  // the last validation error
+  std::vector<UnfinishedSession> unfinished;
+  double scanned_at = -1e9;  // when unfinished was last refreshed (seconds)
+};
+
+// The input devices of a task (the simulated user is always one).
+std::vector<std::string> devices_for(const std::string& task);
+
+// What the experimenter chose: start a new session, or resume the recording at resume_path.
+struct SetupChoice {
+  bool start = false;
+  std::string resume_path;
+};
+SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now_seconds);
+
+// The config the form names (its file, or the task's default), checked against the task; throws
+// std::invalid_argument with the message for the window.
+StudyConfig form_config(const SetupForm& form);
+// The A/B order the form gives for its participant.
+std::string form_order(const SetupForm& form, const StudyConfig& config);
+
+}  // namespace mimi

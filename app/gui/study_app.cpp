@@ -1,0 +1,327 @@
+#include "app/gui/study_app.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "app/cli_util.h"
+#include "app/gui/dashboard.h"
+#include "app/gui/gui_window.h"
+#include "app/gui/participant_screens.h"
+#include "app/gui/session_link.h"
+#include "app/gui/setup_screen.h"
+#include "app/session_files.h"
+#include "engine/study_session.h"
+
+namespace mimi {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+// How long a simulated participant looks at a screen that waits for a person.
+constexpr double kSimulatedGateSeconds = 1.5;
+
+// A session being run: its source, its runner thread and what the render loop shares with it.
+struct RunningSession {
+  std::string path, device;
+  std::unique_ptr<SessionLog> log;
+  std::unique_ptr<CommandSource> source;
+  LatestCommandSource* feed = nullptr;  // the device the render loop feeds; null for a simulated user
+  std::unique_ptr<SessionLink> link;
+  std::unique_ptr<StudySession> session;
+  std::thread runner;
+  bool paused = false;
+  int frames_posted = 0;  // frame intervals already summarised into events
+
+  ~RunningSession() { stop(); }
+  void stop() {
+    if (!runner.joinable()) return;
+    session->request_abort();
+    link->abort();
+    runner.join();
+  }
+};
+
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return buf;
+}
+
+// The worker leaves a core to the render loop: a participant's display must not stutter.
+void leave_a_core_for_the_display(StudyConfig& config) {
+  if (config.threads == 0) config.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+}
+
+void start_runner(RunningSession& r) {
+  r.link->attach(*r.session);
+  r.runner = std::thread([&r] {
+    try {
+      const bool finished = r.session->run();
+      r.link->ended(finished, "");
+    } catch (const std::exception& e) {
+      spdlog::error("the session stopped: {}", e.what());
+      r.link->ended(false, e.what());
+    }
+  });
+}
+
+std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppOptions& o) {
+  auto r = std::make_unique<RunningSession>();
+  SessionSetup setup;
+  setup.config = form_config(form);
+  leave_a_core_for_the_display(setup.config);
+  setup.participant = form.participant;
+  setup.phase_order = form_order(form, setup.config);
+  setup.seed = form.seed >= 0 ? static_cast<std::uint64_t>(form.seed) : static_cast<std::uint64_t>(form.participant);
+  const std::string dir(form.data_dir.data(), strnlen(form.data_dir.data(), form.data_dir.size()));
+  std::filesystem::create_directories(dir);
+  r->path = (std::filesystem::path(dir) / ("p" + std::to_string(form.participant) + "_" + form.task + "_" +
+                                           timestamp() + ".sqlite"))
+                .string();
+  if (std::filesystem::exists(r->path)) throw std::invalid_argument("a recording named " + r->path + " exists already");
+  r->device = form.device;
+  if (form.device == "sim") {
+    const std::string user = o.user.empty() ? (form.task == "cursor" ? "adaptive" : "pilot") : o.user;
+    setup.source = sim_source_description(form.task, user, o.intuitive_angle, setup.seed * 1000003 + 17);
+    setup.paced = true;
+  } else {
+    setup.source = device_source_description(form.device, form.task == "cursor" ? 2 : 4);
+  }
+  r->source = source_from(setup.source);
+  r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
+  r->log = std::make_unique<SessionLog>(r->path);
+  r->link = std::make_unique<SessionLink>(form.device == "sim" ? kSimulatedGateSeconds : 0.0);
+  r->session = StudySession::create(r->path, setup, *r->source);
+  spdlog::info("session {}: participant {}, task {}, device {}, order {}, seed {}", r->path, form.participant,
+               form.task, form.device, setup.phase_order, setup.seed);
+  start_runner(*r);
+  return r;
+}
+
+std::unique_ptr<RunningSession> start_resume(const std::string& path) {
+  auto r = std::make_unique<RunningSession>();
+  r->path = path;
+  const SessionRecord s = Recorder::open(path).session();
+  r->source = source_from(s.source);
+  r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
+  r->device = r->feed ? r->feed->name() : "sim";
+  r->log = std::make_unique<SessionLog>(path);
+  r->link = std::make_unique<SessionLink>(r->feed ? 0.0 : kSimulatedGateSeconds);
+  r->session = StudySession::resume(path, *r->source);
+  if (!r->feed) r->session->set_paced(true);
+  spdlog::info("resuming {} (participant {}, task {})", path, s.participant, s.task);
+  start_runner(*r);
+  return r;
+}
+
+// The mouse command of DESIGN.md: the unit vector from the window centre to the pointer, y up.
+Eigen::VectorXd mouse_command(const GuiWindow& window) {
+  int x = 0, y = 0;
+  SDL_GetMouseState(&x, &y);
+  const ImVec2 size = window.size();
+  Eigen::Vector2d v(x - size.x / 2.0, size.y / 2.0 - y);
+  const double n = v.norm();
+  return n > 0 ? Eigen::VectorXd(v / n) : Eigen::VectorXd(Eigen::Vector2d::Zero());
+}
+
+// Four key pairs, one command dimension each, -1..1 (0 at rest).
+Eigen::VectorXd keyboard_command() {
+  const Uint8* k = SDL_GetKeyboardState(nullptr);
+  const auto axis = [&](SDL_Scancode minus, SDL_Scancode plus) { return double(k[plus]) - double(k[minus]); };
+  Eigen::VectorXd v(4);
+  v << axis(SDL_SCANCODE_A, SDL_SCANCODE_D), axis(SDL_SCANCODE_S, SDL_SCANCODE_W), axis(SDL_SCANCODE_J, SDL_SCANCODE_L),
+      axis(SDL_SCANCODE_K, SDL_SCANCODE_I);
+  return v;
+}
+
+// Which participant screen the view calls for.
+std::string screen_of(const LiveView& v) {
+  if (v.ended) return v.finished ? "thanks" : "stopped";
+  if (v.waiting_for == "instructions") return "instructions";
+  if (v.waiting_for == "questionnaire") return "questionnaire";
+  if (!v.started) return "task";
+  switch (v.progress.stage) {
+    case SessionStage::kInstructions: return "instructions";
+    case SessionStage::kEpisode: return "task";
+    case SessionStage::kBetweenBlocks:
+    case SessionStage::kQuestionnaire: return "between_blocks";
+    case SessionStage::kFinished: return "thanks";
+    case SessionStage::kAborted: return "stopped";
+  }
+  return "task";
+}
+
+nlohmann::json frame_summary(const std::vector<double>& intervals_ms) {
+  FrameStats s{intervals_ms};
+  return {{"frames", intervals_ms.size()},
+          {"fps", intervals_ms.empty() ? 0.0 : 1000.0 * intervals_ms.size() /
+                                                   std::accumulate(intervals_ms.begin(), intervals_ms.end(), 0.0)},
+          {"p50_ms", s.percentile_ms(0.5)},
+          {"p99_ms", s.percentile_ms(0.99)},
+          {"max_ms", s.max_ms()}};
+}
+
+// Posts the frame times since the last post into the session's events.
+void post_frame_times(RunningSession& r, const FrameStats& frames) {
+  const auto& all = frames.intervals_ms;
+  if (static_cast<int>(all.size()) <= r.frames_posted) return;
+  const std::vector<double> recent(all.begin() + r.frames_posted, all.end());
+  r.frames_posted = static_cast<int>(all.size());
+  r.session->post_event("frame_times", frame_summary(recent).dump());
+}
+}  // namespace
+
+int run_study_app(const StudyAppOptions& o) {
+  if (o.task != "cursor" && o.task != "lander") throw UsageError("--task must be cursor or lander");
+  SetupForm form;
+  form.task = o.task;
+  form.participant = o.participant.value_or(0);
+  form.seed = o.seed ? static_cast<int>(*o.seed) : -1;
+  std::snprintf(form.config_path.data(), form.config_path.size(), "%s", o.config.c_str());
+  std::snprintf(form.data_dir.data(), form.data_dir.size(), "%s", o.data_dir.c_str());
+  if (!o.config.empty()) {
+    const StudyConfig c = load_study_config(o.config);  // a bad file is a usage error before any window
+    form.task = c.task;
+  }
+  const std::vector<std::string> devices = devices_for(form.task);
+  form.device = o.device.empty() ? devices.front() : o.device;
+  if (std::find(devices.begin(), devices.end(), form.device) == devices.end())
+    throw UsageError("--device " + form.device + " is not an input of the " + form.task + " task");
+  if (!o.resume.empty() && !std::filesystem::exists(o.resume)) throw UsageError("--resume " + o.resume + ": no such file");
+  if (o.after_frames < 1) throw UsageError("--after-frames must be at least 1");
+
+  GuiWindow window("MIMI Studio", o.width, o.height);
+  if (o.fullscreen) window.set_fullscreen(true);
+  std::unique_ptr<RunningSession> running;
+  Dashboard dash;
+  dash.visible = o.dashboard;
+  QuestionnaireForm questionnaire;
+  const auto app_start = Clock::now();
+  const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - app_start).count(); };
+
+  // Starts what the options ask for before the first frame (a bad recording is a usage error).
+  if (!o.resume.empty()) running = start_resume(o.resume);
+  else if (o.start || form.device == "sim") running = start_new(form, o);
+
+  long screenshot_trigger = -1;  // the frame the screenshot's screen first showed
+  double ended_at = -1;
+  int last_block_posted = -1;
+  bool open = true;
+  while (open) {
+    open = window.poll_events([&](const SDL_Event& e) {
+      if (e.type != SDL_KEYDOWN || e.key.repeat) return;
+      if (e.key.keysym.sym == SDLK_F2) dash.visible = !dash.visible;
+      if (e.key.keysym.sym == SDLK_F11) window.set_fullscreen(!window.fullscreen());
+      if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen()) window.set_fullscreen(false);
+    });
+    window.begin_frame();
+    std::string screen = "setup";
+    if (!running) {
+      const SetupChoice choice = draw_setup(form, window.fonts(), seconds());
+      try {
+        if (choice.start) running = start_new(form, o);
+        if (!choice.resume_path.empty()) running = start_resume(choice.resume_path);
+        form.message.clear();
+      } catch (const std::exception& e) {
+        form.message = e.what();  // the recording could not be made: say why, stay on the setup screen
+        running.reset();
+      }
+    } else {
+      const LiveView view = running->link->snapshot();
+      if (running->feed)
+        running->feed->set(running->device == "keyboard" ? keyboard_command() : mouse_command(window));
+      const std::string order = running->session->setup().phase_order;
+      const std::string task = running->session->setup().config.task;
+      screen = screen_of(view);
+      if (screen == "instructions") {
+        if (draw_instructions(window.fonts(), task, running->device, view.gate_phase, order, !running->feed))
+          running->link->participant_ready();
+      } else if (screen == "questionnaire") {
+        if (questionnaire.phase != view.gate_phase) {
+          questionnaire = QuestionnaireForm{};
+          questionnaire.phase = view.gate_phase;
+        }
+        if (view.prefill) {
+          questionnaire.likert = view.prefill->likert;
+          std::snprintf(questionnaire.strategy.data(), questionnaire.strategy.size(), "%s", view.prefill->strategy.c_str());
+        }
+        if (draw_questionnaire(window.fonts(), questionnaire, phase_title(view.gate_phase, order) + ": a few questions",
+                               !running->feed)) {
+          QuestionnaireAnswers answers;
+          answers.likert = questionnaire.likert;
+          answers.strategy = questionnaire.strategy.data();
+          running->link->submit(answers);
+        }
+      } else if (screen == "task") {
+        draw_task(window.fonts(), view, order);
+      } else if (screen == "between_blocks") {
+        draw_between_blocks(window.fonts(), view, seconds());
+      } else if (screen == "thanks") {
+        draw_thank_you(window.fonts());
+      } else {
+        draw_stopped(window.fonts(), view.error.empty() ? "The experimenter stopped the session." : view.error,
+                     running->path);
+      }
+      if (view.started && view.progress.block != last_block_posted) {
+        post_frame_times(*running, window.frames());
+        last_block_posted = view.progress.block;
+      }
+      switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path, running->paused)) {
+        case DashboardAction::kPause:
+        case DashboardAction::kResume:
+          running->paused = !running->paused;
+          running->session->set_paused(running->paused);
+          break;
+        case DashboardAction::kAbort:
+          running->session->request_abort();
+          running->link->abort();
+          break;
+        case DashboardAction::kNone: break;
+      }
+      if (view.ended && ended_at < 0) ended_at = seconds();
+      if (o.exit_when_done && ended_at >= 0 && seconds() - ended_at > 1.0) open = false;
+    }
+    if (!o.screenshot.empty()) {
+      if (screenshot_trigger < 0 && (o.screenshot_screen.empty() || o.screenshot_screen == screen))
+        screenshot_trigger = window.frame_count();
+      if (screenshot_trigger >= 0 && window.frame_count() - screenshot_trigger + 1 >= o.after_frames) {
+        window.request_screenshot(o.screenshot);
+        open = false;
+      }
+    }
+    window.end_frame();
+  }
+  if (!o.screenshot.empty() && (screenshot_trigger < 0 || window.screenshot_failed()))
+    throw std::runtime_error("no screenshot written to " + o.screenshot);
+
+  nlohmann::json report = {{"frames", frame_summary(window.frames().intervals_ms)}};
+  if (running) {
+    running->stop();
+    // The runner has stopped: what it could not record any more goes in through a connection of
+    // our own (the frame times since the last block, and those of the whole run).
+    Recorder recorder = Recorder::open(running->path);
+    const auto& all = window.frames().intervals_ms;
+    if (static_cast<int>(all.size()) > running->frames_posted)
+      recorder.add_event("frame_times", frame_summary({all.begin() + running->frames_posted, all.end()}).dump());
+    recorder.add_event("frame_times_session", frame_summary(all).dump());
+    report["recording"] = running->path;
+    report["status"] = recorder.session().status;
+    int episodes = 0;
+    for (const BlockRecord& b : recorder.blocks()) episodes += static_cast<int>(recorder.episodes(b.id, false).size());
+    report["episodes"] = episodes;
+  }
+  if (o.json) print_report(report, true);
+  return 0;
+}
+
+}  // namespace mimi

@@ -1,0 +1,37 @@
+// `mimi study`: the desktop app of a study. The render loop (this thread) draws the setup screen,
+// then the participant's screens and the experimenter's dashboard from a snapshot of the session
+// each frame, and forwards the mouse or keyboard; the study runs on its own thread (the engine's
+// StudySession), whose worker scores blocks in the background. The UI never waits on either.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace mimi {
+
+struct StudyAppOptions {
+  std::string config;  // empty: the task's default protocol
+  std::string task = "cursor";
+  std::string data_dir = "data";
+  std::optional<int> participant;
+  std::optional<std::uint64_t> seed;  // default: the participant number
+  std::string device;  // mouse | keyboard | sim; empty: the task's first device
+  std::string user;    // the simulated user's profile with device sim
+  double intuitive_angle = 0.0;
+  bool start = false;        // skip the setup screen (device sim implies it)
+  std::string resume;        // resume this recording at once
+  std::string screenshot;    // write a PNG of the window and exit...
+  int after_frames = 30;     // ...this many frames after the screen below first shows
+  std::string screenshot_screen;  // setup|instructions|task|between_blocks|questionnaire|thanks|stopped; empty: any
+  bool dashboard = false;    // open the dashboard at once
+  bool fullscreen = false;
+  bool exit_when_done = false;  // close once the session has ended (for scripts and tests)
+  bool json = false;            // print a JSON report at exit
+  int width = 1280, height = 800;
+};
+
+// Returns the exit status. Throws UsageError for bad options, std::runtime_error without a display.
+int run_study_app(const StudyAppOptions& options);
+
+}  // namespace mimi

@@ -1,0 +1,53 @@
+#include "app/session_files.h"
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include <filesystem>
+
+#include "app/cli_util.h"
+
+namespace mimi {
+
+std::string log_path_for(const std::string& recording) {
+  return std::filesystem::path(recording).replace_extension(".log").string();
+}
+
+SessionLog::SessionLog(const std::string& recording) : previous_(spdlog::default_logger()) {
+  auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_path_for(recording));
+  auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  auto logger = std::make_shared<spdlog::logger>("session", spdlog::sinks_init_list{console, file});
+  logger->set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%l] %v");
+  logger->flush_on(spdlog::level::info);
+  spdlog::set_default_logger(logger);
+}
+
+SessionLog::~SessionLog() { spdlog::set_default_logger(previous_); }
+
+void remove_recording(const std::string& recording) {
+  for (const std::string& p : {recording, recording + "-wal", recording + "-shm", log_path_for(recording)})
+    std::filesystem::remove(p);
+}
+
+nlohmann::json sim_source_description(const std::string& task, const std::string& profile, double intuitive_angle,
+                                      std::uint64_t seed) {
+  return {{"kind", "sim"}, {"task", task}, {"profile", profile}, {"intuitive_angle", intuitive_angle}, {"seed", seed}};
+}
+
+nlohmann::json device_source_description(const std::string& device, int dim) {
+  return {{"kind", "device"}, {"device", device}, {"dim", dim}};
+}
+
+std::unique_ptr<CommandSource> source_from(const nlohmann::json& d) {
+  try {
+    const std::string kind = d.value("kind", "sim");
+    if (kind == "device")
+      return std::make_unique<LatestCommandSource>(d.at("device").get<std::string>(), d.at("dim").get<int>());
+    return make_sim_source(d.at("task").get<std::string>(), d.at("profile").get<std::string>(),
+                           d.at("intuitive_angle").get<double>(), d.at("seed").get<std::uint64_t>());
+  } catch (const nlohmann::json::exception&) {
+    throw UsageError("the recording's command source cannot be recreated: " + d.dump());
+  }
+}
+
+}  // namespace mimi

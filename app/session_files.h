@@ -1,0 +1,42 @@
+// What every session recording brings along, for the subcommands that run sessions (`mimi sim`,
+// `mimi study`): the log file beside it, and the command source its description names.
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/command_source.h"
+
+namespace mimi {
+
+// FILE.sqlite -> FILE.log
+std::string log_path_for(const std::string& recording);
+
+// Logs to stderr and to the log file beside the recording while it lives.
+class SessionLog {
+ public:
+  explicit SessionLog(const std::string& recording);
+  ~SessionLog();
+  SessionLog(const SessionLog&) = delete;
+  SessionLog& operator=(const SessionLog&) = delete;
+
+ private:
+  std::shared_ptr<spdlog::logger> previous_;
+};
+
+// Removes a recording with its WAL, shared-memory and log files (for --force).
+void remove_recording(const std::string& recording);
+
+// Descriptions stored in the session row: {"kind": "sim", "task", "profile", "intuitive_angle",
+// "seed"} for a simulated user, {"kind": "device", "device": "mouse"|"keyboard", "dim"} for a
+// device the app feeds.
+nlohmann::json sim_source_description(const std::string& task, const std::string& profile, double intuitive_angle,
+                                      std::uint64_t seed);
+nlohmann::json device_source_description(const std::string& device, int dim);
+// The source a description names; throws UsageError for one it cannot make.
+std::unique_ptr<CommandSource> source_from(const nlohmann::json& description);
+
+}  // namespace mimi
