@@ -10,18 +10,22 @@ target_include_directories(imgui_backends SYSTEM PUBLIC /usr/include/imgui /usr/
 target_compile_options(imgui_backends PRIVATE -w)
 target_link_libraries(imgui_backends PUBLIC imgui stb SDL2::SDL2 OpenGL::GL ${CMAKE_DL_LIBS})
 
+# What the subcommands and the GUI share, headless: CLI helpers, session files, the OpenCV scene
+# rasteriser, replayed episodes and their video export.
+add_library(mimi_app_core STATIC cli_util.cpp session_files.cpp scene_raster.cpp episode_replay.cpp video_export.cpp)
+target_include_directories(mimi_app_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mimi_app_core PUBLIC engine ${OpenCV_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json
+  spdlog::spdlog)
+
 file(GLOB gui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
 add_library(mimi_gui STATIC ${gui_sources})
-target_include_directories(mimi_gui PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mimi_gui PUBLIC engine imgui_backends ${OpenCV_LIBS} spdlog::spdlog Threads::Threads)
+target_link_libraries(mimi_gui PUBLIC mimi_app_core imgui_backends Threads::Threads)
 target_compile_definitions(mimi_gui PRIVATE MIMI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
-add_library(mimi_cli STATIC ${command_sources} scene_raster.cpp cli_util.cpp session_files.cpp)
-target_include_directories(mimi_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mimi_cli PUBLIC envs estimator optimizer engine mimi_gui
-  ${OpenCV_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
+add_library(mimi_cli STATIC ${command_sources})
+target_link_libraries(mimi_cli PUBLIC envs estimator optimizer engine mimi_app_core mimi_gui Threads::Threads)
 target_compile_definitions(mimi_cli PUBLIC MIMI_VERSION="${PROJECT_VERSION}"
   MIMI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 

@@ -21,6 +21,7 @@ Subcommand add_score_command(CLI::App& app);
 Subcommand add_propose_command(CLI::App& app);
 Subcommand add_sim_command(CLI::App& app);
 Subcommand add_study_command(CLI::App& app);
+Subcommand add_replay_command(CLI::App& app);
 
 // Benchmarks behind `mimi bench WHAT`; each returns its JSON report.
 nlohmann::json bench_envs();

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       mimi::add_propose_command(app),
       mimi::add_sim_command(app),
       mimi::add_study_command(app),
+      mimi::add_replay_command(app),
   };
 
   // CLI11 reports a mistyped subcommand as a missing one; name it instead.

@@ -122,7 +122,7 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     band.points = false;
     PlotSeries obs{d.obs_theta, d.obs_mi, {}, {}, IM_COL32(250, 140, 40, 255)};
     obs.lines = false;
-    PlotAxes axes{"GP posterior of the MI over theta (mean +- 2 sd; dots: phase-B scores)", "theta (rad)", 0.0, 2 * M_PI};
+    PlotAxes axes{"GP posterior over theta (mean +- 2 sd; dots: phase-B MI)", "theta (rad)", 0.0, 2 * M_PI};
     draw_plot(axes, {band, obs}, ImVec2(w, 170));
   }
   if (ImGui::BeginTable("blocks", 5, ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg,

@@ -12,19 +12,16 @@ namespace {
 constexpr ImGuiWindowFlags kFullWindow = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
                                          ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
 
-// A centred column of readable width, starting at a fraction of the window height.
+// A centred column of readable width, from a fraction of the window height down; a child window,
+// so that wrapping and centring measure the column, not the window.
 void begin_column(float top_fraction, float max_width = 900.0f) {
   const ImVec2 size = ImGui::GetWindowSize();
   const float width = std::min(max_width, size.x - 80.0f);
   ImGui::SetCursorPos(ImVec2((size.x - width) / 2, size.y * top_fraction));
-  ImGui::BeginGroup();
-  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + width);
-  ImGui::Dummy(ImVec2(width, 0));
+  ImGui::BeginChild("##column", ImVec2(width, size.y * (1 - top_fraction) - 20), false,
+                    ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoScrollbar);
 }
-void end_column() {
-  ImGui::PopTextWrapPos();
-  ImGui::EndGroup();
-}
+void end_column() { ImGui::EndChild(); }
 
 void wrapped(ImFont* font, ImU32 color, const std::string& text) {
   ImGui::PushFont(font);
@@ -163,50 +160,69 @@ bool QuestionnaireForm::complete() const {
 
 bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const std::string& title, bool simulated) {
   begin_participant_window("##questionnaire");
-  const ImVec2 size = ImGui::GetWindowSize();
-  const float width = std::min(1100.0f, size.x - 60.0f);
-  ImGui::SetCursorPos(ImVec2((size.x - width) / 2, std::max(20.0f, size.y * 0.05f)));
-  ImGui::BeginChild("##form", ImVec2(width, size.y - std::max(20.0f, size.y * 0.05f) - 20), false);
+  begin_column(0.04f, 1100.0f);
   centered_text(fonts.title, gui_colors::kText, title);
-  ImGui::Dummy(ImVec2(0, 6));
-  centered_text(fonts.body, gui_colors::kMuted, "1 = strongly disagree, 7 = strongly agree");
   ImGui::Dummy(ImVec2(0, 10));
-  const float button = std::min(64.0f, (width - 6 * 12.0f) / 7);
-  for (int item = 0; item < 4; ++item) {
-    ImGui::PushID(item);
-    wrapped(fonts.large, gui_colors::kText, kLikertItems[item]);
-    ImGui::PushFont(fonts.large);
-    ImGui::SetCursorPosX(ImGui::GetCursorPosX() + (width - 7 * button - 6 * 12.0f) / 2);
-    for (int v = 1; v <= 7; ++v) {
-      if (v > 1) ImGui::SameLine(0, 12.0f);
-      const bool chosen = form.likert[item] == v;
-      ImGui::PushStyleColor(ImGuiCol_Button, chosen ? IM_COL32(40, 110, 200, 255) : IM_COL32(50, 52, 60, 255));
-      ImGui::PushStyleColor(ImGuiCol_ButtonHovered, chosen ? IM_COL32(60, 135, 230, 255) : IM_COL32(75, 78, 90, 255));
-      ImGui::PushID(v);
-      if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button * 0.8f)) && !simulated) form.likert[item] = v;
-      ImGui::PopID();
-      ImGui::PopStyleColor(2);
-    }
+  // One row per statement: the statement on the left, the seven choices on the right.
+  const float width = ImGui::GetContentRegionAvail().x;
+  ImGui::PushFont(fonts.large);
+  const float button = ImGui::GetFontSize() * 1.6f, gap = 8.0f;
+  const float choices = 7 * button + 6 * gap;
+  ImGui::PopFont();
+  ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(8, 7));
+  if (ImGui::BeginTable("##likert", 2, ImGuiTableFlags_None)) {
+    ImGui::TableSetupColumn("statement", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("choices", ImGuiTableColumnFlags_WidthFixed, choices);
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::TableNextColumn();
+    ImGui::PushFont(fonts.body);
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "strongly disagree");
+    ImGui::SameLine(choices - ImGui::CalcTextSize("strongly agree").x);
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "strongly agree");
     ImGui::PopFont();
-    ImGui::Dummy(ImVec2(0, 8));
-    ImGui::PopID();
+    for (int item = 0; item < 4; ++item) {
+      ImGui::PushID(item);
+      ImGui::TableNextRow(ImGuiTableRowFlags_None, button + 8);
+      ImGui::TableNextColumn();
+      ImGui::PushFont(fonts.large);
+      const float text_h = ImGui::CalcTextSize(kLikertItems[item], nullptr, false, ImGui::GetContentRegionAvail().x).y;
+      ImGui::SetCursorPosY(ImGui::GetCursorPosY() + std::max(0.0f, (button - text_h) / 2));
+      ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kText);
+      ImGui::TextWrapped("%s", kLikertItems[item]);
+      ImGui::PopStyleColor();
+      ImGui::TableNextColumn();
+      for (int v = 1; v <= 7; ++v) {
+        if (v > 1) ImGui::SameLine(0, gap);
+        const bool chosen = form.likert[item] == v;
+        ImGui::PushStyleColor(ImGuiCol_Button, chosen ? IM_COL32(40, 110, 200, 255) : IM_COL32(50, 52, 60, 255));
+        ImGui::PushStyleColor(ImGuiCol_ButtonHovered, chosen ? IM_COL32(60, 135, 230, 255) : IM_COL32(75, 78, 90, 255));
+        ImGui::PushID(v);
+        if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button)) && !simulated) form.likert[item] = v;
+        ImGui::PopID();
+        ImGui::PopStyleColor(2);
+      }
+      ImGui::PopFont();
+      ImGui::PopID();
+    }
+    ImGui::EndTable();
   }
+  ImGui::PopStyleVar();
+  ImGui::Dummy(ImVec2(0, 6));
   wrapped(fonts.large, gui_colors::kText, kStrategyQuestion);
   ImGui::PushFont(fonts.large);
   const ImGuiInputTextFlags flags = simulated ? ImGuiInputTextFlags_ReadOnly : ImGuiInputTextFlags_None;
   ImGui::InputTextMultiline("##strategy", form.strategy.data(), form.strategy.size(),
-                            ImVec2(width, ImGui::GetFontSize() * 3.4f), flags);
+                            ImVec2(width, ImGui::GetFontSize() * 2.6f), flags);
   ImGui::PopFont();
-  ImGui::Dummy(ImVec2(0, 12));
+  ImGui::Dummy(ImVec2(0, 10));
   const bool submit = big_button(fonts, "Submit", form.complete() && !simulated);
-  if (!form.complete()) {
-    ImGui::Dummy(ImVec2(0, 4));
+  ImGui::Dummy(ImVec2(0, 2));
+  if (!form.complete())
     centered_text(fonts.body, gui_colors::kMuted, "Please answer all four statements.");
-  } else if (simulated) {
-    ImGui::Dummy(ImVec2(0, 4));
+  else if (simulated)
     centered_text(fonts.body, gui_colors::kMuted, "Simulated participant: submits by itself");
-  }
-  ImGui::EndChild();
+  end_column();
   end_participant_window();
   return submit;
 }

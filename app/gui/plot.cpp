@@ -64,11 +64,15 @@ void draw_plot(const PlotAxes& axes, const std::vector<PlotSeries>& series, ImVe
   list->PushClipRect(box_min, box_max, true);
   for (const PlotSeries& s : series) {
     const ImU32 band = (s.color & 0x00FFFFFF) | (60u << IM_COL32_A_SHIFT);
-    for (std::size_t i = 0; i + 1 < s.lo.size(); ++i) {  // the band as quads: it need not be convex
+    // The band as quads (it need not be convex), without anti-aliased edges, which would show as seams.
+    const ImDrawListFlags flags = list->Flags;
+    list->Flags &= ~ImDrawListFlags_AntiAliasedFill;
+    for (std::size_t i = 0; i + 1 < s.lo.size(); ++i) {
       const ImVec2 q[4] = {at(s.x[i], s.lo[i]), at(s.x[i + 1], s.lo[i + 1]), at(s.x[i + 1], s.hi[i + 1]),
                            at(s.x[i], s.hi[i])};
       list->AddConvexPolyFilled(q, 4, band);
     }
+    list->Flags = flags;
     for (std::size_t i = 0; i < s.y.size(); ++i) {
       if (!std::isfinite(s.y[i])) continue;
       if (s.lines && i + 1 < s.y.size() && std::isfinite(s.y[i + 1]))

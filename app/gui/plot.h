@@ -18,7 +18,7 @@ struct PlotSeries {
 
 struct PlotAxes {
   std::string title, x_label;
-  double x_min = 0, x_max = 1;  // fixed x range; with x_min == x_max it follows the data
+  double x_min = 0, x_max = 0;  // fixed x range; with x_min == x_max it follows the data
   // The y range follows the data (bands included), with a margin.
 };
 
