@@ -242,13 +242,32 @@ bool StudySession::finish_phase(const std::string& phase) {
     if (b.phase == phase)
       for (const EpisodeRecord& e : recorder_.episodes(b.id, false)) experience.true_rewards.push_back(e.true_reward);
   std::optional<QuestionnaireAnswers> answers = source_.answer_questionnaire(experience);
-  if (!answers && gate_) answers = gate_->questionnaire(phase);
+  if (gate_) answers = gate_->questionnaire(phase, answers);
   if (abort_) return false;
   if (answers) recorder_.add_questionnaire({phase, {answers->likert.begin(), answers->likert.end()}, answers->strategy});
   return true;
 }
 
+void StudySession::set_paused(bool paused) {
+  if (paused_.exchange(paused) != paused) post_event(paused ? "pause" : "resume", "by the experimenter");
+}
+
+void StudySession::post_event(const std::string& kind, const std::string& detail) {
+  std::lock_guard lock(events_mutex_);
+  posted_events_.emplace_back(kind, detail);
+}
+
+void StudySession::flush_events() {
+  std::vector<std::pair<std::string, std::string>> events;
+  {
+    std::lock_guard lock(events_mutex_);
+    events.swap(posted_events_);
+  }
+  for (const auto& [kind, detail] : events) recorder_.add_event(kind, detail);
+}
+
 bool StudySession::abort_session(std::size_t block, const std::string& where) {
+  flush_events();
   recorder_.add_event("abort", where);
   recorder_.set_status("aborted");
   report(block, SessionStage::kAborted);
@@ -297,6 +316,7 @@ bool StudySession::run() {
         return abort_session(k, "during block " + std::to_string(block.id) + ", episode " + std::to_string(i) +
                                     " (not recorded)");
       recorder_.add_episode(e);
+      flush_events();
       episodes.push_back(std::move(e));
       ++episodes_done_;
       report(k, SessionStage::kEpisode);
@@ -313,6 +333,7 @@ bool StudySession::run() {
       if (!finish_phase(block.phase)) return abort_session(k, "at the questionnaire of phase " + block.phase);
     }
   }
+  flush_events();
   recorder_.add_event("finish", std::to_string(episodes_done_) + " episodes");
   recorder_.set_status("finished");
   report(plan_.size() - 1, SessionStage::kFinished);

@@ -14,6 +14,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,7 +51,10 @@ class ParticipantGate {
   // Before the first episode of a phase (practice, A, B) runs, and again after a resume. Returns
   // false when the session is aborted instead.
   virtual bool instructions(const std::string& phase) = 0;
-  virtual std::optional<QuestionnaireAnswers> questionnaire(const std::string& phase) = 0;
+  // prefill: what a simulated source answered (the app shows it before recording it); nullopt
+  // for a person.
+  virtual std::optional<QuestionnaireAnswers> questionnaire(const std::string& phase,
+                                                            const std::optional<QuestionnaireAnswers>& prefill) = 0;
 };
 
 // One block of the protocol, before it runs.
@@ -84,7 +88,13 @@ class StudySession {
   // Runs to the end of the protocol; returns false when aborted (every committed episode stays).
   bool run();
   void request_abort() { abort_ = true; }
-  void set_paused(bool paused) { paused_ = paused; }
+  // Paces a simulated source like a person (see SessionSetup::paced); set before run().
+  void set_paced(bool paced) { setup_.paced = paced; }
+  // Holds the runner before its next step (recorded as a pause or resume event).
+  void set_paused(bool paused);
+  // An event from another thread (the app's frame times, say): recorded by the runner with the
+  // next episode, or when the session ends. Thread-safe.
+  void post_event(const std::string& kind, const std::string& detail);
 
   const Recorder& recorder() const { return recorder_; }
   const SessionSetup& setup() const { return setup_; }
@@ -116,7 +126,11 @@ class StudySession {
   ParticipantGate* gate_ = nullptr;
   std::vector<PlannedBlock> plan_;
   int episodes_done_ = 0, episodes_total_ = 0;
+  void flush_events();  // records the posted events (runner's thread)
+
   std::atomic<bool> abort_{false}, paused_{false};
+  std::mutex events_mutex_;
+  std::vector<std::pair<std::string, std::string>> posted_events_;
 };
 
 // The headline numbers of a recording (what `mimi sim --json` prints, less timing).

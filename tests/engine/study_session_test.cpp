@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "support/recording_text.h"
@@ -146,6 +147,98 @@ TEST(StudySession, LanderSessionRuns) {
   const SessionSummary s = summarize(session->recorder());
   EXPECT_EQ(s.blocks, 3);
   EXPECT_EQ(s.final_params.size(), 8u);
+}
+
+// A person stand-in: counts the screens it is shown and answers with fixed values.
+class ScriptedGate final : public ParticipantGate {
+ public:
+  std::vector<std::string> instructions_shown, questionnaires_shown;
+  std::string abort_at;  // "instructions:B" or "questionnaire:A": return as if aborted there
+  StudySession* session = nullptr;
+  bool instructions(const std::string& phase) override {
+    instructions_shown.push_back(phase);
+    if (abort_at == "instructions:" + phase) return session->request_abort(), false;
+    return true;
+  }
+  std::optional<QuestionnaireAnswers> questionnaire(const std::string& phase,
+                                                    const std::optional<QuestionnaireAnswers>& prefill) override {
+    questionnaires_shown.push_back(phase);
+    EXPECT_TRUE(prefill.has_value());  // the simulated user answered first
+    if (abort_at == "questionnaire:" + phase) return session->request_abort(), std::nullopt;
+    QuestionnaireAnswers a;
+    a.likert = {7, 6, 5, 4};
+    a.strategy = "typed in the app";
+    return a;
+  }
+};
+
+TEST(StudySession, ParticipantGateShowsEachPhaseAndRecordsItsAnswers) {
+  const auto dir = testing::scratch_dir("session_gate");
+  CursorSimSource user("adaptive", 0.0, 99);
+  auto session = StudySession::create((dir / "s.sqlite").string(), short_setup(), user);
+  ScriptedGate gate;
+  gate.session = session.get();
+  session->set_participant(&gate);
+  std::vector<std::string> stages;
+  session->on_progress = [&](const SessionProgress& p) {
+    if (stages.empty() || stages.back() != stage_name(p.stage)) stages.push_back(stage_name(p.stage));
+  };
+  int steps = 0;
+  session->on_step = [&](const Task&, const StepRecord&) { ++steps; };
+  ASSERT_TRUE(session->run());
+  EXPECT_EQ(gate.instructions_shown, (std::vector<std::string>{"practice", "A", "B"}));
+  EXPECT_EQ(gate.questionnaires_shown, (std::vector<std::string>{"A", "B"}));
+  const auto answers = session->recorder().questionnaires();
+  ASSERT_EQ(answers.size(), 2u);
+  EXPECT_EQ(answers[0].likert, (std::vector<int>{7, 6, 5, 4}));
+  EXPECT_EQ(answers[1].text, "typed in the app");
+  EXPECT_EQ(stages.front(), "instructions");
+  EXPECT_EQ(stages.back(), "finished");
+  EXPECT_NE(std::find(stages.begin(), stages.end(), "between_blocks"), stages.end());
+  int recorded_steps = 0;
+  for (const BlockRecord& b : session->recorder().blocks())
+    for (const EpisodeRecord& e : session->recorder().episodes(b.id, false)) recorded_steps += e.length;
+  EXPECT_EQ(steps, recorded_steps);
+}
+
+TEST(StudySession, AbortAtAGateKeepsEveryCommittedEpisode) {
+  for (const std::string where : {"instructions:B", "questionnaire:A"}) {
+    const auto dir = testing::scratch_dir("session_gate_abort");
+    const std::string path = (dir / "s.sqlite").string();
+    CursorSimSource user("adaptive", 0.0, 99);
+    auto session = StudySession::create(path, short_setup(), user);
+    ScriptedGate gate;
+    gate.session = session.get();
+    gate.abort_at = where;
+    session->set_participant(&gate);
+    EXPECT_FALSE(session->run()) << where;
+    session.reset();
+    const Recorder r = Recorder::open(path);
+    EXPECT_EQ(r.session().status, "aborted") << where;
+    int episodes = 0;
+    for (const BlockRecord& b : r.blocks()) episodes += static_cast<int>(r.episodes(b.id, false).size());
+    EXPECT_EQ(episodes, 2 + 2 * 3) << where;  // practice and phase A, nothing of B
+    // Phase A's answers were in before phase B's instructions; an aborted questionnaire leaves none.
+    EXPECT_EQ(r.questionnaires().size(), where == "instructions:B" ? 1u : 0u) << where;
+  }
+}
+
+TEST(StudySession, PostedEventsAndPausesAreRecorded) {
+  const auto dir = testing::scratch_dir("session_events");
+  const std::string path = (dir / "s.sqlite").string();
+  CursorSimSource user("adaptive", 0.0, 99);
+  auto session = StudySession::create(path, short_setup(), user);
+  session->post_event("frame_times", "{\"p99_ms\": 17}");
+  session->set_paused(true);
+  session->set_paused(true);  // no change, no event
+  session->set_paused(false);
+  ASSERT_TRUE(session->run());
+  session.reset();
+  std::vector<std::string> kinds;
+  for (const auto& [kind, detail] : Recorder::open(path).events()) kinds.push_back(kind);
+  EXPECT_EQ(std::count(kinds.begin(), kinds.end(), "frame_times"), 1);
+  EXPECT_EQ(std::count(kinds.begin(), kinds.end(), "pause"), 1);
+  EXPECT_EQ(std::count(kinds.begin(), kinds.end(), "resume"), 1);
 }
 
 }  // namespace
