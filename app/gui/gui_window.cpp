@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "engine/stats.h"
+#include <spdlog/spdlog.h>
 
 namespace mimi {
 
@@ -65,6 +66,8 @@ GuiWindow::GuiWindow(const std::string& title, int width, int height) {
     throw std::runtime_error("no OpenGL 3.3 core context: " + error);
   }
   SDL_GL_MakeCurrent(window_, gl_);
+  spdlog::info("window {}x{} on SDL's {} driver, OpenGL {} ({})", width, height, SDL_GetCurrentVideoDriver(),
+               reinterpret_cast<const char*>(glGetString(GL_VERSION)), reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
   SDL_GL_SetSwapInterval(0);  // the loop paces itself: a vsync that Xvfb lacks must not decide it
 
   IMGUI_CHECKVERSION();
@@ -148,6 +151,9 @@ void GuiWindow::end_frame() {
   }
   SDL_GL_SwapWindow(window_);
   ++frame_count_;
+  // Take the keyboard once the window is mapped (a study machine often runs no window manager to
+  // give it): asked for during the first two seconds, until it is granted.
+  if (frame_count_ < 120 && !(SDL_GetWindowFlags(window_) & SDL_WINDOW_INPUT_FOCUS)) SDL_SetWindowInputFocus(window_);
   // Sleep to the next frame time; after a stall, start the schedule afresh instead of racing.
   next_frame_ += kFramePeriod;
   const auto now = Clock::now();

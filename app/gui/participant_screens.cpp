@@ -78,7 +78,8 @@ std::string phase_title(const std::string& phase, const std::string& order) {
 }
 
 bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std::string& device,
-                       const std::string& phase, const std::string& order, bool simulated) {
+                       const std::string& phase, const std::string& order, int episodes_per_block, bool simulated,
+                       bool space_pressed) {
   begin_participant_window("##instructions");
   begin_column(0.16f);
   centered_text(fonts.title, gui_colors::kText, phase_title(phase, order));
@@ -87,7 +88,8 @@ bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std
     wrapped(fonts.large, gui_colors::kText, "Let's practise first. " + device_instructions(task, device));
   else
     wrapped(fonts.large, gui_colors::kText,
-            device_instructions(task, device) + " Each block has 10 rounds; there is a short break between blocks.");
+            device_instructions(task, device) + " Each block has " + std::to_string(episodes_per_block) +
+                " rounds; there is a short break between blocks.");
   ImGui::Dummy(ImVec2(0, 16));
   wrapped(fonts.large, gui_colors::kMuted, task == "lander" ? "Land softly between the two flags."
                                                             : "Reach the target as quickly as you can.");
@@ -96,7 +98,7 @@ bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std
   ImGui::Dummy(ImVec2(0, 12));
   centered_text(fonts.body, gui_colors::kMuted,
                 simulated ? "Simulated participant: starts by itself" : "or press the space bar");
-  if (!simulated && ImGui::IsKeyPressed(ImGuiKey_Space)) start = true;
+  if (!simulated && space_pressed) start = true;
   end_column();
   end_participant_window();
   return start && !simulated;

@@ -17,9 +17,12 @@ void end_participant_window();
 // "Part 1 of 2" style names: participants are not told which phase is which.
 std::string phase_title(const std::string& phase, const std::string& order);
 
-// Returns true when the participant starts the phase (button or space bar).
+// Returns true when the participant starts the phase (the button, or the space bar: space_pressed
+// comes from the window's key events, since a press and release within one frame never shows in
+// ImGui 1.86's key state).
 bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std::string& device,
-                       const std::string& phase, const std::string& order, bool simulated);
+                       const std::string& phase, const std::string& order, int episodes_per_block, bool simulated,
+                       bool space_pressed);
 
 // The task as it is now, with a status line above it. The task area is centred on the window's
 // centre, so the mouse command (from the window centre) starts at the cursor's home.

@@ -26,8 +26,9 @@ namespace mimi {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-// How long a simulated participant looks at a screen that waits for a person.
-constexpr double kSimulatedGateSeconds = 1.5;
+// How long a simulated participant looks at a screen that waits for a person: as long as the
+// between-block screen lasts (at least a moment, so that it can be seen).
+double simulated_gate_seconds(const StudyConfig& config) { return std::max(0.2, config.between_block_seconds); }
 
 // A session being run: its source, its runner thread and what the render loop shares with it.
 struct RunningSession {
@@ -100,7 +101,7 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   r->source = source_from(setup.source);
   r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
   r->log = std::make_unique<SessionLog>(r->path);
-  r->link = std::make_unique<SessionLink>(form.device == "sim" ? kSimulatedGateSeconds : 0.0);
+  r->link = std::make_unique<SessionLink>(form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0);
   r->session = StudySession::create(r->path, setup, *r->source);
   spdlog::info("session {}: participant {}, task {}, device {}, order {}, seed {}", r->path, form.participant,
                form.task, form.device, setup.phase_order, setup.seed);
@@ -116,8 +117,8 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path) {
   r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
   r->device = r->feed ? r->feed->name() : "sim";
   r->log = std::make_unique<SessionLog>(path);
-  r->link = std::make_unique<SessionLink>(r->feed ? 0.0 : kSimulatedGateSeconds);
   r->session = StudySession::resume(path, *r->source);
+  r->link = std::make_unique<SessionLink>(r->feed ? 0.0 : simulated_gate_seconds(r->session->setup().config));
   if (!r->feed) r->session->set_paced(true);
   spdlog::info("resuming {} (participant {}, task {})", path, s.participant, s.task);
   start_runner(*r);
@@ -218,8 +219,10 @@ int run_study_app(const StudyAppOptions& o) {
   int last_block_posted = -1;
   bool open = true;
   while (open) {
+    bool space_pressed = false;
     open = window.poll_events([&](const SDL_Event& e) {
       if (e.type != SDL_KEYDOWN || e.key.repeat) return;
+      if (e.key.keysym.sym == SDLK_SPACE) space_pressed = true;
       if (e.key.keysym.sym == SDLK_F2) dash.visible = !dash.visible;
       if (e.key.keysym.sym == SDLK_F11) window.set_fullscreen(!window.fullscreen());
       if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen()) window.set_fullscreen(false);
@@ -244,7 +247,8 @@ int run_study_app(const StudyAppOptions& o) {
       const std::string task = running->session->setup().config.task;
       screen = screen_of(view);
       if (screen == "instructions") {
-        if (draw_instructions(window.fonts(), task, running->device, view.gate_phase, order, !running->feed))
+        if (draw_instructions(window.fonts(), task, running->device, view.gate_phase, order,
+                              running->session->setup().config.episodes_per_block, !running->feed, space_pressed))
           running->link->participant_ready();
       } else if (screen == "questionnaire") {
         if (questionnaire.phase != view.gate_phase) {

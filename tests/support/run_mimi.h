@@ -35,12 +35,13 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   return dir;
 }
 
-// args are passed to the shell after the binary path; quote them as a shell would need.
-inline CommandResult run_mimi(const std::string& args) {
+// args are passed to the shell after the binary path; quote them as a shell would need. env
+// ("DISPLAY=:5 ", say) goes before the binary.
+inline CommandResult run_mimi(const std::string& args, const std::string& env = "") {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(std::rand());
   const auto out = dir / ("mimi_out_" + tag), err = dir / ("mimi_err_" + tag);
-  const std::string command = std::string(MIMI_BINARY) + " " + args + " </dev/null >" +
+  const std::string command = env + std::string(MIMI_BINARY) + " " + args + " </dev/null >" +
                               out.string() + " 2>" + err.string();
   const int raw = std::system(command.c_str());
   CommandResult result;

@@ -1,0 +1,225 @@
+// The desktop app end to end, under a private Xvfb: a session driven by a simulated participant,
+// a screenshot of every screen checked for what it must show, and the real X pointer steering
+// the cursor through a rotated interface.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <thread>
+
+#include "engine/recorder.h"
+#include "support/run_mimi.h"
+#include "support/virtual_display.h"
+
+namespace mimi {
+namespace {
+
+using testing::run_mimi;
+using testing::scratch_dir;
+using testing::VirtualDisplay;
+
+#define REQUIRE_DISPLAY(display) \
+  if (!(display).ok()) GTEST_SKIP() << "no virtual display: " << (display).problem()
+
+// A short cursor protocol: 2 practice episodes, phases of 2 and 3 blocks of 3 episodes, quick steps.
+std::string write_short_config(const std::filesystem::path& dir, const std::string& extra = "") {
+  const auto path = dir / "short.json";
+  std::ofstream(path) << R"({"task": "cursor", "practice_episodes": 2, "episodes_per_block": 3,
+    "phase_a_interfaces": 2, "phase_b_interfaces": 3, "n_initial": 2, "estimator_steps": 200,
+    "estimator_seeds": 1, "step_period_ms": 5, "between_block_seconds": 0.5)"
+                      << extra << "}";
+  return path.string();
+}
+
+// Pixels of img within tolerance of an RGB colour.
+int count_color(const cv::Mat& bgr, int r, int g, int b, int tolerance = 12) {
+  int n = 0;
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      n += std::abs(p[2] - r) <= tolerance && std::abs(p[1] - g) <= tolerance && std::abs(p[0] - b) <= tolerance;
+    }
+  return n;
+}
+int count_bright(const cv::Mat& bgr) {  // near-white text and shapes
+  int n = 0;
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      n += p[0] > 225 && p[1] > 225 && p[2] > 225;
+    }
+  return n;
+}
+
+cv::Mat screenshot(const VirtualDisplay& display, const std::string& args, const std::filesystem::path& png) {
+  const auto r = run_mimi(args + " --screenshot " + png.string(), display.env());
+  EXPECT_EQ(r.status, 0) << r.err;
+  cv::Mat img = cv::imread(png.string());
+  EXPECT_FALSE(img.empty()) << png;
+  return img;
+}
+
+TEST(StudyGui, SimulatedParticipantRunsTheWholeFlowIntoAValidRecording) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_full");
+  const std::string config = write_short_config(dir);
+  const auto r = run_mimi("study --drive sim --config " + config + " --data-dir " + (dir / "data").string() +
+                              " --participant 3 --exit-when-done --json",
+                          display.env());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["status"], "finished");
+  EXPECT_EQ(report["episodes"], 2 + 2 * 3 + 3 * 3);
+  EXPECT_GT(report["frames"]["fps"].get<double>(), 30.0);
+
+  const Recorder rec = Recorder::open(report["recording"].get<std::string>());
+  EXPECT_EQ(rec.session().phase_order, "BA");  // participant 3 is odd
+  EXPECT_EQ(rec.session().participant, 3);
+  const auto blocks = rec.blocks();
+  ASSERT_EQ(blocks.size(), 1u + 3 + 2);
+  for (const BlockRecord& b : blocks) {
+    EXPECT_EQ(b.mi.has_value(), b.phase != "practice") << b.id;
+    for (const EpisodeRecord& e : rec.episodes(b.id, true)) EXPECT_EQ(static_cast<int>(e.steps.size()), e.length);
+  }
+  EXPECT_EQ(rec.questionnaires().size(), 2u);
+  int frame_events = 0;
+  for (const auto& [kind, detail] : rec.events())
+    if (kind == "frame_times") {
+      ++frame_events;
+      EXPECT_GT(nlohmann::json::parse(detail)["frames"].get<int>(), 0);
+    }
+  EXPECT_GE(frame_events, 2);
+}
+
+TEST(StudyGui, EveryScreenShowsWhatItMust) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_screens");
+  // As short as still shows every screen: one block per phase.
+  const std::string config = write_short_config(dir, R"(, "practice_episodes": 1, "episodes_per_block": 2,
+    "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 100)");
+  const std::string sim = "study --drive sim --config " + config + " --data-dir " + (dir / "data").string();
+
+  // Setup: the experimenter's form and its Start button (ImGui's button colour), no task.
+  const cv::Mat setup = screenshot(display, "study --data-dir " + (dir / "setup").string() + " --after-frames 3",
+                                   dir / "setup.png");
+  ASSERT_FALSE(setup.empty());
+  EXPECT_EQ(setup.cols, 1280);
+  EXPECT_EQ(setup.rows, 800);
+  EXPECT_GT(count_bright(setup), 2000);
+  EXPECT_GT(count_color(setup, 41, 74, 122, 10), 5000);  // buttons and fields
+  EXPECT_GT(count_color(setup, 40, 200, 90), 100);       // the green "Ready" line: the defaults are valid
+
+  const cv::Mat instructions = screenshot(display, sim + " --screenshot-screen instructions --after-frames 3",
+                                          dir / "instructions.png");
+  EXPECT_GT(count_color(instructions, 40, 110, 200), 10000);  // the big Start button
+  EXPECT_GT(count_bright(instructions), 5000);                // the large instruction text
+
+  const cv::Mat task = screenshot(display, sim + " --screenshot-screen task --after-frames 3", dir / "task.png");
+  EXPECT_GT(count_color(task, 40, 200, 90), 1500);  // the target
+  EXPECT_GT(count_bright(task), 300);               // the cursor and the status line
+
+  const cv::Mat between = screenshot(display, sim + " --screenshot-screen between_blocks --after-frames 2",
+                                     dir / "between.png");
+  EXPECT_GT(count_bright(between), 3000);          // "Block 1 of 1 done"
+  EXPECT_EQ(count_color(between, 40, 200, 90), 0);  // no task
+
+  const cv::Mat questions = screenshot(display, sim + " --screenshot-screen questionnaire --after-frames 5",
+                                       dir / "questionnaire.png");
+  // Four chosen Likert answers, one blue square each, besides the (disabled) Submit button.
+  EXPECT_GT(count_color(questions, 40, 110, 200), 4 * 1500);
+  EXPECT_GT(count_bright(questions), 5000);
+
+  const cv::Mat thanks = screenshot(display, sim + " --screenshot-screen thanks --after-frames 3", dir / "thanks.png");
+  EXPECT_GT(count_bright(thanks), 3000);
+  EXPECT_EQ(count_color(thanks, 40, 110, 200), 0);
+  EXPECT_EQ(count_color(thanks, 40, 200, 90), 0);
+
+  // The dashboard over the participant view: its plots and table (dark grey frame), the phase-B
+  // points in orange.
+  const cv::Mat dash = screenshot(display, sim + " --dashboard --screenshot-screen thanks --after-frames 3",
+                                  dir / "dashboard.png");
+  EXPECT_GT(count_color(dash, 250, 140, 40, 20), 20);
+}
+
+TEST(StudyGui, ReplayViewerDrawsTheTaskWithCommandAndAction) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_replay");
+  const std::string config = write_short_config(dir);
+  const auto sim = run_mimi("sim --config " + config + " --seed 2 --out " + (dir / "s.sqlite").string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const cv::Mat replay = screenshot(
+      display, "replay " + (dir / "s.sqlite").string() + " --episode 4 --frame 5 --after-frames 3", dir / "replay.png");
+  EXPECT_GT(count_color(replay, 40, 200, 90), 1000);     // the target
+  EXPECT_GT(count_color(replay, 240, 180, 40), 300);     // the command arrow and bars
+  EXPECT_GT(count_color(replay, 90, 160, 255, 15), 300);  // the action arrow and bars
+}
+
+TEST(StudyGui, RealPointerSteersTheCursorThroughTheRotation) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  if (std::system("command -v xdotool >/dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool is not installed";
+  const auto dir = scratch_dir("gui_pointer");
+  // Practice through a quarter turn: the pointer right of centre must move the cursor up.
+  const std::string config = write_short_config(dir, R"(, "practice_episodes": 1, "practice_params": [1.5707963267948966],
+    "step_period_ms": 4)");
+  const auto data = dir / "data";
+  const std::string env = display.env();
+  const std::string cmd = env + MIMI_BINARY + " study --start --device mouse --config " + config + " --data-dir " +
+                          data.string() + " >" + (dir / "out.txt").string() + " 2>&1 & echo $! > " +
+                          (dir / "pid").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const pid_t pid = std::stoi(testing::read_text(dir / "pid"));
+  // Wait for the window, put the pointer 200 px right of the centre and press Start (space).
+  const std::string xdo = env + "timeout 20 xdotool search --sync --name 'MIMI Studio' mousemove --window %1 840 400";
+  // The window may be found before it is mapped, when moving into it fails: try again.
+  bool moved = false;
+  for (int i = 0; i < 50 && !moved; ++i) {
+    moved = std::system((xdo + " >" + (dir / "xdotool.txt").string() + " 2>&1").c_str()) == 0;
+    if (!moved) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_TRUE(moved) << testing::read_text(dir / "xdotool.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(std::system((env + "xdotool key space").c_str()), 0);
+  // The practice episode (300 steps of 4 ms) is committed within a few seconds.
+  std::string recording;
+  for (int i = 0; i < 100 && recording.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (const auto& f : std::filesystem::directory_iterator(data))
+      if (f.path().extension() == ".sqlite") {
+        try {
+          const Recorder r = Recorder::open(f.path().string());
+          const auto blocks = r.blocks();
+          if (!blocks.empty() && !r.episodes(blocks[0].id, false).empty()) recording = f.path().string();
+        } catch (const std::exception&) {
+        }
+      }
+  }
+  ::kill(pid, SIGTERM);  // the window closes: the session aborts, keeping what was committed
+  bool exited = false;
+  for (int i = 0; i < 300 && !exited; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    exited = ::kill(pid, 0) != 0;
+  }
+  if (!exited) ::kill(pid, SIGKILL);
+  EXPECT_TRUE(exited) << "the app did not close within 15 s of SIGTERM";
+  ASSERT_FALSE(recording.empty()) << testing::read_text(dir / "out.txt");
+  const Recorder r = Recorder::open(recording);
+  const EpisodeRecord e = r.episodes(r.blocks()[0].id, true).at(0);
+  ASSERT_GT(e.steps.size(), 20u);
+  const StepRecord& s = e.steps[10];
+  EXPECT_NEAR(s.command[0], 1.0, 1e-6);  // the pointer is straight right of the window centre
+  EXPECT_NEAR(s.command[1], 0.0, 1e-6);
+  EXPECT_NEAR(s.action[0], 0.0, 1e-6);  // rotated a quarter turn: straight up
+  EXPECT_NEAR(s.action[1], 1.0, 1e-6);
+  EXPECT_NEAR(e.final_state[0], 0.5, 1e-6);
+  EXPECT_GT(e.final_state[1], 0.95);  // the cursor went up to the wall
+  EXPECT_EQ(r.session().status, "aborted");
+}
+
+}  // namespace
+}  // namespace mimi
