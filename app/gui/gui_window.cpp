@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -45,8 +46,18 @@ double FrameStats::max_ms() const {
 }
 
 GuiWindow::GuiWindow(const std::string& title, int width, int height) {
+  const auto unset = [](const char* name) { return !std::getenv(name) || !*std::getenv(name); };
+  if (unset("DISPLAY") && unset("WAYLAND_DISPLAY") && unset("SDL_VIDEODRIVER"))
+    throw std::runtime_error("no display: DISPLAY is not set (run it on a desktop, or under Xvfb)");
   if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_TIMER) != 0)
     throw std::runtime_error(std::string("no display: ") + SDL_GetError());
+  // Without a display SDL falls back to drivers nobody can see; use them only when asked to.
+  const std::string driver = SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
+  if ((driver == "offscreen" || driver == "dummy") && !std::getenv("SDL_VIDEODRIVER")) {
+    SDL_Quit();
+    throw std::runtime_error("no display: DISPLAY is unset or unreachable (set SDL_VIDEODRIVER=" + driver +
+                             " to draw off screen anyway)");
+  }
   SDL_GL_SetAttribute(SDL_GL_CONTEXT_PROFILE_MASK, SDL_GL_CONTEXT_PROFILE_CORE);
   SDL_GL_SetAttribute(SDL_GL_CONTEXT_MAJOR_VERSION, 3);
   SDL_GL_SetAttribute(SDL_GL_CONTEXT_MINOR_VERSION, 3);

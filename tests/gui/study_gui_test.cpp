@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
+#include "app/gui/setup_screen.h"
 #include "engine/recorder.h"
 #include "support/run_mimi.h"
 #include "support/virtual_display.h"
@@ -219,6 +220,53 @@ TEST(StudyGui, RealPointerSteersTheCursorThroughTheRotation) {
   EXPECT_NEAR(e.final_state[0], 0.5, 1e-6);
   EXPECT_GT(e.final_state[1], 0.95);  // the cursor went up to the wall
   EXPECT_EQ(r.session().status, "aborted");
+}
+
+TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_resume");
+  const std::string config = write_short_config(dir);
+  const auto data = dir / "data";
+  // Leaving at the first between-block screen aborts the session after its first scored block.
+  const auto first = run_mimi("study --drive sim --config " + config + " --data-dir " + data.string() +
+                                  " --screenshot " + (dir / "b.png").string() +
+                                  " --screenshot-screen between_blocks --after-frames 2 --json",
+                              display.env());
+  ASSERT_EQ(first.status, 0) << first.err;
+  const auto stopped = nlohmann::json::parse(first.out);
+  EXPECT_EQ(stopped["status"], "aborted");
+  const std::string recording = stopped["recording"];
+
+  const auto unfinished = find_unfinished_sessions(data.string());
+  ASSERT_EQ(unfinished.size(), 1u);
+  EXPECT_EQ(unfinished[0].path, recording);
+  EXPECT_EQ(unfinished[0].task, "cursor");
+  EXPECT_EQ(unfinished[0].episodes, stopped["episodes"].get<int>());
+
+  const auto resumed = run_mimi("study --resume " + recording + " --exit-when-done --json", display.env());
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  const auto done = nlohmann::json::parse(resumed.out);
+  EXPECT_EQ(done["status"], "finished");
+  EXPECT_EQ(done["episodes"], 2 + 2 * 3 + 3 * 3);
+  EXPECT_TRUE(find_unfinished_sessions(data.string()).empty());
+}
+
+TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
+  const auto dir = scratch_dir("gui_bad");
+  for (const std::string& args :
+       {std::string("study --config ") + (dir / "missing.json").string(), std::string("study --device keyboard"),
+        std::string("study --resume ") + (dir / "missing.sqlite").string(), std::string("study --after-frames 0"),
+        std::string("replay ") + (dir / "missing.sqlite").string()}) {
+    const auto r = run_mimi(args, "DISPLAY= ");
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(testing::count_lines(r.err), 1) << args << ": " << r.err;
+  }
+  // Without a display the app says so, in one line.
+  const auto r = run_mimi("study --data-dir " + (dir / "data").string(), "DISPLAY= ");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no display"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
 }
 
 }  // namespace
