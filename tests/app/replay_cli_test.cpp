@@ -1,0 +1,83 @@
+// mimi replay --export-video, and the re-simulation behind the replay viewer.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "app/cli_util.h"
+#include "app/episode_replay.h"
+#include "support/run_mimi.h"
+
+namespace mimi {
+namespace {
+
+using testing::run_mimi;
+using testing::scratch_dir;
+
+std::string short_recording(const std::filesystem::path& dir, const std::string& task = "cursor") {
+  const auto config = dir / "short.json";
+  std::ofstream(config) << R"({"task": ")" << task
+                        << R"(", "practice_episodes": 1, "episodes_per_block": 2, "phase_a_interfaces": 1,
+    "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
+  const std::string out = (dir / "s.sqlite").string();
+  const auto r = run_mimi("sim --config " + config.string() + " --seed 4 --out " + out);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return out;
+}
+
+TEST(EpisodeReplay, ResimulationReproducesTheRecordedStates) {
+  for (const std::string task : {"cursor", "lander"}) {
+    const auto dir = scratch_dir("replay_resim_" + task);
+    const ReplayIndex index = load_replay_index(short_recording(dir, task));
+    ASSERT_EQ(index.items.size(), 1u + 2 + 2);
+    const Recorder recorder = Recorder::open((dir / "s.sqlite").string());
+    for (const ReplayItem& item : index.items) {
+      const EpisodeRecord e = recorder.episodes(item.block.id, true).at(item.episode.index);
+      const ReplayFrames frames = replay_episode(task, e);
+      EXPECT_EQ(frames.diverged_at, -1) << task << " episode " << item.number;
+      EXPECT_EQ(frames.scenes.size(), e.steps.size() + 1);
+    }
+  }
+}
+
+TEST(EpisodeReplay, EpisodeListsAreParsedOrRefused) {
+  EXPECT_EQ(parse_episode_list("1,4,7-9", 10), (std::vector<int>{1, 4, 7, 8, 9}));
+  for (const std::string bad : {"0", "11", "3-1", "a", "2x", "", "1,,2"})
+    EXPECT_THROW(parse_episode_list(bad, 10), UsageError) << bad;
+}
+
+TEST(ReplayCli, ExportsTheChosenEpisodesAsAVideo) {
+  const auto dir = scratch_dir("replay_video");
+  const std::string recording = short_recording(dir);
+  const std::string video = (dir / "v.mp4").string();
+  const auto r = run_mimi("replay " + recording + " --export-video " + video + " --episodes 2-3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["episodes"], 2);
+  const Recorder recorder = Recorder::open(recording);
+  const ReplayIndex index = load_replay_index(recording);
+  const int expected = index.items[1].episode.length + 1 + index.items[2].episode.length + 1;
+  EXPECT_EQ(report["frames"], expected);
+  cv::VideoCapture capture(video);
+  ASSERT_TRUE(capture.isOpened());
+  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT)), expected);
+  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH)), 960);
+  EXPECT_FALSE(std::filesystem::exists(dir / "v.partial.mp4"));
+}
+
+TEST(ReplayCli, BadVideoRequestsLeaveNoFile) {
+  const auto dir = scratch_dir("replay_video_bad");
+  const std::string recording = short_recording(dir);
+  for (const std::string& args : {" --export-video " + (dir / "v.avi").string(),
+                                  " --export-video " + (dir / "v.mp4").string() + " --episodes 99",
+                                  " --export-video " + (dir / "missing" / "v.mp4").string()}) {
+    const auto r = run_mimi("replay " + recording + args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "v.mp4"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "v.avi"));
+}
+
+}  // namespace
+}  // namespace mimi
