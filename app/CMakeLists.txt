@@ -7,7 +7,8 @@ find_package(OpenGL REQUIRED)
 set(IMGUI_BACKENDS_DIR /usr/share/doc/libimgui-dev/examples/backends)
 add_library(imgui_backends STATIC ${IMGUI_BACKENDS_DIR}/imgui_impl_sdl.cpp ${IMGUI_BACKENDS_DIR}/imgui_impl_opengl3.cpp)
 target_include_directories(imgui_backends SYSTEM PUBLIC /usr/include/imgui /usr/include/imgui/backends)
-target_compile_options(imgui_backends PRIVATE -w)
+# UBSan stays off there too: the GL loader's table lookup indexes one past its declared array.
+target_compile_options(imgui_backends PRIVATE -w $<$<STREQUAL:${MIMI_SANITIZE},address>:-fno-sanitize=undefined>)
 target_link_libraries(imgui_backends PUBLIC imgui stb SDL2::SDL2 OpenGL::GL ${CMAKE_DL_LIBS})
 
 # What the subcommands and the GUI share, headless: CLI helpers, session files, the OpenCV scene
