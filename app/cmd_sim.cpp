@@ -24,6 +24,7 @@ struct SimOptions {
   std::string order;
   std::string config;
   std::uint64_t seed = 0;
+  int threads = -1;  // -1: the config's
   std::string out;
   bool resume = false;
   bool force = false;
@@ -104,6 +105,8 @@ int run_sim(const SimOptions& o) {
                                     : load_study_config(o.config);
     if (!o.task.empty() && setup.config.task != o.task)
       throw UsageError("--task " + o.task + " disagrees with the task of " + o.config + " (" + setup.config.task + ")");
+    // Threads change how fast a block is scored, never its score, so sweeps may pick them.
+    if (o.threads >= 0) setup.config.threads = o.threads;
     const std::string task = setup.config.task;
     const std::string user = o.user.empty() ? (task == "cursor" ? "adaptive" : "pilot") : o.user;
     setup.seed = o.seed;
@@ -143,6 +146,9 @@ Subcommand add_sim_command(CLI::App& app) {
       ->excludes(participant);
   sub->add_option("--config", o->config, "Study config (JSON); default: the task's paper protocol");
   sub->add_option("--seed", o->seed, "Session seed");
+  sub->add_option("--threads", o->threads,
+                  "Scoring threads for a new session, overriding the config's (0: all cores)")
+      ->check(CLI::Range(0, 256));
   sub->add_option("--out", o->out, "Recording to write (.sqlite)")->required();
   sub->add_flag("--resume", o->resume, "Continue the recording from its last committed episode");
   sub->add_flag("--force", o->force, "Replace an existing recording");

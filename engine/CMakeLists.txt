@@ -1,9 +1,12 @@
 add_library(engine STATIC
   command_source.cpp
   cursor_user.cpp
+  episode_data.cpp
   interface.cpp
   lander_user.cpp
+  offline_eval.cpp
   recorder.cpp
+  recording_export.cpp
   stats.cpp
   study_config.cpp
   study_session.cpp

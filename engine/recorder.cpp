@@ -341,6 +341,7 @@ std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) con
   std::vector<EpisodeRecord> out;
   while (q.step()) {
     EpisodeRecord e;
+    e.id = static_cast<int>(q.integer(0));
     e.block_id = block_id;
     e.index = static_cast<int>(q.integer(1));
     e.seed = static_cast<std::uint64_t>(q.integer(2));

@@ -14,7 +14,7 @@
 //   events(id, time, kind, detail)
 //
 // Vectors are JSON arrays of numbers (exact round trip); times are ISO 8601 UTC, wall_time is
-// seconds since the session started.
+// the step's wall-clock time in Unix seconds (what the study session records).
 #pragma once
 
 #include <sqlite3.h>
@@ -60,6 +60,7 @@ struct StepRecord {
 };
 
 struct EpisodeRecord {
+  int id = 0;  // the episodes row's id, set when read (add_episode ignores it)
   int block_id = 0;
   int index = 0;
   std::uint64_t seed = 0;

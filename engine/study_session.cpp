@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "engine/episode_data.h"
 #include "engine/stats.h"
 #include "estimator/multi_seed.h"
 #include "optimizer/bayes_optimizer.h"
@@ -41,20 +42,7 @@ struct BlockOutcome {
 
 BlockOutcome score_block(const Task& task, const StudyConfig& config, const std::vector<EpisodeRecord>& episodes,
                          std::uint64_t seed) {
-  std::vector<EpisodeData> data;
-  for (const EpisodeRecord& e : episodes) {
-    if (e.steps.empty()) continue;
-    const int n = static_cast<int>(e.steps.size());
-    const int dx = static_cast<int>(e.steps[0].command.size());
-    const int ds = static_cast<int>(task.mi_features(e.final_state).size());
-    EpisodeData d{Eigen::MatrixXf(n, dx), Eigen::MatrixXf(n + 1, ds)};
-    for (int t = 0; t < n; ++t) {
-      d.commands.row(t) = e.steps[t].command.cast<float>().transpose();
-      d.states.row(t) = task.mi_features(e.steps[t].state).cast<float>().transpose();
-    }
-    d.states.row(n) = task.mi_features(e.final_state).cast<float>().transpose();
-    data.push_back(std::move(d));
-  }
+  const std::vector<EpisodeData> data = to_episode_data(task, episodes);
   EstimatorConfig estimator;
   estimator.steps = config.estimator_steps;
   const MultiSeedResult r = score_seeds(build_transitions(data, parse_delta(config.delta)), estimator,

@@ -101,7 +101,8 @@ std::vector<std::string> split_column_list(const std::string& list, const std::s
 
 CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::string>& x_columns,
                              const std::vector<std::string>& s_columns,
-                             const std::string& episode_column) {
+                             const std::string& episode_column,
+                             const std::vector<std::string>& label_columns) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw std::invalid_argument(path + ": no such file");
@@ -114,14 +115,20 @@ CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::str
   const std::vector<Column> xs = find_columns(header, x_columns, path);
   const std::vector<Column> ss = find_columns(header, s_columns, path);
   const Column ep_col = find_columns(header, {episode_column}, path)[0];
+  const std::vector<Column> label_cols = find_columns(header, label_columns, path);
 
   CsvEpisodes out;
   std::set<std::string> finished;  // episodes already closed
   // The episode being read, row by row; its last row's command is dropped at the end.
   std::vector<std::vector<float>> commands, states;
   std::string current, pending_error;  // pending: a bad command cell, fatal unless the row is last
+  std::vector<std::string> labels(label_cols.size());  // the episode's, empty until seen
   auto close_episode = [&] {
     if (states.empty()) return;
+    for (size_t c = 0; c < label_cols.size(); ++c)
+      if (labels[c].empty())
+        throw std::invalid_argument(path + ", episode '" + current + "', column '" +
+                                    label_cols[c].name + "': every cell is empty");
     EpisodeData e;
     const long steps = static_cast<long>(states.size()) - 1;
     e.commands.resize(steps, static_cast<long>(xs.size()));
@@ -133,10 +140,12 @@ CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::str
     }
     out.episodes.push_back(std::move(e));
     out.ids.push_back(current);
+    out.labels.push_back(labels);
     finished.insert(current);
     commands.clear();
     states.clear();
     pending_error.clear();
+    labels.assign(label_cols.size(), "");
   };
 
   for (long line_no = 2; std::getline(in, line); ++line_no) {
@@ -157,6 +166,16 @@ CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::str
       current = id;
     } else if (!pending_error.empty()) {
       throw std::invalid_argument(pending_error);  // that command was not the episode's last
+    }
+    for (size_t c = 0; c < label_cols.size(); ++c) {
+      const std::string& value = cells[label_cols[c].index];
+      if (value.empty()) continue;
+      if (labels[c].empty())
+        labels[c] = value;
+      else if (value != labels[c])
+        throw std::invalid_argument(where + ", column '" + label_cols[c].name + "': '" + value +
+                                    "' differs from '" + labels[c] + "' earlier in episode '" + id +
+                                    "' (it must hold one value per episode)");
     }
     std::string why;
     std::vector<float> s_row, x_row;

@@ -58,7 +58,9 @@ void ForkJoin::run_impl(int tasks, void* fn, Call call) {
 }
 
 void ForkJoin::worker_loop(int index) {
-  int seen = generation_.load(std::memory_order_acquire);
+  // The generation at construction, not the one this thread first reads: run() may hand out
+  // its first call before the thread gets to run, and that call must not be missed.
+  int seen = 0;
   for (;;) {
     wait_until(generation_, [&](int g) { return g != seen; });
     seen = generation_.load(std::memory_order_acquire);

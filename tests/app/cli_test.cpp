@@ -15,9 +15,9 @@ using testing::run_mimi;
 TEST(Cli, HelpListsEverySubcommand) {
   const auto r = run_mimi("--help");
   EXPECT_EQ(r.status, 0);
-  for (const char* sub : {"pilot", "render", "bench"})
+  for (const char* sub : {"pilot", "render", "bench", "eval", "export"})
     EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
-  for (const char* sub : {"pilot", "render", "bench"}) {
+  for (const char* sub : {"pilot", "render", "bench", "eval", "export"}) {
     const auto h = run_mimi(std::string(sub) + " --help");
     EXPECT_EQ(h.status, 0) << sub;
     EXPECT_NE(h.out.find("Usage"), std::string::npos) << sub;

@@ -1,0 +1,252 @@
+#include "engine/recording_export.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <utility>
+
+#include "engine/questionnaire.h"
+
+namespace mimi {
+
+namespace {
+using Row = std::vector<std::string>;
+
+std::string optional_number(const std::optional<double>& v) {
+  return v ? csv_number(*v) : "";
+}
+
+// name_0 .. name_{width-1}
+void append_names(Row& header, const std::string& name, long width) {
+  for (long i = 0; i < width; ++i) header.push_back(name + "_" + std::to_string(i));
+}
+// v's entries, padded with empty cells to width.
+void append_vector(Row& row, const Eigen::VectorXd& v, long width) {
+  for (long i = 0; i < width; ++i) row.push_back(i < v.size() ? csv_number(v[i]) : "");
+}
+
+// A JSON value as named cells: objects and arrays become name_key and name_index columns.
+void flatten(const nlohmann::json& v, const std::string& name,
+             std::vector<std::pair<std::string, std::string>>& out) {
+  if (v.is_object()) {
+    for (const auto& [key, item] : v.items()) flatten(item, name + "_" + key, out);
+  } else if (v.is_array()) {
+    for (std::size_t i = 0; i < v.size(); ++i) flatten(v[i], name + "_" + std::to_string(i), out);
+  } else if (v.is_null()) {
+    out.emplace_back(name, "");
+  } else if (v.is_boolean()) {
+    out.emplace_back(name, v.get<bool>() ? "1" : "0");
+  } else if (v.is_number_float()) {
+    out.emplace_back(name, csv_number(v.get<double>()));
+  } else if (v.is_string()) {
+    out.emplace_back(name, v.get<std::string>());
+  } else {
+    out.emplace_back(name, v.dump());  // integers
+  }
+}
+
+// A table under construction.
+struct Table {
+  explicit Table(std::string name) : file(std::move(name)) {}
+  std::string file;
+  std::string text;
+  long rows = 0;
+  void header(const Row& names) { text += csv_line(names); }
+  void add(const Row& cells) {
+    text += csv_line(cells);
+    ++rows;
+  }
+  CsvTable done() { return {file, std::move(text), rows}; }
+};
+
+struct BlockData {
+  BlockRecord block;
+  std::vector<EpisodeRecord> episodes;  // with their steps
+};
+
+CsvTable session_table(const SessionRecord& s) {
+  std::vector<std::pair<std::string, std::string>> cells = {
+      {"task", s.task},
+      {"seed", std::to_string(s.seed)},
+      {"participant", std::to_string(s.participant)},
+      {"phase_order", s.phase_order},
+      {"status", s.status},
+      {"started_at", s.started_at},
+      {"ended_at", s.ended_at},
+      {"app_version", s.app_version}};
+  flatten(s.source, "source", cells);
+  flatten(s.config, "config", cells);
+  Row names, values;
+  for (auto& [name, value] : cells) {
+    names.push_back(name);
+    values.push_back(value);
+  }
+  Table t("session.csv");
+  t.header(names);
+  t.add(values);
+  return t.done();
+}
+
+CsvTable blocks_table(const std::vector<BlockData>& data) {
+  long params = 0;
+  for (const BlockData& d : data)
+    params = std::max(params, static_cast<long>(d.block.params.size()));
+  Row header = {"block_id", "phase", "phase_index", "acquisition"};
+  append_names(header, "params", params);
+  for (const char* name : {"predicted_mean", "predicted_std", "proposal_seconds", "mi", "mi_std",
+                           "true_reward", "wait_seconds", "episodes"})
+    header.push_back(name);
+  Table t("blocks.csv");
+  t.header(header);
+  for (const BlockData& d : data) {
+    const BlockRecord& b = d.block;
+    Row row = {std::to_string(b.id), b.phase, std::to_string(b.phase_index), b.acquisition};
+    append_vector(row, b.params, params);
+    // A block not yet scored (practice, or an aborted session's last) has empty score cells.
+    const bool scored = b.mi.has_value();
+    for (const std::string& cell :
+         {optional_number(b.predicted_mean), optional_number(b.predicted_std),
+          csv_number(b.proposal_seconds), optional_number(b.mi), optional_number(b.mi_std),
+          optional_number(b.true_reward), scored ? csv_number(b.wait_seconds) : std::string(),
+          std::to_string(d.episodes.size())})
+      row.push_back(cell);
+    t.add(row);
+  }
+  return t.done();
+}
+
+CsvTable episodes_table(const std::vector<BlockData>& data) {
+  long goal = 0, state = 0;
+  for (const BlockData& d : data)
+    for (const EpisodeRecord& e : d.episodes) {
+      goal = std::max(goal, static_cast<long>(e.goal.size()));
+      state = std::max(state, static_cast<long>(e.final_state.size()));
+    }
+  Row header = {"episode_id", "block_id", "phase", "idx", "seed"};
+  append_names(header, "goal", goal);
+  for (const char* name : {"success", "true_reward", "length"}) header.push_back(name);
+  append_names(header, "final_state", state);
+  header.push_back("started_at");
+  header.push_back("ended_at");
+  Table t("episodes.csv");
+  t.header(header);
+  for (const BlockData& d : data)
+    for (const EpisodeRecord& e : d.episodes) {
+      Row row = {std::to_string(e.id), std::to_string(e.block_id), d.block.phase,
+                 std::to_string(e.index), std::to_string(e.seed)};
+      append_vector(row, e.goal, goal);
+      row.push_back(e.success ? "1" : "0");
+      row.push_back(csv_number(e.true_reward));
+      row.push_back(std::to_string(e.length));
+      append_vector(row, e.final_state, state);
+      row.push_back(e.started_at);
+      row.push_back(e.ended_at);
+      t.add(row);
+    }
+  return t.done();
+}
+
+// One row per step, then a row holding the episode's final state (final = 1, empty command and
+// action): the per-step layout `mimi score` and `mimi eval --csv` read.
+CsvTable steps_table(const std::vector<BlockData>& data) {
+  long state = 0, command = 0, action = 0;
+  for (const BlockData& d : data)
+    for (const EpisodeRecord& e : d.episodes) {
+      state = std::max(state, static_cast<long>(e.final_state.size()));
+      for (const StepRecord& s : e.steps) {
+        state = std::max(state, static_cast<long>(s.state.size()));
+        command = std::max(command, static_cast<long>(s.command.size()));
+        action = std::max(action, static_cast<long>(s.action.size()));
+      }
+    }
+  Row header = {"episode_id", "block_id", "phase",    "episode_true_reward",
+                "t",          "final",    "wall_time"};
+  append_names(header, "state", state);
+  append_names(header, "command", command);
+  append_names(header, "action", action);
+  Table t("steps.csv");
+  t.header(header);
+  const Eigen::VectorXd none;
+  for (const BlockData& d : data)
+    for (const EpisodeRecord& e : d.episodes) {
+      const Row key = {std::to_string(e.id), std::to_string(e.block_id), d.block.phase,
+                       csv_number(e.true_reward)};
+      for (const StepRecord& s : e.steps) {
+        Row row = key;
+        row.push_back(std::to_string(s.t));
+        row.push_back("0");
+        row.push_back(csv_number(s.wall_time));
+        append_vector(row, s.state, state);
+        append_vector(row, s.command, command);
+        append_vector(row, s.action, action);
+        t.add(row);
+      }
+      Row row = key;
+      row.push_back(std::to_string(e.length));
+      row.push_back("1");
+      row.push_back("");
+      append_vector(row, e.final_state, state);
+      append_vector(row, none, command);
+      append_vector(row, none, action);
+      t.add(row);
+    }
+  return t.done();
+}
+
+// Long format, as stored: items 0..3 the Likert answers (1..7), item 4 the free text.
+CsvTable questionnaire_table(const std::vector<QuestionnaireRecord>& answers) {
+  Table t("questionnaire.csv");
+  t.header({"phase", "item", "question", "likert", "text"});
+  for (const QuestionnaireRecord& q : answers) {
+    for (std::size_t i = 0; i < q.likert.size() && i < kLikertItems.size(); ++i)
+      t.add({q.phase, std::to_string(i), kLikertItems[i], std::to_string(q.likert[i]), ""});
+    t.add({q.phase, std::to_string(kLikertItems.size()), kStrategyQuestion, "", q.text});
+  }
+  return t.done();
+}
+}  // namespace
+
+std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  char buf[32];
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);  // shortest exact round trip
+  return std::string(buf, result.ptr);
+}
+
+std::string csv_line(const std::vector<std::string>& cells) {
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (i) line += ',';
+    const std::string& c = cells[i];
+    if (c.find_first_of(",\"\r\n") == std::string::npos) {
+      line += c;
+      continue;
+    }
+    line += '"';
+    for (const char ch : c) {
+      if (ch == '"') line += '"';
+      line += ch;
+    }
+    line += '"';
+  }
+  line += '\n';
+  return line;
+}
+
+std::vector<CsvTable> export_tables(const Recorder& recorder) {
+  std::vector<BlockData> data;
+  for (BlockRecord& b : recorder.blocks()) {
+    std::vector<EpisodeRecord> episodes = recorder.episodes(b.id, true);
+    data.push_back({std::move(b), std::move(episodes)});
+  }
+  std::vector<CsvTable> out;
+  out.push_back(session_table(recorder.session()));
+  out.push_back(blocks_table(data));
+  out.push_back(episodes_table(data));
+  out.push_back(steps_table(data));
+  out.push_back(questionnaire_table(recorder.questionnaires()));
+  return out;
+}
+
+}  // namespace mimi

@@ -1,0 +1,71 @@
+// CSV cells as pandas and R read them back: quoting, exact numbers, and a hand-made recording's
+// awkward values (free text with commas, quotes and line breaks; a null; nested config).
+#include "engine/recording_export.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "support/csv_table.h"
+#include "support/run_mimi.h"
+
+namespace mimi {
+namespace {
+
+TEST(RecordingExport, CellsAreQuotedOnlyWhenNeeded) {
+  EXPECT_EQ(csv_line({"a", "b,c", "say \"hi\"", "two\nlines", ""}),
+            "a,\"b,c\",\"say \"\"hi\"\"\",\"two\nlines\",\n");
+  EXPECT_EQ(csv_line({"plain"}), "plain\n");
+}
+
+TEST(RecordingExport, NumbersReadBackExactly) {
+  for (const double v : {0.1, 1.0 / 3.0, -0.0769, 1e-300, 123456789.125, 5e-324, -0.0,
+                         std::numeric_limits<double>::max()})
+    // strtod, as pandas and R parse (std::stod refuses subnormals such as 5e-324).
+    EXPECT_EQ(std::strtod(csv_number(v).c_str(), nullptr), v) << csv_number(v);
+  EXPECT_EQ(csv_number(0.5), "0.5");
+  EXPECT_EQ(csv_number(2.0), "2");
+  EXPECT_EQ(csv_number(std::nan("")), "");
+}
+
+TEST(RecordingExport, AwkwardValuesSurviveTheTables) {
+  const auto dir = testing::scratch_dir("recording_export_awkward");
+  SessionRecord s;
+  s.task = "cursor";
+  s.config = {{"task", "cursor"}, {"practice_params", {0.25}}, {"nested", {{"on", true}}}};
+  s.seed = 18446744073709551615ull;  // the largest seed: unsigned in the table
+  s.phase_order = "BA";
+  s.source = {{"kind", "mouse"}, {"note", nullptr}};
+  s.app_version = "test";
+  Recorder r = Recorder::create((dir / "r.sqlite").string(), s);
+  const std::string text = "left, then \"up\"\nand down";
+  r.add_questionnaire({"B", {1, 7, 4, 2}, text});
+
+  const std::vector<CsvTable> tables = export_tables(r);
+  ASSERT_EQ(tables.size(), 5u);
+  EXPECT_EQ(tables[0].file, "session.csv");
+  const testing::CsvTable session = testing::parse_csv(tables[0].text);
+  ASSERT_EQ(session.rows.size(), 1u);
+  EXPECT_EQ(session.at(0, "seed"), "18446744073709551615");
+  EXPECT_EQ(session.at(0, "config_practice_params_0"), "0.25");
+  EXPECT_EQ(session.at(0, "config_nested_on"), "1");
+  EXPECT_EQ(session.at(0, "source_note"), "");
+  EXPECT_EQ(session.at(0, "ended_at"), "");  // still running
+
+  // No block yet: the tables are headers only.
+  EXPECT_EQ(tables[1].rows, 0);
+  EXPECT_EQ(testing::parse_csv(tables[3].text).header[0], "episode_id");
+
+  const testing::CsvTable answers = testing::parse_csv(tables[4].text);
+  ASSERT_EQ(answers.rows.size(), 5u);
+  EXPECT_EQ(answers.at(1, "likert"), "7");
+  EXPECT_EQ(answers.at(1, "question"),
+            "The system responded to my input in the way that I expected");
+  EXPECT_EQ(answers.at(4, "text"), text);
+  EXPECT_EQ(answers.at(4, "item"), "4");
+}
+
+}  // namespace
+}  // namespace mimi
