@@ -22,6 +22,8 @@ Subcommand add_propose_command(CLI::App& app);
 Subcommand add_sim_command(CLI::App& app);
 Subcommand add_study_command(CLI::App& app);
 Subcommand add_replay_command(CLI::App& app);
+Subcommand add_eval_command(CLI::App& app);
+Subcommand add_export_command(CLI::App& app);
 
 // Benchmarks behind `mimi bench WHAT`; each returns its JSON report.
 nlohmann::json bench_envs();
