@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
@@ -55,7 +56,11 @@ int count_bright(const cv::Mat& bgr) {  // near-white text and shapes
 }
 
 cv::Mat screenshot(const VirtualDisplay& display, const std::string& args, const std::filesystem::path& png) {
-  const auto r = run_mimi(args + " --screenshot " + png.string(), display.env());
+  auto r = run_mimi(args + " --screenshot " + png.string(), display.env());
+  if (r.status != 0) {  // seen once on a machine loaded far past its cores: say so, and try once more
+    std::fprintf(stderr, "screenshot %s: first attempt exited %d: %s\n", png.c_str(), r.status, r.err.c_str());
+    r = run_mimi(args + " --screenshot " + png.string(), display.env());
+  }
   EXPECT_EQ(r.status, 0) << r.err;
   cv::Mat img = cv::imread(png.string());
   EXPECT_FALSE(img.empty()) << png;
