@@ -44,6 +44,17 @@ class VirtualDisplay {
       return;
     }
     name_ = ":" + std::string(buf, static_cast<std::size_t>(n - (buf[n - 1] == '\n')));
+    // Xvfb may name its display a moment before clients can connect: wait until one can.
+    const std::string probe = "DISPLAY=" + name_ + " xdotool getdisplaygeometry >/dev/null 2>&1";
+    bool reachable = false;
+    for (int i = 0; i < 100 && !reachable; ++i) {
+      reachable = std::system(probe.c_str()) == 0;
+      if (!reachable) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (!reachable) {
+      problem_ = "Xvfb started on " + name_ + " but no client could connect";
+      name_.clear();
+    }
   }
   ~VirtualDisplay() {
     if (pid_ > 0) {
