@@ -22,6 +22,8 @@ struct DenseKernels {
   // Then dW = dZ in^T, db = row sums of dZ, and din = W^T dZ unless din.data is null.
   void (*backward)(ConstMatView W, ConstMatView in, ConstMatView out, MatView dout, MatView dW,
                    float* db, MatView din, bool relu);
+  // dout = 0 where out <= 0: the ReLU's gradient mask (out > 0 exactly when z > 0).
+  void (*relu_mask)(ConstMatView out, MatView dout);
 };
 
 // The fastest set this CPU runs; the environment variable MIMI_ISA=generic|avx2|avx512 overrides

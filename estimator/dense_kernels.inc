@@ -29,13 +29,21 @@ void forward(mimi::ConstMatView W_, const float* b_, mimi::ConstMatView in_, mim
     out.colwise() += b;
 }
 
+// A plain loop: the compiler turns it into a compare-and-mask for every ISA, which Eigen's
+// select() does not do without SSE4.1 (its scalar fallback once took a third of a fit).
+void relu_mask(mimi::ConstMatView out, mimi::MatView dout) {
+  const long n = out.rows * out.cols;
+  const float* o = out.data;
+  float* d = dout.data;
+  for (long i = 0; i < n; ++i) d[i] = o[i] > 0.0f ? d[i] : 0.0f;
+}
+
 void backward(mimi::ConstMatView W_, mimi::ConstMatView in_, mimi::ConstMatView out_,
               mimi::MatView dout_, mimi::MatView dW_, float* db_, mimi::MatView din_, bool relu) {
-  const ConstMat W = map(W_), in = map(in_), out = map(out_);
+  const ConstMat W = map(W_), in = map(in_);
   Mat dz = map(dout_), dW = map(dW_);
   Eigen::Map<Eigen::VectorXf> db(db_, W.rows());
-  // ReLU passes the gradient where the unit was active (out > 0 exactly when z > 0).
-  if (relu) dz = (out.array() > 0.0f).select(dz, 0.0f);
+  if (relu) relu_mask(out_, dout_);
   dW.noalias() = dz * in.transpose();
   // Column by column, not dz.rowwise().sum(): Eigen vectorises that reduction from the
   // destination's alignment on, so its rounding would depend on heap addresses.
@@ -48,5 +56,5 @@ void backward(mimi::ConstMatView W_, mimi::ConstMatView in_, mimi::ConstMatView 
 
 namespace mimi {
 extern const DenseKernels MIMI_DENSE_TABLE;
-const DenseKernels MIMI_DENSE_TABLE = {MIMI_DENSE_ISA, forward, backward};
+const DenseKernels MIMI_DENSE_TABLE = {MIMI_DENSE_ISA, forward, backward, relu_mask};
 }  // namespace mimi

@@ -93,10 +93,7 @@ void mlp_backward_to_first(const Mlp& mlp, MlpWork& w, Eigen::VectorXf& g) {
                view(layer_weights(mlp.sizes, g, l)), layer_bias(mlp.sizes, g, l).data(),
                view(w.grad[l - 1], w.cols), l + 1 < L);
   // Layer 0's ReLU mask (when it is a hidden layer), so grad[0] is dL/dz0.
-  if (L > 1) {
-    auto dz = w.grad[0].leftCols(w.cols);
-    dz = (w.act[0].leftCols(w.cols).array() > 0.0f).select(dz, 0.0f);
-  }
+  if (L > 1) k.relu_mask(cview(w.act[0], w.cols), view(w.grad[0], w.cols));
 }
 
 void mlp_backward(const Mlp& mlp, const float* input, MlpWork& w, Eigen::VectorXf& g) {
