@@ -147,8 +147,39 @@ CsvTable episodes_table(const std::vector<BlockData>& data) {
   return t.done();
 }
 
-// One row per step, then a row holding the episode's final state (final = 1, empty command and
-// action): the per-step layout `mimi score` and `mimi eval --csv` read.
+// The device columns of the steps table: every name a step's reading flattens to, in the order
+// first seen (a webcam's landmarks, distances, presence and frame; none for other devices).
+std::vector<std::string> device_columns(const std::vector<BlockData>& data) {
+  std::vector<std::string> names;
+  std::vector<std::pair<std::string, std::string>> cells;
+  for (const BlockData& d : data)
+    for (const EpisodeRecord& e : d.episodes)
+      for (const StepRecord& s : e.steps) {
+        if (s.device.is_null()) continue;
+        cells.clear();
+        flatten(s.device, "device", cells);
+        for (const auto& cell : cells)
+          if (std::find(names.begin(), names.end(), cell.first) == names.end())
+            names.push_back(cell.first);
+      }
+  return names;
+}
+
+// A step's reading in the device columns (empty cells where it has no such field).
+void append_device(Row& row, const nlohmann::json& device, const std::vector<std::string>& columns) {
+  const std::size_t first = row.size();
+  row.resize(first + columns.size());
+  if (device.is_null()) return;
+  std::vector<std::pair<std::string, std::string>> cells;
+  flatten(device, "device", cells);
+  for (auto& [name, value] : cells) {
+    const auto at = std::find(columns.begin(), columns.end(), name);
+    row[first + static_cast<std::size_t>(at - columns.begin())] = std::move(value);
+  }
+}
+
+// One row per step, then a row holding the episode's final state (final = 1, empty command,
+// action and device): the per-step layout `mimi score` and `mimi eval --csv` read.
 CsvTable steps_table(const std::vector<BlockData>& data) {
   long state = 0, command = 0, action = 0;
   for (const BlockData& d : data)
@@ -160,11 +191,13 @@ CsvTable steps_table(const std::vector<BlockData>& data) {
         action = std::max(action, static_cast<long>(s.action.size()));
       }
     }
+  const std::vector<std::string> device = device_columns(data);
   Row header = {"episode_id", "block_id", "phase",    "episode_true_reward",
                 "t",          "final",    "wall_time"};
   append_names(header, "state", state);
   append_names(header, "command", command);
   append_names(header, "action", action);
+  header.insert(header.end(), device.begin(), device.end());
   Table t("steps.csv");
   t.header(header);
   const Eigen::VectorXd none;
@@ -180,6 +213,7 @@ CsvTable steps_table(const std::vector<BlockData>& data) {
         append_vector(row, s.state, state);
         append_vector(row, s.command, command);
         append_vector(row, s.action, action);
+        append_device(row, s.device, device);
         t.add(row);
       }
       Row row = key;
@@ -189,6 +223,7 @@ CsvTable steps_table(const std::vector<BlockData>& data) {
       append_vector(row, e.final_state, state);
       append_vector(row, none, command);
       append_vector(row, none, action);
+      append_device(row, nullptr, device);
       t.add(row);
     }
   return t.done();

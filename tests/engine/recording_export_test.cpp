@@ -67,5 +67,44 @@ TEST(RecordingExport, AwkwardValuesSurviveTheTables) {
   EXPECT_EQ(answers.at(4, "item"), "4");
 }
 
+// A webcam's reading (here two fields of it) becomes columns of steps.csv; a step without one
+// (the hand was lost, or the episode's final row) leaves them empty.
+TEST(RecordingExport, DeviceReadingsBecomeStepColumns) {
+  const auto dir = testing::scratch_dir("recording_export_device");
+  SessionRecord s;
+  s.task = "lander";
+  s.app_version = "test";
+  s.phase_order = "AB";
+  Recorder r = Recorder::create((dir / "r.sqlite").string(), s);
+  BlockRecord block;
+  block.phase = "practice";
+  block.params = Eigen::VectorXd::Zero(8);
+  block.acquisition = "fixed";
+  EpisodeRecord e;
+  e.block_id = r.add_block(block);
+  e.goal = Eigen::VectorXd::Zero(1);
+  e.final_state = Eigen::VectorXd::Zero(3);
+  e.length = 2;
+  for (int t = 0; t < 2; ++t) {
+    StepRecord step;
+    step.t = t;
+    step.state = Eigen::VectorXd::Zero(3);
+    step.command = Eigen::VectorXd::Zero(4);
+    step.action = Eigen::VectorXd::Zero(2);
+    if (t == 0) step.device = {{"frame", 17}, {"distances", {0.5, 0.25}}};
+    e.steps.push_back(step);
+  }
+  r.add_episode(e);
+
+  const testing::CsvTable steps = testing::parse_csv(export_tables(r)[3].text);
+  ASSERT_EQ(steps.rows.size(), 3u);  // two steps and the final row
+  EXPECT_EQ(steps.header.back(), "device_frame");
+  EXPECT_EQ(steps.at(0, "device_distances_0"), "0.5");
+  EXPECT_EQ(steps.at(0, "device_distances_1"), "0.25");
+  EXPECT_EQ(steps.at(0, "device_frame"), "17");
+  EXPECT_EQ(steps.at(1, "device_distances_0"), "");
+  EXPECT_EQ(steps.at(2, "device_frame"), "");
+}
+
 }  // namespace
 }  // namespace mimi
