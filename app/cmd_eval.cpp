@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "app/cli_util.h"
@@ -188,6 +189,7 @@ struct Evaluation {
   Delta delta;                     // the main one
   std::vector<BlockScore> scores;  // at the main delta, one per block
   RankCorrelation rho;
+  std::optional<InterfaceReference> interface_rho;  // recordings of one task
   std::vector<ConditionSummary> conditions;
   std::vector<SweepRow> sweep;
 };
@@ -206,6 +208,7 @@ Evaluation evaluate(const std::vector<EvalBlock>& blocks, const Deltas& deltas,
   e.delta = deltas.main;
   e.scores = scores_at(deltas.main);
   e.rho = rank_correlation(blocks, e.scores);
+  e.interface_rho = interface_reference(blocks);
   e.conditions = summarize_conditions(blocks, e.scores);
   for (const Delta d : deltas.sweep) {
     const std::vector<BlockScore>& scores = scores_at(d);
@@ -309,6 +312,14 @@ void print_plain(const std::vector<EvalBlock>& blocks, const Evaluation& e) {
   rows = {{"pooled", fixed(e.rho.pooled, 3)}};
   for (const auto& [file, r] : e.rho.per_file) rows.push_back({file, fixed(r, 3)});
   print_table(rows);
+  if (e.interface_rho) {
+    std::cout << "\nspearman rho of the reward each interface predicts (the other blocks' kernel "
+                 "regression, bandwidth "
+              << e.interface_rho->bandwidth << "): what no score of the interface can beat much\n";
+    rows = {{"pooled", fixed(e.interface_rho->rho.pooled, 3)}};
+    for (const auto& [file, r] : e.interface_rho->rho.per_file) rows.push_back({file, fixed(r, 3)});
+    print_table(rows);
+  }
   std::cout << "\nconditions (mean +- standard error over blocks)\n";
   rows = {{"condition", "blocks", "mi", "true_reward"}};
   for (const ConditionSummary& c : e.conditions)
@@ -333,6 +344,10 @@ nlohmann::json report_json(const EvalOptions& o, const std::vector<EvalBlock>& b
   for (std::size_t i = 0; i < blocks.size(); ++i)
     report["blocks"].push_back(block_json(blocks[i], e.scores[i]));
   report["spearman"] = spearman_json(e.rho);
+  if (e.interface_rho) {
+    report["interface_rho"] = spearman_json(e.interface_rho->rho);
+    report["interface_rho"]["bandwidth"] = e.interface_rho->bandwidth;
+  }
   report["conditions"] = conditions_json(e.conditions);
   if (!e.sweep.empty()) {
     report["delta_sweep"] = nlohmann::json::array();

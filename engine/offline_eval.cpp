@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "engine/episode_data.h"
+#include "engine/interface.h"
 #include "engine/recorder.h"
 #include "engine/stats.h"
 #include "engine/study_config.h"
@@ -71,6 +72,8 @@ std::vector<EvalBlock> recording_blocks(const std::string& path) {
     block.phase = b.phase;
     block.phase_index = b.phase_index;
     block.condition = condition_of_phase(b.phase);
+    block.task = session.task;
+    block.params = b.params;
     block.episodes = to_episode_data(*task, episodes);
     std::vector<double> rewards;
     for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
@@ -158,25 +161,80 @@ BlockScore score_eval_block(const EvalBlock& block, Delta delta, const Estimator
   return out;
 }
 
-RankCorrelation rank_correlation(const std::vector<EvalBlock>& blocks,
-                                 const std::vector<BlockScore>& scores) {
-  std::vector<double> all_mi, all_reward;
+namespace {
+// Spearman's rho between values[i] and blocks[i]'s true reward, over the blocks with a value.
+RankCorrelation rank_against_reward(const std::vector<EvalBlock>& blocks,
+                                    const std::vector<std::optional<double>>& values) {
+  std::vector<double> all_values, all_reward;
   std::vector<std::string> files;
   std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_file;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     auto [it, added] = by_file.try_emplace(blocks[i].file);
     if (added) files.push_back(blocks[i].file);
-    if (!scores[i].mi) continue;
-    all_mi.push_back(*scores[i].mi);
+    if (!values[i]) continue;
+    all_values.push_back(*values[i]);
     all_reward.push_back(blocks[i].true_reward);
-    it->second.first.push_back(*scores[i].mi);
+    it->second.first.push_back(*values[i]);
     it->second.second.push_back(blocks[i].true_reward);
   }
   RankCorrelation out;
-  out.pooled = spearman(all_mi, all_reward);
+  out.pooled = spearman(all_values, all_reward);
   for (const std::string& f : files)
     out.per_file.emplace_back(f, spearman(by_file[f].first, by_file[f].second));
   return out;
+}
+}  // namespace
+
+RankCorrelation rank_correlation(const std::vector<EvalBlock>& blocks,
+                                 const std::vector<BlockScore>& scores) {
+  std::vector<std::optional<double>> mi;
+  for (const BlockScore& s : scores) mi.push_back(s.mi);
+  return rank_against_reward(blocks, mi);
+}
+
+std::optional<InterfaceReference> interface_reference(const std::vector<EvalBlock>& blocks) {
+  const long n = static_cast<long>(blocks.size());
+  if (n < 3 || blocks.front().task.empty()) return std::nullopt;
+  for (const EvalBlock& b : blocks)
+    if (b.task != blocks.front().task) return std::nullopt;
+  const ParamSpace space = make_task_interface(blocks.front().task)->space();
+  Eigen::MatrixXd u(space.size(), n);  // one block's interface per column
+  Eigen::VectorXd reward(n);
+  // A block is predicted from the other files' blocks only: its own file's rewards would make the
+  // prediction fall as its own reward rises (a leave-one-out mean), ranking noise against itself.
+  Eigen::MatrixXd other_file(n, n);
+  for (long i = 0; i < n; ++i) {
+    u.col(i) = space.to_unit(blocks[i].params);
+    reward[i] = blocks[i].true_reward;
+    for (long j = 0; j < n; ++j) other_file(i, j) = blocks[i].file != blocks[j].file;
+  }
+  if (other_file.sum() == 0.0) return std::nullopt;
+  // Squared distances between every pair, a periodic coordinate the shorter way round.
+  Eigen::MatrixXd d2 = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < space.size(); ++k) {
+    Eigen::ArrayXXd d = (u.row(k).transpose().replicate(1, n) - u.row(k).replicate(n, 1)).array().abs();
+    if (space.dims[k].periodic) d = d.min(1.0 - d);
+    d2.array() += d.square();
+  }
+  InterfaceReference best;
+  double best_error = INFINITY;
+  Eigen::VectorXd best_prediction;
+  for (const double h : {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0}) {
+    const Eigen::MatrixXd w = (-0.5 * d2.array() / (h * h)).exp().matrix().cwiseProduct(other_file);
+    const Eigen::VectorXd total = w.rowwise().sum();
+    if ((total.array() <= 1e-300).any()) continue;  // a block with no neighbour at this width
+    const Eigen::VectorXd prediction = (w * reward).cwiseQuotient(total);
+    const double error = (prediction - reward).squaredNorm();
+    if (error < best_error) {
+      best_error = error;
+      best.bandwidth = h;
+      best_prediction = prediction;
+    }
+  }
+  if (!std::isfinite(best_error)) return std::nullopt;
+  best.rho = rank_against_reward(
+      blocks, std::vector<std::optional<double>>(best_prediction.begin(), best_prediction.end()));
+  return best;
 }
 
 std::vector<ConditionSummary> summarize_conditions(const std::vector<EvalBlock>& blocks,

@@ -10,6 +10,7 @@
 // the base, therefore gets the very seeds, and scores, of the recording.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,6 +29,8 @@ struct EvalBlock {
   std::string phase;            // recordings: A or B; CSV: empty
   int phase_index = -1;         // recordings: the block's index within its phase
   std::string condition;  // recordings: "random" (phase A) or "mimi" (phase B); CSV: its value
+  std::string task;        // recordings: the session's task; CSV: empty
+  Eigen::VectorXd params;  // recordings: the interface's parameters; CSV: empty
   std::vector<EpisodeData> episodes;
   double true_reward = 0.0;  // the mean of its episodes' ground-truth rewards
   std::uint64_t first_seed = 0;
@@ -83,6 +86,20 @@ struct RankCorrelation {
 };
 RankCorrelation rank_correlation(const std::vector<EvalBlock>& blocks,
                                  const std::vector<BlockScore>& scores);
+
+// What rho could reach from the interface alone: the rank correlation between each block's true
+// reward and the reward its interface predicts, as if a score knew every interface's expected
+// reward. A block's prediction is a Gaussian-kernel regression on the blocks of the other files
+// (other sessions, other users) in the interface space's unit cube, periodic coordinates wrapped,
+// its bandwidth the grid value with the least squared error over all blocks. What of a block's
+// reward its interface does not predict (the episodes' goals, the user's noise and practice) no
+// score of the interface can rank. Needs recordings of one task, from at least 2 files, with at
+// least 3 blocks; nullopt otherwise.
+struct InterfaceReference {
+  double bandwidth = 0.0;  // in unit-cube lengths
+  RankCorrelation rho;
+};
+std::optional<InterfaceReference> interface_reference(const std::vector<EvalBlock>& blocks);
 
 // Means and standard errors over the blocks of one condition (pooled across files); the MI over
 // its scored blocks only. NaN where undefined (no scored block, fewer than 2 for an error).

@@ -98,6 +98,10 @@ TEST(EvalCli, TwoRecordingsArePooledAndEachNamed) {
   EXPECT_DOUBLE_EQ(j["spearman"]["pooled"].get<double>(), spearman(mi, reward));
   EXPECT_DOUBLE_EQ(j["spearman"]["per_file"][a].get<double>(), spearman(mi_a, reward_a));
   EXPECT_EQ(j["conditions"]["random"]["blocks"], 4);
+  // Two recordings of one task: the interface-only reference, per file and pooled.
+  ASSERT_TRUE(j.contains("interface_rho")) << j.dump();
+  EXPECT_EQ(j["interface_rho"]["per_file"].size(), 2u);
+  EXPECT_GT(j["interface_rho"]["bandwidth"].get<double>(), 0.0);
   // The first file's blocks score the same alone as beside another file.
   const auto alone = eval_json(a + kFast);
   for (std::size_t k = 0; k < alone["blocks"].size(); ++k)
@@ -177,6 +181,7 @@ TEST(EvalCli, CsvDatasetIsScoredPerCondition) {
   EXPECT_GT(j["blocks"][0]["mi"].get<double>(), j["blocks"][1]["mi"].get<double>() + 0.3);
   EXPECT_DOUBLE_EQ(j["spearman"]["per_file"][csv].get<double>(), 1.0);
   EXPECT_TRUE(j["conditions"]["noise"]["mi_se"].is_null());  // one block: no standard error
+  EXPECT_FALSE(j.contains("interface_rho"));  // a dataset's conditions have no parameters
 
   // With a block column each session of a condition is a block of its own.
   const auto blocks = eval_json(columns + " --block session" + kFast);

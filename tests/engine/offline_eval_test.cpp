@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <numbers>
+
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -97,6 +100,8 @@ TEST(OfflineEval, RecordingBlocksAreTheCompleteBlocksOfPhasesAAndB) {
     EXPECT_EQ(b.episodes[0].commands.rows(), 40);
     EXPECT_EQ(b.episodes[0].states.rows(), 41);  // the final state last
     EXPECT_FLOAT_EQ(b.episodes[0].states(0, 0), 0.5f);
+    EXPECT_EQ(b.task, "cursor");
+    EXPECT_EQ(b.params.size(), 1);
   }
   EXPECT_EQ(blocks[0].phase_index, 0);
   EXPECT_EQ(blocks[3].phase_index, 1);
@@ -270,6 +275,51 @@ TEST(OfflineEval, RankCorrelationPerFileAndPooledOverScoredBlocks) {
   EXPECT_EQ(c[1].condition, "B");
   EXPECT_NEAR(c[1].mi, 0.2, 1e-12);
   EXPECT_TRUE(std::isnan(rank_correlation({blocks[0]}, {scores[0]}).pooled));
+}
+
+// Cursor blocks at rotations around the circle, in two files, with a reward set by reward_of.
+std::vector<EvalBlock> rotation_blocks(const std::function<double(double, int)>& reward_of) {
+  std::vector<EvalBlock> blocks;
+  for (int i = 0; i < 60; ++i) {
+    const double theta = std::fmod(0.05 + 2.0 * std::numbers::pi * i / 60.0, 2.0 * std::numbers::pi);
+    EvalBlock b = labelled(i % 2 ? "f1" : "f2", "A", reward_of(theta, i));
+    b.task = "cursor";
+    b.params = Eigen::VectorXd::Constant(1, theta);
+    blocks.push_back(b);
+  }
+  return blocks;
+}
+
+TEST(OfflineEval, InterfaceReferenceRanksWhatTheInterfaceExplains) {
+  // A reward that is a smooth function of the rotation, best at 0 and 2 pi: the other blocks
+  // predict every block's, across the wrap-around too.
+  const auto smooth = interface_reference(rotation_blocks([](double t, int) { return std::cos(t); }));
+  ASSERT_TRUE(smooth.has_value());
+  EXPECT_GT(smooth->rho.pooled, 0.95);
+  ASSERT_EQ(smooth->rho.per_file.size(), 2u);
+  EXPECT_GT(smooth->rho.per_file[0].second, 0.95);
+  EXPECT_GT(smooth->bandwidth, 0.0);
+  // A reward the rotation says nothing of (seeded noise): nothing to rank by.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise;
+  const auto luck = interface_reference(rotation_blocks([&](double, int) { return noise(rng); }));
+  ASSERT_TRUE(luck.has_value());
+  EXPECT_LT(std::abs(luck->rho.pooled), 0.35);
+  for (const auto& [file, rho] : luck->rho.per_file) EXPECT_LT(std::abs(rho), 0.4) << file;
+
+  // Without interfaces (a CSV dataset), from one file, with mixed tasks, or with too few blocks:
+  // no reference.
+  std::vector<EvalBlock> csv = {labelled("d", "x", 1), labelled("d", "y", 2), labelled("d", "z", 3)};
+  EXPECT_FALSE(interface_reference(csv).has_value());
+  std::vector<EvalBlock> one_file = rotation_blocks([](double t, int) { return t; });
+  for (EvalBlock& b : one_file) b.file = "f1";
+  EXPECT_FALSE(interface_reference(one_file).has_value());
+  std::vector<EvalBlock> mixed = rotation_blocks([](double t, int) { return t; });
+  mixed[3].task = "lander";
+  mixed[3].params = Eigen::VectorXd::Zero(8);
+  EXPECT_FALSE(interface_reference(mixed).has_value());
+  mixed.resize(2);
+  EXPECT_FALSE(interface_reference(mixed).has_value());
 }
 
 }  // namespace
