@@ -212,7 +212,8 @@ std::optional<InterfaceReference> interface_reference(const std::vector<EvalBloc
   // Squared distances between every pair, a periodic coordinate the shorter way round.
   Eigen::MatrixXd d2 = Eigen::MatrixXd::Zero(n, n);
   for (int k = 0; k < space.size(); ++k) {
-    Eigen::ArrayXXd d = (u.row(k).transpose().replicate(1, n) - u.row(k).replicate(n, 1)).array().abs();
+    Eigen::ArrayXXd d =
+        (u.row(k).transpose().replicate(1, n) - u.row(k).replicate(n, 1)).array().abs();
     if (space.dims[k].periodic) d = d.min(1.0 - d);
     d2.array() += d.square();
   }

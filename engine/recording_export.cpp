@@ -166,7 +166,8 @@ std::vector<std::string> device_columns(const std::vector<BlockData>& data) {
 }
 
 // A step's reading in the device columns (empty cells where it has no such field).
-void append_device(Row& row, const nlohmann::json& device, const std::vector<std::string>& columns) {
+void append_device(Row& row, const nlohmann::json& device,
+                   const std::vector<std::string>& columns) {
   const std::size_t first = row.size();
   row.resize(first + columns.size());
   if (device.is_null()) return;

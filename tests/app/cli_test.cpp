@@ -15,9 +15,10 @@ using testing::run_mimi;
 TEST(Cli, HelpListsEverySubcommand) {
   const auto r = run_mimi("--help");
   EXPECT_EQ(r.status, 0);
-  for (const char* sub : {"pilot", "render", "bench", "eval", "export"})
-    EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
-  for (const char* sub : {"pilot", "render", "bench", "eval", "export"}) {
+  const char* subcommands[] = {"pilot", "render", "bench", "score",  "propose", "sim",
+                               "study", "replay", "eval",  "export", "hands"};
+  for (const char* sub : subcommands) EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
+  for (const char* sub : subcommands) {
     const auto h = run_mimi(std::string(sub) + " --help");
     EXPECT_EQ(h.status, 0) << sub;
     EXPECT_NE(h.out.find("Usage"), std::string::npos) << sub;
@@ -40,11 +41,13 @@ TEST(Cli, PilotPrintsOneJsonObject) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(count_lines(r.out), 1);
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"episodes", "mean_return", "success_rate", "crash_rate", "steps_per_second"})
+  for (const char* key :
+       {"episodes", "mean_return", "success_rate", "crash_rate", "steps_per_second"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["episodes"], 5);
   // Seeded: the same command gives the same returns.
-  const auto again = nlohmann::json::parse(run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json").out);
+  const auto again = nlohmann::json::parse(
+      run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json").out);
   EXPECT_EQ(j["mean_return"], again["mean_return"]);
 }
 
@@ -68,7 +71,9 @@ TEST(Cli, RenderWritesAPng) {
   EXPECT_FALSE(std::filesystem::exists(png + ".part"));
 
   const auto cursor = (dir / "cursor.png").string();
-  ASSERT_EQ(run_mimi("render --task cursor --steps 5 --width 300 --height 300 --out " + cursor).status, 0);
+  ASSERT_EQ(
+      run_mimi("render --task cursor --steps 5 --width 300 --height 300 --out " + cursor).status,
+      0);
   EXPECT_EQ(cv::imread(cursor).cols, 300);
 }
 

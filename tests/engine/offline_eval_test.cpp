@@ -4,11 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <functional>
-#include <numbers>
-
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <numbers>
 #include <random>
 
 #include "engine/recorder.h"
@@ -281,7 +280,8 @@ TEST(OfflineEval, RankCorrelationPerFileAndPooledOverScoredBlocks) {
 std::vector<EvalBlock> rotation_blocks(const std::function<double(double, int)>& reward_of) {
   std::vector<EvalBlock> blocks;
   for (int i = 0; i < 60; ++i) {
-    const double theta = std::fmod(0.05 + 2.0 * std::numbers::pi * i / 60.0, 2.0 * std::numbers::pi);
+    const double theta =
+        std::fmod(0.05 + 2.0 * std::numbers::pi * i / 60.0, 2.0 * std::numbers::pi);
     EvalBlock b = labelled(i % 2 ? "f1" : "f2", "A", reward_of(theta, i));
     b.task = "cursor";
     b.params = Eigen::VectorXd::Constant(1, theta);
@@ -293,7 +293,8 @@ std::vector<EvalBlock> rotation_blocks(const std::function<double(double, int)>&
 TEST(OfflineEval, InterfaceReferenceRanksWhatTheInterfaceExplains) {
   // A reward that is a smooth function of the rotation, best at 0 and 2 pi: the other blocks
   // predict every block's, across the wrap-around too.
-  const auto smooth = interface_reference(rotation_blocks([](double t, int) { return std::cos(t); }));
+  const auto smooth =
+      interface_reference(rotation_blocks([](double t, int) { return std::cos(t); }));
   ASSERT_TRUE(smooth.has_value());
   EXPECT_GT(smooth->rho.pooled, 0.95);
   ASSERT_EQ(smooth->rho.per_file.size(), 2u);
@@ -309,7 +310,8 @@ TEST(OfflineEval, InterfaceReferenceRanksWhatTheInterfaceExplains) {
 
   // Without interfaces (a CSV dataset), from one file, with mixed tasks, or with too few blocks:
   // no reference.
-  std::vector<EvalBlock> csv = {labelled("d", "x", 1), labelled("d", "y", 2), labelled("d", "z", 3)};
+  std::vector<EvalBlock> csv = {labelled("d", "x", 1), labelled("d", "y", 2),
+                                labelled("d", "z", 3)};
   EXPECT_FALSE(interface_reference(csv).has_value());
   std::vector<EvalBlock> one_file = rotation_blocks([](double t, int) { return t; });
   for (EvalBlock& b : one_file) b.file = "f1";
