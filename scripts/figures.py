@@ -9,6 +9,7 @@ Writes, as PNG and PDF, into DIR:
                        and the oracle, mean and standard error across recordings
   mi_vs_episodes       the MI score of MIMI's interfaces by episode against random interfaces'
   mi_vs_reward         every block's MI score against its true reward, Spearman's rho in the title
+                       (and, with --eval, the rho the interfaces alone explain: interface_rho)
   final_theta          (cursor) polar histogram of the last MIMI interface's rotation across
                        recordings, with the simulated users' intuitive angles
   final_params         (lander) the last MIMI interface's 2x4 matrix, averaged across recordings
@@ -120,7 +121,8 @@ def load_trajectories(path, block_id):
 
 
 def apply_eval(recordings, eval_path):
-    """Replaces the recorded MI of each block by the score `mimi eval --json` gave it."""
+    """Replaces the recorded MI of each block by the score `mimi eval --json` gave it. Returns
+    the report's pooled interface_rho (what the interfaces alone explain), or None."""
     try:
         with open(eval_path) as f:
             report = json.load(f)
@@ -145,6 +147,8 @@ def apply_eval(recordings, eval_path):
     if missing:
         print(f"figures: warning: --eval {eval_path} has no score for {missing} blocks; "
               f"their recorded MI is used", file=sys.stderr)
+    reference = report.get("interface_rho")
+    return reference.get("pooled") if isinstance(reference, dict) else None
 
 
 # ---- what the figures show -------------------------------------------------------------------
@@ -298,7 +302,7 @@ def draw_mi_vs_episodes(plt, np, recordings, out_dir):
     plt.close(fig)
 
 
-def draw_mi_vs_reward(plt, np, stats, recordings, oracle, out_dir):
+def draw_mi_vs_reward(plt, np, stats, recordings, oracle, interface_rho, out_dir):
     fig, ax = plt.subplots(figsize=(6.2, 4.8))
     points = {"A": ([], []), "B": ([], [])}
     for rec in recordings:
@@ -325,7 +329,9 @@ def draw_mi_vs_reward(plt, np, stats, recordings, oracle, out_dir):
     ax.set_xlabel("MI score of the block (nats)")
     ax.set_ylabel(f"{reward_label(recordings[0]['task'])} of the block")
     reward_axis(ax, recordings[0]["task"])
-    ax.set_title(f"MI vs ground truth: Spearman \u03c1 = {rho_text}\n"
+    # mimi eval's interface_rho: the rho a score knowing each interface's expected reward reaches.
+    reference = "" if interface_rho is None else f"; interface alone \u03c1 = {interface_rho:.2f}"
+    ax.set_title(f"MI vs ground truth: Spearman \u03c1 = {rho_text}{reference}\n"
                  f"({len(mi)} blocks, {sessions_label(len(recordings))})")
     ax.legend(loc="best")
     save(fig, out_dir, "mi_vs_reward")
@@ -473,8 +479,7 @@ def main(argv):
     if not 0 <= args.trajectory_session < len(recordings):
         raise BadInput(f"--trajectory-session {args.trajectory_session}: there are "
                        f"{len(recordings)} recordings")
-    if args.eval:
-        apply_eval(recordings, args.eval)
+    interface_rho = apply_eval(recordings, args.eval) if args.eval else None
     oracle = args.oracle if args.oracle is not None else ORACLE_REWARD.get(tasks[0])
     plt, np, stats = import_plotting()  # after the checks on the input, which then fail fast
     try:
@@ -484,7 +489,7 @@ def main(argv):
     style(plt)
     draw_reward_vs_episodes(plt, np, recordings, oracle, args.out)
     draw_mi_vs_episodes(plt, np, recordings, args.out)
-    draw_mi_vs_reward(plt, np, stats, recordings, oracle, args.out)
+    draw_mi_vs_reward(plt, np, stats, recordings, oracle, interface_rho, args.out)
     if tasks[0] == "lander":
         draw_final_params(plt, np, recordings, args.out)
     else:
