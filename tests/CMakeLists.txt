@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+# The suites' CLI tests run the mimi executable, so it is built first. The TSan build runs only
+# in-process threaded tests and turns this off, sparing a sanitized build of the whole app.
+option(MIMI_TESTS_NEED_CLI "Build the mimi executable before the test suites" ON)
+
 # One test executable per library: tests/<lib>/*_test.cpp -> <lib>_tests.
 function(mimi_add_test_suite lib)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
@@ -13,7 +17,9 @@ function(mimi_add_test_suite lib)
     MIMI_BINARY="$<TARGET_FILE:mimi>"
     MIMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MIMI_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/testdata")
-  add_dependencies(${lib}_tests mimi)
+  if(MIMI_TESTS_NEED_CLI)
+    add_dependencies(${lib}_tests mimi)
+  endif()
   gtest_discover_tests(${lib}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${lib})
 endfunction()
 
