@@ -295,6 +295,13 @@ void print_table(const std::vector<std::vector<std::string>>& rows) {
   }
 }
 
+// Pooled, then one row per file.
+void print_rho(const RankCorrelation& rho) {
+  std::vector<std::vector<std::string>> rows = {{"pooled", fixed(rho.pooled, 3)}};
+  for (const auto& [file, r] : rho.per_file) rows.push_back({file, fixed(r, 3)});
+  print_table(rows);
+}
+
 void print_plain(const std::vector<EvalBlock>& blocks, const Evaluation& e) {
   std::vector<std::vector<std::string>> rows = {
       {"file", "block", "condition", "episodes", "mi", "mi_std", "true_reward"}};
@@ -309,16 +316,12 @@ void print_plain(const std::vector<EvalBlock>& blocks, const Evaluation& e) {
   }
   print_table(rows);
   std::cout << "\nspearman rho (mi vs true reward)\n";
-  rows = {{"pooled", fixed(e.rho.pooled, 3)}};
-  for (const auto& [file, r] : e.rho.per_file) rows.push_back({file, fixed(r, 3)});
-  print_table(rows);
+  print_rho(e.rho);
   if (e.interface_rho) {
     std::cout << "\nspearman rho of the reward each interface predicts (the other blocks' kernel "
                  "regression, bandwidth "
               << e.interface_rho->bandwidth << "): what no score of the interface can beat much\n";
-    rows = {{"pooled", fixed(e.interface_rho->rho.pooled, 3)}};
-    for (const auto& [file, r] : e.interface_rho->rho.per_file) rows.push_back({file, fixed(r, 3)});
-    print_table(rows);
+    print_rho(e.interface_rho->rho);
   }
   std::cout << "\nconditions (mean +- standard error over blocks)\n";
   rows = {{"condition", "blocks", "mi", "true_reward"}};

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 
 #include "engine/questionnaire.h"
@@ -148,9 +149,16 @@ CsvTable episodes_table(const std::vector<BlockData>& data) {
 }
 
 // The device columns of the steps table: every name a step's reading flattens to, in the order
-// first seen (a webcam's landmarks, distances, presence and frame; none for other devices).
-std::vector<std::string> device_columns(const std::vector<BlockData>& data) {
+// first seen (a webcam's landmarks, distances, presence and frame; none for other devices), and
+// each name's position among them. Readings are flattened again per row rather than kept: a long
+// webcam session holds millions of cells.
+struct DeviceColumns {
   std::vector<std::string> names;
+  std::unordered_map<std::string, std::size_t> index;
+};
+
+DeviceColumns device_columns(const std::vector<BlockData>& data) {
+  DeviceColumns columns;
   std::vector<std::pair<std::string, std::string>> cells;
   for (const BlockData& d : data)
     for (const EpisodeRecord& e : d.episodes)
@@ -159,24 +167,20 @@ std::vector<std::string> device_columns(const std::vector<BlockData>& data) {
         cells.clear();
         flatten(s.device, "device", cells);
         for (const auto& cell : cells)
-          if (std::find(names.begin(), names.end(), cell.first) == names.end())
-            names.push_back(cell.first);
+          if (columns.index.try_emplace(cell.first, columns.names.size()).second)
+            columns.names.push_back(cell.first);
       }
-  return names;
+  return columns;
 }
 
 // A step's reading in the device columns (empty cells where it has no such field).
-void append_device(Row& row, const nlohmann::json& device,
-                   const std::vector<std::string>& columns) {
+void append_device(Row& row, const nlohmann::json& device, const DeviceColumns& columns) {
   const std::size_t first = row.size();
-  row.resize(first + columns.size());
+  row.resize(first + columns.names.size());
   if (device.is_null()) return;
   std::vector<std::pair<std::string, std::string>> cells;
   flatten(device, "device", cells);
-  for (auto& [name, value] : cells) {
-    const auto at = std::find(columns.begin(), columns.end(), name);
-    row[first + static_cast<std::size_t>(at - columns.begin())] = std::move(value);
-  }
+  for (auto& [name, value] : cells) row[first + columns.index.at(name)] = std::move(value);
 }
 
 // One row per step, then a row holding the episode's final state (final = 1, empty command,
@@ -192,13 +196,13 @@ CsvTable steps_table(const std::vector<BlockData>& data) {
         action = std::max(action, static_cast<long>(s.action.size()));
       }
     }
-  const std::vector<std::string> device = device_columns(data);
+  const DeviceColumns device = device_columns(data);
   Row header = {"episode_id", "block_id", "phase",    "episode_true_reward",
                 "t",          "final",    "wall_time"};
   append_names(header, "state", state);
   append_names(header, "command", command);
   append_names(header, "action", action);
-  header.insert(header.end(), device.begin(), device.end());
+  header.insert(header.end(), device.names.begin(), device.names.end());
   Table t("steps.csv");
   t.header(header);
   const Eigen::VectorXd none;
