@@ -209,6 +209,11 @@ Evaluation evaluate(const std::vector<EvalBlock>& blocks, const Deltas& deltas,
   e.scores = scores_at(deltas.main);
   e.rho = rank_correlation(blocks, e.scores);
   e.interface_rho = interface_reference(blocks);
+  // Each block is predicted from the other files' blocks alone: with few files the regression
+  // has too little to go on (two sessions gave -0.29 where ten gave 0.56).
+  if (e.interface_rho && e.interface_rho->rho.per_file.size() < 5)
+    spdlog::warn("interface_rho rests on {} files; with fewer than 5 sessions it is mostly noise",
+                 e.interface_rho->rho.per_file.size());
   e.conditions = summarize_conditions(blocks, e.scores);
   for (const Delta d : deltas.sweep) {
     const std::vector<BlockScore>& scores = scores_at(d);
@@ -249,9 +254,14 @@ nlohmann::json block_json(const EvalBlock& b, const BlockScore& s) {
 }
 
 nlohmann::json spearman_json(const RankCorrelation& r) {
-  nlohmann::json per_file = nlohmann::json::object();
-  for (const auto& [file, rho] : r.per_file) per_file[file] = number(rho);
-  return {{"pooled", number(r.pooled)}, {"per_file", per_file}};
+  const auto by_name = [](const std::vector<std::pair<std::string, double>>& rows) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [name, rho] : rows) out[name] = number(rho);
+    return out;
+  };
+  return {{"pooled", number(r.pooled)},
+          {"per_condition", by_name(r.per_condition)},
+          {"per_file", by_name(r.per_file)}};
 }
 
 nlohmann::json conditions_json(const std::vector<ConditionSummary>& conditions) {
@@ -295,9 +305,11 @@ void print_table(const std::vector<std::vector<std::string>>& rows) {
   }
 }
 
-// Pooled, then one row per file.
+// Pooled, then one row per condition (files pooled), then one per file.
 void print_rho(const RankCorrelation& rho) {
   std::vector<std::vector<std::string>> rows = {{"pooled", fixed(rho.pooled, 3)}};
+  for (const auto& [condition, r] : rho.per_condition)
+    rows.push_back({"condition " + condition, fixed(r, 3)});
   for (const auto& [file, r] : rho.per_file) rows.push_back({file, fixed(r, 3)});
   print_table(rows);
 }

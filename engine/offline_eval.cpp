@@ -165,22 +165,36 @@ namespace {
 // Spearman's rho between values[i] and blocks[i]'s true reward, over the blocks with a value.
 RankCorrelation rank_against_reward(const std::vector<EvalBlock>& blocks,
                                     const std::vector<std::optional<double>>& values) {
-  std::vector<double> all_values, all_reward;
-  std::vector<std::string> files;
-  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_file;
+  // Groups in the order they first appear, each with its (value, reward) pairs.
+  struct Groups {
+    std::vector<std::string> order;
+    std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> pairs;
+    void add(const std::string& key, const std::optional<double>& value, double reward) {
+      auto [it, added] = pairs.try_emplace(key);
+      if (added) order.push_back(key);
+      if (!value) return;
+      it->second.first.push_back(*value);
+      it->second.second.push_back(reward);
+    }
+    std::vector<std::pair<std::string, double>> rho() const {
+      std::vector<std::pair<std::string, double>> out;
+      for (const std::string& key : order) {
+        const auto& [v, r] = pairs.at(key);
+        out.emplace_back(key, spearman(v, r));
+      }
+      return out;
+    }
+  };
+  Groups all, by_condition, by_file;  // all: one group
   for (std::size_t i = 0; i < blocks.size(); ++i) {
-    auto [it, added] = by_file.try_emplace(blocks[i].file);
-    if (added) files.push_back(blocks[i].file);
-    if (!values[i]) continue;
-    all_values.push_back(*values[i]);
-    all_reward.push_back(blocks[i].true_reward);
-    it->second.first.push_back(*values[i]);
-    it->second.second.push_back(blocks[i].true_reward);
+    all.add("", values[i], blocks[i].true_reward);
+    by_condition.add(blocks[i].condition, values[i], blocks[i].true_reward);
+    by_file.add(blocks[i].file, values[i], blocks[i].true_reward);
   }
   RankCorrelation out;
-  out.pooled = spearman(all_values, all_reward);
-  for (const std::string& f : files)
-    out.per_file.emplace_back(f, spearman(by_file[f].first, by_file[f].second));
+  out.pooled = spearman(all.pairs[""].first, all.pairs[""].second);
+  out.per_condition = by_condition.rho();
+  out.per_file = by_file.rho();
   return out;
 }
 }  // namespace

@@ -79,9 +79,12 @@ BlockScore score_eval_block(const EvalBlock& block, Delta delta, const Estimator
                             int seeds, int threads);
 
 // Spearman's rho between the blocks' MI scores and true rewards, over the scored blocks: of every
-// file pooled, and of each file (in the order the files first appear). NaN where undefined.
+// file pooled, of each condition with the files pooled (the paper's 0.87 is the "mimi" one: the
+// phase-B blocks of its 12 participants), and of each file; conditions and files in the order
+// they first appear. NaN where undefined.
 struct RankCorrelation {
   double pooled = 0.0;
+  std::vector<std::pair<std::string, double>> per_condition;
   std::vector<std::pair<std::string, double>> per_file;
 };
 RankCorrelation rank_correlation(const std::vector<EvalBlock>& blocks,

@@ -86,10 +86,14 @@ TEST(EvalCli, TwoRecordingsArePooledAndEachNamed) {
   const auto j = eval_json(a + " " + b + kFast);
   ASSERT_EQ(j["blocks"].size(), 10u);
   EXPECT_EQ(j["spearman"]["per_file"].size(), 2u);
-  std::vector<double> mi, reward, mi_a, reward_a;
+  std::vector<double> mi, reward, mi_a, reward_a, mi_b_phase, reward_b_phase;
   for (const auto& row : j["blocks"]) {
     mi.push_back(row["mi"]);
     reward.push_back(row["true_reward"]);
+    if (row["phase"] == "B") {
+      mi_b_phase.push_back(row["mi"]);
+      reward_b_phase.push_back(row["true_reward"]);
+    }
     if (row["file"] == a) {
       mi_a.push_back(row["mi"]);
       reward_a.push_back(row["true_reward"]);
@@ -97,11 +101,20 @@ TEST(EvalCli, TwoRecordingsArePooledAndEachNamed) {
   }
   EXPECT_DOUBLE_EQ(j["spearman"]["pooled"].get<double>(), spearman(mi, reward));
   EXPECT_DOUBLE_EQ(j["spearman"]["per_file"][a].get<double>(), spearman(mi_a, reward_a));
+  // The paper's figure: phase B's blocks of every participant pooled.
+  EXPECT_DOUBLE_EQ(j["spearman"]["per_condition"]["mimi"].get<double>(),
+                   spearman(mi_b_phase, reward_b_phase));
+  EXPECT_TRUE(j["spearman"]["per_condition"].contains("random"));
   EXPECT_EQ(j["conditions"]["random"]["blocks"], 4);
   // Two recordings of one task: the interface-only reference, per file and pooled.
   ASSERT_TRUE(j.contains("interface_rho")) << j.dump();
   EXPECT_EQ(j["interface_rho"]["per_file"].size(), 2u);
   EXPECT_GT(j["interface_rho"]["bandwidth"].get<double>(), 0.0);
+  // Plain text names each condition's rho; two files are too few for the interface reference.
+  const auto plain = run_mimi("eval " + a + " " + b + " --seeds 1 --steps 10");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_NE(plain.out.find("condition mimi"), std::string::npos) << plain.out;
+  EXPECT_NE(plain.err.find("interface_rho rests on 2 files"), std::string::npos) << plain.err;
   // The first file's blocks score the same alone as beside another file.
   const auto alone = eval_json(a + kFast);
   for (std::size_t k = 0; k < alone["blocks"].size(); ++k)

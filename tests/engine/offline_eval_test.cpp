@@ -262,6 +262,13 @@ TEST(OfflineEval, RankCorrelationPerFileAndPooledOverScoredBlocks) {
   // Pooled over five blocks: mi ranks 1.5 3.5 5 1.5 3.5, reward ranks 1 2.5 4.5 4.5 2.5, whose
   // Pearson correlation is 3.25 / 9 (scipy.stats.spearmanr agrees).
   EXPECT_NEAR(r.pooled, 3.25 / 9.0, 1e-12);
+  // Per condition, the files pooled: A has two scored blocks, B three (mi ranks 3 1 2 against
+  // reward ranks 2.5 2.5 1: uncorrelated).
+  ASSERT_EQ(r.per_condition.size(), 2u);
+  EXPECT_EQ(r.per_condition[0].first, "A");
+  EXPECT_DOUBLE_EQ(r.per_condition[0].second, 1.0);
+  EXPECT_EQ(r.per_condition[1].first, "B");
+  EXPECT_NEAR(r.per_condition[1].second, 0.0, 1e-12);
 
   const std::vector<ConditionSummary> c = summarize_conditions(blocks, scores);
   ASSERT_EQ(c.size(), 2u);
