@@ -28,7 +28,7 @@ struct EvalBlock {
   std::optional<int> block_id;  // recordings only
   std::string phase;            // recordings: A or B; CSV: empty
   int phase_index = -1;         // recordings: the block's index within its phase
-  std::string condition;  // recordings: "random" (phase A) or "mimi" (phase B); CSV: its value
+  std::string condition;   // recordings: "random" (phase A) or "mimi" (phase B); CSV: its value
   std::string task;        // recordings: the session's task; CSV: empty
   Eigen::VectorXd params;  // recordings: the interface's parameters; CSV: empty
   std::vector<EpisodeData> episodes;
