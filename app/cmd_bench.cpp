@@ -26,7 +26,8 @@ const std::map<std::string, std::function<nlohmann::json()>>& benchmarks() {
 
 Subcommand add_bench_command(CLI::App& app) {
   auto opts = std::make_shared<BenchOptions>();
-  CLI::App* sub = app.add_subcommand("bench", "Measure performance: mimi bench envs|estimator|optimizer|hands");
+  CLI::App* sub =
+      app.add_subcommand("bench", "Measure performance: mimi bench envs|estimator|optimizer|hands");
   std::vector<std::string> names;
   for (const auto& [name, fn] : benchmarks()) names.push_back(name);
   sub->add_option("what", opts->what, "Which benchmark to run")

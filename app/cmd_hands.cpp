@@ -51,7 +51,8 @@ void require_file(const std::string& flag, const std::string& path) {
 
 int run_image(const HandsOptions& o) {
   require_file("--image", o.image);
-  const vision::HandTrackerOptions options = tracker_options(o, false);  // the flags before the file's content
+  const vision::HandTrackerOptions options =
+      tracker_options(o, false);  // the flags before the file's content
   const cv::Mat image = cv::imread(o.image, cv::IMREAD_COLOR);
   if (image.empty()) throw UsageError("--image " + o.image + ": not an image OpenCV can read");
   vision::HandTracker tracker(options);

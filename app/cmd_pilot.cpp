@@ -43,11 +43,14 @@ PilotSummary fly_cursor_oracle(int episodes, std::uint64_t seed) {
 Subcommand add_pilot_command(CLI::App& app) {
   auto opts = std::make_shared<PilotOptions>();
   CLI::App* sub = app.add_subcommand(
-      "pilot", "Fly the scripted pilot: gym's heuristic on the lander, straight-to-target on the cursor");
-  sub->add_option("--task", opts->task, "cursor or lander")->check(CLI::IsMember({"cursor", "lander"}));
+      "pilot",
+      "Fly the scripted pilot: gym's heuristic on the lander, straight-to-target on the cursor");
+  sub->add_option("--task", opts->task, "cursor or lander")
+      ->check(CLI::IsMember({"cursor", "lander"}));
   sub->add_option("--pad", opts->pad, "Lander pad: center (gym) or random (the paper)")
       ->check(CLI::IsMember({"center", "random"}));
-  sub->add_option("--episodes", opts->episodes, "Number of episodes")->check(CLI::Range(1, 1000000));
+  sub->add_option("--episodes", opts->episodes, "Number of episodes")
+      ->check(CLI::Range(1, 1000000));
   sub->add_option("--seed", opts->seed, "Seed of the first episode (then seed+1, ...)");
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");
   return {sub, [opts] {
@@ -55,8 +58,9 @@ Subcommand add_pilot_command(CLI::App& app) {
             const PilotSummary summary =
                 opts->task == "cursor"
                     ? fly_cursor_oracle(opts->episodes, opts->seed)
-                    : fly_lander_pilot(opts->pad == "center" ? PadPlacement::kCenter : PadPlacement::kRandom,
-                                       opts->episodes, opts->seed);
+                    : fly_lander_pilot(
+                          opts->pad == "center" ? PadPlacement::kCenter : PadPlacement::kRandom,
+                          opts->episodes, opts->seed);
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             print_report({{"task", opts->task},

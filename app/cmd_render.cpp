@@ -37,8 +37,7 @@ Scene cursor_frame(const RenderOptions& o, int* steps_taken) {
 Scene lander_frame(const RenderOptions& o, int* steps_taken) {
   LunarLander env(LanderConfig{PadPlacement::kRandom, 500});
   env.reset(o.seed);
-  while (env.steps() < o.steps && !env.done())
-    env.step(lander_pilot_action(env));
+  while (env.steps() < o.steps && !env.done()) env.step(lander_pilot_action(env));
   *steps_taken = env.steps();
   return env.scene();
 }
@@ -47,10 +46,13 @@ Scene lander_frame(const RenderOptions& o, int* steps_taken) {
 Subcommand add_render_command(CLI::App& app) {
   auto opts = std::make_shared<RenderOptions>();
   CLI::App* sub = app.add_subcommand(
-      "render", "Write the frame after N steps of the pilot (lander) or a straight-to-target cursor");
-  sub->add_option("--task", opts->task, "cursor or lander")->check(CLI::IsMember({"cursor", "lander"}));
+      "render",
+      "Write the frame after N steps of the pilot (lander) or a straight-to-target cursor");
+  sub->add_option("--task", opts->task, "cursor or lander")
+      ->check(CLI::IsMember({"cursor", "lander"}));
   sub->add_option("--seed", opts->seed, "Episode seed");
-  sub->add_option("--steps", opts->steps, "Steps to take before the frame")->check(CLI::Range(0, 100000));
+  sub->add_option("--steps", opts->steps, "Steps to take before the frame")
+      ->check(CLI::Range(0, 100000));
   sub->add_option("--out", opts->out, "Output image (.png)")->required();
   sub->add_option("--width", opts->width, "Image width in pixels")->check(CLI::Range(16, 8192));
   sub->add_option("--height", opts->height, "Image height in pixels")->check(CLI::Range(16, 8192));
@@ -65,8 +67,8 @@ Subcommand add_render_command(CLI::App& app) {
             std::vector<unsigned char> png;
             cv::imencode(".png", rasterize_scene(scene, opts->width, opts->height), png);
             write_file_atomically(opts->out, std::string(png.begin(), png.end()));
-            spdlog::info("wrote {} ({} after {} steps, seed {})", opts->out, opts->task, steps_taken,
-                         opts->seed);
+            spdlog::info("wrote {} ({} after {} steps, seed {})", opts->out, opts->task,
+                         steps_taken, opts->seed);
             return 0;
           }};
 }

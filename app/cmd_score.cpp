@@ -47,8 +47,8 @@ int run_score(const ScoreOptions& o) {
     for (size_t k = 0; k < r.fits.size(); ++k)
       if (r.fits[k].status == FitStatus::diverged) {
         std::cerr << "mimi score: error: the estimator diverged for " << r.diverged << " of "
-                  << o.seeds << " seeds (first: seed " << o.seed + k << ", "
-                  << r.fits[k].message << ")\n";
+                  << o.seeds << " seeds (first: seed " << o.seed + k << ", " << r.fits[k].message
+                  << ")\n";
         break;
       }
     return 1;
@@ -69,8 +69,9 @@ int run_score(const ScoreOptions& o) {
 Subcommand add_score_command(CLI::App& app) {
   auto opts = std::make_shared<ScoreOptions>();
   CLI::App* sub = app.add_subcommand(
-      "score", "Estimate I(x_t; (s_t, s_t+delta)) in nats from a per-step CSV (one row per step, "
-               "an episode's last row holding its final state)");
+      "score",
+      "Estimate I(x_t; (s_t, s_t+delta)) in nats from a per-step CSV (one row per step, "
+      "an episode's last row holding its final state)");
   sub->add_option("--input", opts->input, "CSV file with a header")->required();
   sub->add_option("--x", opts->x_columns, "Command columns, comma-separated")->required();
   sub->add_option("--s", opts->s_columns, "State columns, comma-separated")->required();

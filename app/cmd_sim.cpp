@@ -35,14 +35,15 @@ struct SimOptions {
 void print_progress(const SessionProgress& p) {
   static int last_block = -1;
   if (isatty(STDERR_FILENO)) {
-    const int width = 30, filled = p.episodes_total ? width * p.episodes_done / p.episodes_total : width;
-    std::fprintf(stderr, "\r[%s%s] %d/%d episodes, block %d/%d (%s)  ", std::string(filled, '#').c_str(),
-                 std::string(width - filled, ' ').c_str(), p.episodes_done, p.episodes_total, p.block + 1,
-                 p.blocks_total, p.phase.c_str());
+    const int width = 30,
+              filled = p.episodes_total ? width * p.episodes_done / p.episodes_total : width;
+    std::fprintf(stderr, "\r[%s%s] %d/%d episodes, block %d/%d (%s)  ",
+                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(),
+                 p.episodes_done, p.episodes_total, p.block + 1, p.blocks_total, p.phase.c_str());
     if (p.episodes_done == p.episodes_total) std::fprintf(stderr, "\n");
   } else if (p.block != last_block) {
-    std::fprintf(stderr, "progress: block %d/%d (%s), %d/%d episodes\n", p.block + 1, p.blocks_total,
-                 p.phase.c_str(), p.episodes_done, p.episodes_total);
+    std::fprintf(stderr, "progress: block %d/%d (%s), %d/%d episodes\n", p.block + 1,
+                 p.blocks_total, p.phase.c_str(), p.episodes_done, p.episodes_total);
   }
   last_block = p.block;
 }
@@ -57,7 +58,8 @@ int run_sim(const SimOptions& o) {
     source = source_from(probe.session().source);
   } else {
     if (exists && !o.force)
-      throw UsageError("--out " + o.out + " exists; pass --resume to continue it or --force to replace it");
+      throw UsageError("--out " + o.out +
+                       " exists; pass --resume to continue it or --force to replace it");
     if (exists) remove_recording(o.out);
   }
   SessionLog log(o.out);
@@ -70,7 +72,8 @@ int run_sim(const SimOptions& o) {
     setup.config = o.config.empty() ? default_study_config(o.task.empty() ? "cursor" : o.task)
                                     : load_study_config(o.config);
     if (!o.task.empty() && setup.config.task != o.task)
-      throw UsageError("--task " + o.task + " disagrees with the task of " + o.config + " (" + setup.config.task + ")");
+      throw UsageError("--task " + o.task + " disagrees with the task of " + o.config + " (" +
+                       setup.config.task + ")");
     // Threads change how fast a block is scored, never its score, so sweeps may pick them.
     if (o.threads >= 0) setup.config.threads = o.threads;
     const std::string task = setup.config.task;
@@ -83,12 +86,14 @@ int run_sim(const SimOptions& o) {
     setup.source = sim_source_description(task, user, o.intuitive_angle, user_seed);
     source = make_sim_source(task, user, o.intuitive_angle, user_seed);
     session = StudySession::create(o.out, setup, *source);
-    spdlog::info("session {}: task {}, user {}, order {}, seed {}", o.out, task, user, session->setup().phase_order, o.seed);
+    spdlog::info("session {}: task {}, user {}, order {}, seed {}", o.out, task, user,
+                 session->setup().phase_order, o.seed);
   }
   session->on_progress = print_progress;
   session->run();
   nlohmann::json report = to_json(summarize(session->recorder()));
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report["seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report["recording"] = o.out;
   print_report(report, o.json);
   return 0;
@@ -97,15 +102,19 @@ int run_sim(const SimOptions& o) {
 
 Subcommand add_sim_command(CLI::App& app) {
   auto o = std::make_shared<SimOptions>();
-  CLI::App* sub = app.add_subcommand("sim", "Run a whole study session headless with a simulated user");
-  sub->add_option("--task", o->task, "cursor or lander")->check(CLI::IsMember({"cursor", "lander"}));
-  sub->add_option("--user", o->user,
-                  "Simulated user: cursor adaptive|novice|expert|random|oracle (default adaptive), lander "
-                  "pilot|oracle (default pilot)");
+  CLI::App* sub =
+      app.add_subcommand("sim", "Run a whole study session headless with a simulated user");
+  sub->add_option("--task", o->task, "cursor or lander")
+      ->check(CLI::IsMember({"cursor", "lander"}));
+  sub->add_option(
+      "--user", o->user,
+      "Simulated user: cursor adaptive|novice|expert|random|oracle (default adaptive), lander "
+      "pilot|oracle (default pilot)");
   sub->add_option("--user-intuitive-angle", o->intuitive_angle,
                   "Cursor: the rotation (rad) the user operates effortlessly");
-  auto* participant = sub->add_option("--participant", o->participant, "Participant number (even: AB, odd: BA)")
-                          ->check(CLI::Range(0, 1000000));
+  auto* participant =
+      sub->add_option("--participant", o->participant, "Participant number (even: AB, odd: BA)")
+          ->check(CLI::Range(0, 1000000));
   sub->add_option("--order", o->order, "Phase order, overriding the participant's")
       ->check(CLI::IsMember({"AB", "BA"}))
       ->excludes(participant);
@@ -117,8 +126,9 @@ Subcommand add_sim_command(CLI::App& app) {
   sub->add_option("--out", o->out, "Recording to write (.sqlite)")->required();
   sub->add_flag("--resume", o->resume, "Continue the recording from its last committed episode");
   sub->add_flag("--force", o->force, "Replace an existing recording");
-  sub->add_flag("--with-pauses", o->pauses,
-                "Show the between-block screen to the simulated user too, recording the wait beyond it");
+  sub->add_flag(
+      "--with-pauses", o->pauses,
+      "Show the between-block screen to the simulated user too, recording the wait beyond it");
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   return {sub, [o] { return run_sim(*o); }};
 }

@@ -11,8 +11,10 @@ Subcommand add_study_command(CLI::App& app) {
   auto o = std::make_shared<StudyAppOptions>();
   auto participant = std::make_shared<int>(0);
   auto seed = std::make_shared<std::uint64_t>(0);
-  CLI::App* sub = app.add_subcommand("study", "Run a study with a participant: setup screen, task, questionnaires, "
-                                              "experimenter dashboard (F2)");
+  CLI::App* sub =
+      app.add_subcommand("study",
+                         "Run a study with a participant: setup screen, task, questionnaires, "
+                         "experimenter dashboard (F2)");
   sub->add_option("--config", o->config, "Study config (JSON); default: the task's paper protocol");
   sub->add_option("--task", o->task, "cursor or lander, when no config names it")
       ->check(CLI::IsMember({"cursor", "lander"}));
@@ -20,30 +22,40 @@ Subcommand add_study_command(CLI::App& app) {
   auto* p = sub->add_option("--participant", *participant, "Participant number (even: AB, odd: BA)")
                 ->check(CLI::Range(0, 1000000));
   auto* s = sub->add_option("--seed", *seed, "Session seed (default: the participant number)");
-  sub->add_option("--device", o->device, "Input: mouse (cursor), webcam or keyboard (lander), or sim")
+  sub->add_option("--device", o->device,
+                  "Input: mouse (cursor), webcam or keyboard (lander), or sim")
       ->check(CLI::IsMember({"mouse", "keyboard", "webcam", "sim"}));
-  sub->add_option("--drive", o->device, "sim: a simulated participant drives the whole flow (same as --device sim)")
+  sub->add_option("--drive", o->device,
+                  "sim: a simulated participant drives the whole flow (same as --device sim)")
       ->check(CLI::IsMember({"sim"}));
-  sub->add_option("--camera", o->camera, "Webcam: a camera index (default 0) or a video file to play as the camera");
-  sub->add_option("--camera-size", o->camera_size, "Webcam resolution: 640x480 (default), 1280x720 or 320x240")
+  sub->add_option("--camera", o->camera,
+                  "Webcam: a camera index (default 0) or a video file to play as the camera");
+  sub->add_option("--camera-size", o->camera_size,
+                  "Webcam resolution: 640x480 (default), 1280x720 or 320x240")
       ->check(CLI::IsMember({"640x480", "1280x720", "320x240"}));
   sub->add_flag("--save-camera-video", o->save_camera_video,
                 "Webcam: keep the camera's frames beside the recording (RECORDING.camera-N.avi)");
-  sub->add_flag("--full-models", o->full_models, "Webcam: MediaPipe's full hand models instead of the lite ones");
+  sub->add_flag("--full-models", o->full_models,
+                "Webcam: MediaPipe's full hand models instead of the lite ones");
   sub->add_option("--user", o->user, "Simulated user profile with --drive sim (see mimi sim)");
-  sub->add_option("--user-intuitive-angle", o->intuitive_angle, "Cursor: the simulated user's intuitive rotation");
+  sub->add_option("--user-intuitive-angle", o->intuitive_angle,
+                  "Cursor: the simulated user's intuitive rotation");
   sub->add_flag("--start", o->start, "Skip the setup screen and start with these options");
   sub->add_option("--resume", o->resume, "Resume this unfinished recording at once");
   sub->add_option("--screenshot", o->screenshot, "Write a PNG of the window and exit");
   sub->add_option("--after-frames", o->after_frames, "Frames after the screen shows (default 30)")
       ->check(CLI::Range(1, 1000000));
-  sub->add_option("--screenshot-screen", o->screenshot_screen, "The screen to capture (default: the first)")
-      ->check(CLI::IsMember({"setup", "calibration", "instructions", "task", "between_blocks", "questionnaire", "thanks", "stopped"}));
+  sub->add_option("--screenshot-screen", o->screenshot_screen,
+                  "The screen to capture (default: the first)")
+      ->check(CLI::IsMember({"setup", "calibration", "instructions", "task", "between_blocks",
+                             "questionnaire", "thanks", "stopped"}));
   sub->add_flag("--dashboard", o->dashboard, "Open the experimenter dashboard at once");
   sub->add_flag("--fullscreen", o->fullscreen, "Start fullscreen (F11 toggles)");
-  sub->add_flag("--exit-when-done", o->exit_when_done, "Close the window once the session has ended");
+  sub->add_flag("--exit-when-done", o->exit_when_done,
+                "Close the window once the session has ended");
   sub->add_option("--width", o->width, "Window width (default 1280)")->check(CLI::Range(640, 8192));
-  sub->add_option("--height", o->height, "Window height (default 800)")->check(CLI::Range(480, 8192));
+  sub->add_option("--height", o->height, "Window height (default 800)")
+      ->check(CLI::Range(480, 8192));
   sub->add_flag("--json", o->json, "Print a JSON report at exit");
   return {sub, [o, participant, seed, p, s] {
             if (p->count()) o->participant = *participant;

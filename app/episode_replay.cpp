@@ -12,10 +12,12 @@ ReplayIndex load_replay_index(const std::string& path) {
   Recorder recorder = Recorder::open(path);
   ReplayIndex index;
   index.session = recorder.session();
-  index.step_period_ms = parse_study_config(index.session.config, path + " (session config)").step_period_ms;
+  index.step_period_ms =
+      parse_study_config(index.session.config, path + " (session config)").step_period_ms;
   int number = 0;
   for (const BlockRecord& b : recorder.blocks())
-    for (EpisodeRecord& e : recorder.episodes(b.id, false)) index.items.push_back({++number, b, std::move(e)});
+    for (EpisodeRecord& e : recorder.episodes(b.id, false))
+      index.items.push_back({++number, b, std::move(e)});
   return index;
 }
 
@@ -26,12 +28,12 @@ ReplayFrames replay_episode(const std::string& task_name, const EpisodeRecord& e
   const int dx = e.steps.empty() ? 2 : static_cast<int>(e.steps[0].command.size());
   const int da = e.steps.empty() ? 2 : static_cast<int>(e.steps[0].action.size());
   for (const StepRecord& s : e.steps) {
-    if (task->done()) {  // the recording has more steps than the task allows: it cannot be this task
+    if (task->done()) {  // the recording has more steps than the task allows: it cannot be this
+                         // task
       out.diverged_at = s.t;
       break;
     }
-    if (out.diverged_at < 0 && (task->state() - s.state).norm() > 1e-9)
-      out.diverged_at = s.t;
+    if (out.diverged_at < 0 && (task->state() - s.state).norm() > 1e-9) out.diverged_at = s.t;
     out.scenes.push_back(task->scene(s.command, s.action));
     out.commands.push_back(s.command);
     out.actions.push_back(s.action);

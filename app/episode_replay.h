@@ -36,7 +36,8 @@ struct ReplayFrames {
 };
 ReplayFrames replay_episode(const std::string& task, const EpisodeRecord& episode_with_steps);
 
-// "1,4,7-9" -> {1, 4, 7, 8, 9}; throws UsageError naming the bad piece or a number outside 1..count.
+// "1,4,7-9" -> {1, 4, 7, 8, 9}; throws UsageError naming the bad piece or a number
+// outside 1..count.
 std::vector<int> parse_episode_list(const std::string& list, int count);
 
 }  // namespace mimi

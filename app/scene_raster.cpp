@@ -15,14 +15,17 @@ struct WorldToPixels {
   SceneFit fit;
   cv::Point at(const Eigen::Vector2f& p) const {
     const Eigen::Vector2f q = fit.to_pixels(p);
-    return {static_cast<int>(std::lround(q.x() * kSub)), static_cast<int>(std::lround(q.y() * kSub))};
+    return {static_cast<int>(std::lround(q.x() * kSub)),
+            static_cast<int>(std::lround(q.y() * kSub))};
   }
   int thickness(float world_width) const {
     return std::max(1, static_cast<int>(std::lround(world_width * fit.scale)));
   }
 };
 
-cv::Scalar bgr(Color c) { return cv::Scalar(c.b, c.g, c.r); }
+cv::Scalar bgr(Color c) {
+  return cv::Scalar(c.b, c.g, c.r);
+}
 
 std::vector<cv::Point> pixels(const WorldToPixels& w, const std::vector<Eigen::Vector2f>& points) {
   std::vector<cv::Point> out;
@@ -42,14 +45,16 @@ cv::Mat rasterize_scene(const Scene& scene, int width, int height) {
       const std::vector<cv::Point> pts = pixels(w, poly->points);
       if (poly->filled) cv::fillPoly(image, std::vector{pts}, bgr(poly->fill), cv::LINE_AA, kShift);
       if (poly->outline_width > 0)
-        cv::polylines(image, std::vector{pts}, true, bgr(poly->outline), w.thickness(poly->outline_width),
-                      cv::LINE_AA, kShift);
+        cv::polylines(image, std::vector{pts}, true, bgr(poly->outline),
+                      w.thickness(poly->outline_width), cv::LINE_AA, kShift);
     } else if (const auto* circle = std::get_if<SceneCircle>(&item)) {
       const int r = static_cast<int>(std::lround(circle->radius * scale * kSub));
-      if (circle->filled) cv::circle(image, w.at(circle->centre), r, bgr(circle->fill), cv::FILLED, cv::LINE_AA, kShift);
+      if (circle->filled)
+        cv::circle(image, w.at(circle->centre), r, bgr(circle->fill), cv::FILLED, cv::LINE_AA,
+                   kShift);
       if (circle->outline_width > 0)
-        cv::circle(image, w.at(circle->centre), r, bgr(circle->outline), w.thickness(circle->outline_width),
-                   cv::LINE_AA, kShift);
+        cv::circle(image, w.at(circle->centre), r, bgr(circle->outline),
+                   w.thickness(circle->outline_width), cv::LINE_AA, kShift);
     } else if (const auto* line = std::get_if<ScenePolyline>(&item)) {
       cv::polylines(image, std::vector{pixels(w, line->points)}, false, bgr(line->color),
                     w.thickness(line->width), cv::LINE_AA, kShift);
@@ -57,8 +62,8 @@ cv::Mat rasterize_scene(const Scene& scene, int width, int height) {
       // Hershey fonts are about 22 px tall at scale 1; position is the top-left corner.
       const double font_scale = text->height * scale / 22.0;
       cv::Point origin = w.at(text->position);
-      origin = {origin.x / static_cast<int>(kSub), origin.y / static_cast<int>(kSub) +
-                                                       static_cast<int>(text->height * scale)};
+      origin = {origin.x / static_cast<int>(kSub),
+                origin.y / static_cast<int>(kSub) + static_cast<int>(text->height * scale)};
       cv::putText(image, text->text, origin, cv::FONT_HERSHEY_SIMPLEX, font_scale, bgr(text->color),
                   std::max(1, static_cast<int>(font_scale * 2)), cv::LINE_AA);
     }

@@ -22,16 +22,23 @@ SessionLog::SessionLog(const std::string& recording) : previous_(spdlog::default
   spdlog::set_default_logger(logger);
 }
 
-SessionLog::~SessionLog() { spdlog::set_default_logger(previous_); }
+SessionLog::~SessionLog() {
+  spdlog::set_default_logger(previous_);
+}
 
 void remove_recording(const std::string& recording) {
-  for (const std::string& p : {recording, recording + "-wal", recording + "-shm", log_path_for(recording)})
+  for (const std::string& p :
+       {recording, recording + "-wal", recording + "-shm", log_path_for(recording)})
     std::filesystem::remove(p);
 }
 
-nlohmann::json sim_source_description(const std::string& task, const std::string& profile, double intuitive_angle,
-                                      std::uint64_t seed) {
-  return {{"kind", "sim"}, {"task", task}, {"profile", profile}, {"intuitive_angle", intuitive_angle}, {"seed", seed}};
+nlohmann::json sim_source_description(const std::string& task, const std::string& profile,
+                                      double intuitive_angle, std::uint64_t seed) {
+  return {{"kind", "sim"},
+          {"task", task},
+          {"profile", profile},
+          {"intuitive_angle", intuitive_angle},
+          {"seed", seed}};
 }
 
 nlohmann::json device_source_description(const std::string& device, int dim) {
@@ -42,9 +49,11 @@ std::unique_ptr<CommandSource> source_from(const nlohmann::json& d) {
   try {
     const std::string kind = d.value("kind", "sim");
     if (kind == "device")
-      return std::make_unique<LatestCommandSource>(d.at("device").get<std::string>(), d.at("dim").get<int>());
+      return std::make_unique<LatestCommandSource>(d.at("device").get<std::string>(),
+                                                   d.at("dim").get<int>());
     return make_sim_source(d.at("task").get<std::string>(), d.at("profile").get<std::string>(),
-                           d.at("intuitive_angle").get<double>(), d.at("seed").get<std::uint64_t>());
+                           d.at("intuitive_angle").get<double>(),
+                           d.at("seed").get<std::uint64_t>());
   } catch (const nlohmann::json::exception&) {
     throw UsageError("the recording's command source cannot be recreated: " + d.dump());
   }

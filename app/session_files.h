@@ -33,8 +33,8 @@ void remove_recording(const std::string& recording);
 // Descriptions stored in the session row: {"kind": "sim", "task", "profile", "intuitive_angle",
 // "seed"} for a simulated user, {"kind": "device", "device": "mouse"|"keyboard", "dim"} for a
 // device the app feeds.
-nlohmann::json sim_source_description(const std::string& task, const std::string& profile, double intuitive_angle,
-                                      std::uint64_t seed);
+nlohmann::json sim_source_description(const std::string& task, const std::string& profile,
+                                      double intuitive_angle, std::uint64_t seed);
 nlohmann::json device_source_description(const std::string& device, int dim);
 // The source a description names; throws UsageError for one it cannot make.
 std::unique_ptr<CommandSource> source_from(const nlohmann::json& description);

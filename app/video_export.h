@@ -16,8 +16,9 @@ struct VideoReport {
 
 // Writes the episodes numbered in `numbers` to out (an .mp4), beside it first and renamed once
 // complete. Throws UsageError when the file cannot be written.
-VideoReport export_replay_video(const std::string& recording, const ReplayIndex& index, const std::vector<int>& numbers,
-                                const std::string& out, int width, int height);
+VideoReport export_replay_video(const std::string& recording, const ReplayIndex& index,
+                                const std::vector<int>& numbers, const std::string& out, int width,
+                                int height);
 
 // The text shown over a replayed frame: which episode, block and interface, and the step.
 std::string replay_caption(const ReplayItem& item, int frame, int frames);

@@ -1,18 +1,21 @@
 #include "engine/command_source.h"
 
 #include <algorithm>
-#include <numeric>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 namespace mimi {
 
 namespace {
-int likert(double x) { return std::clamp(static_cast<int>(std::lround(1.0 + 6.0 * x)), 1, 7); }
+int likert(double x) {
+  return std::clamp(static_cast<int>(std::lround(1.0 + 6.0 * x)), 1, 7);
+}
 
 // A simulated user's answers from how well a phase went: performance in [0, 1] sets control and
 // expectation; the change from the first to the second half sets both improvement items.
-QuestionnaireAnswers answers_from(const std::vector<double>& performance, const std::string& strategy) {
+QuestionnaireAnswers answers_from(const std::vector<double>& performance,
+                                  const std::string& strategy) {
   QuestionnaireAnswers a;
   a.strategy = strategy;
   if (performance.empty()) return a;
@@ -22,12 +25,14 @@ QuestionnaireAnswers answers_from(const std::vector<double>& performance, const 
   const double overall = mean(performance.begin(), performance.end());
   const auto half = performance.begin() + static_cast<long>(performance.size() / 2);
   const double trend = mean(half, performance.end()) - mean(performance.begin(), half);
-  a.likert = {likert(overall), likert(0.9 * overall), likert(0.5 + trend), likert(0.5 + 0.8 * trend)};
+  a.likert = {likert(overall), likert(0.9 * overall), likert(0.5 + trend),
+              likert(0.5 + 0.8 * trend)};
   return a;
 }
 }  // namespace
 
-CursorSimSource::CursorSimSource(const std::string& profile, double intuitive_angle, std::uint64_t seed)
+CursorSimSource::CursorSimSource(const std::string& profile, double intuitive_angle,
+                                 std::uint64_t seed)
     : user_(cursor_user_profile(profile), intuitive_angle, seed) {}
 
 Eigen::VectorXd CursorSimSource::command(const Task& task, const Interface& iface) {
@@ -40,11 +45,14 @@ void CursorSimSource::observe(const Task& task, const Eigen::VectorXd& state_bef
   user_.observe(state_before.head<2>(), task.state().head<2>());
 }
 
-std::optional<QuestionnaireAnswers> CursorSimSource::answer_questionnaire(const PhaseExperience& phase) {
+std::optional<QuestionnaireAnswers> CursorSimSource::answer_questionnaire(
+    const PhaseExperience& phase) {
   // The cursor's reward runs from -0.5 (never moving closer) to about -0.077 (the oracle).
   std::vector<double> performance;
-  for (double r : phase.true_rewards) performance.push_back(std::clamp((r + 0.5) / 0.423, 0.0, 1.0));
-  return answers_from(performance, "I moved the mouse toward the target and corrected when the cursor drifted");
+  for (double r : phase.true_rewards)
+    performance.push_back(std::clamp((r + 0.5) / 0.423, 0.0, 1.0));
+  return answers_from(performance,
+                      "I moved the mouse toward the target and corrected when the cursor drifted");
 }
 
 LanderSimSource::LanderSimSource(const std::string& profile, std::uint64_t seed)
@@ -61,8 +69,10 @@ void LanderSimSource::observe(const Task&, const Eigen::VectorXd&, const Eigen::
   user_.observe(command.head<4>(), action.head<2>());
 }
 
-std::optional<QuestionnaireAnswers> LanderSimSource::answer_questionnaire(const PhaseExperience& phase) {
-  return answers_from(phase.true_rewards, "I pinched to fire the main engine and leaned my hand to steer");
+std::optional<QuestionnaireAnswers> LanderSimSource::answer_questionnaire(
+    const PhaseExperience& phase) {
+  return answers_from(phase.true_rewards,
+                      "I pinched to fire the main engine and leaned my hand to steer");
 }
 
 void LatestCommandSource::set(const Eigen::VectorXd& command, nlohmann::json reading) {

@@ -88,7 +88,8 @@ class LanderSimSource final : public CommandSource {
 // device state in the recording (the webcam's calibrated range), which comes back on resume.
 class LatestCommandSource final : public CommandSource {
  public:
-  LatestCommandSource(std::string name, int dim) : name_(std::move(name)), latest_(Eigen::VectorXd::Zero(dim)) {}
+  LatestCommandSource(std::string name, int dim)
+      : name_(std::move(name)), latest_(Eigen::VectorXd::Zero(dim)) {}
   std::string name() const override { return name_; }
   // A command of the wrong size or with a NaN/Inf is ignored (the last one holds).
   void set(const Eigen::VectorXd& command, nlohmann::json reading = nullptr);

@@ -11,8 +11,12 @@ constexpr double kPi = std::numbers::pi;
 // Weight of the newest observation in the running mean of the error (about 10 steps).
 constexpr double kErrorSmoothing = 0.1;
 
-Eigen::Vector2d unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
-double angle_of(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
+Eigen::Vector2d unit(double angle) {
+  return {std::cos(angle), std::sin(angle)};
+}
+double angle_of(const Eigen::Vector2d& v) {
+  return std::atan2(v.y(), v.x());
+}
 
 }  // namespace
 
@@ -68,7 +72,9 @@ void CursorUser::begin_episode() {
   belief_ = wrap_angle(intuitive_angle_ + (inverted_ ? kPi : 0.0) + offset_);
 }
 
-double CursorUser::felt_mismatch() const { return std::abs(angle_of(recent_error_)); }
+double CursorUser::felt_mismatch() const {
+  return std::abs(angle_of(recent_error_));
+}
 
 Eigen::Vector2d CursorUser::command(const CursorEnv& env, double theta) {
   const double target = angle_of(env.goal() - env.position());
@@ -113,7 +119,8 @@ void CursorUser::load(const nlohmann::json& state) {
   inverted_ = state.at("inverted").get<bool>();
   offset_ = state.at("offset").get<double>();
   belief_ = state.at("belief").get<double>();
-  recent_error_ = {state.at("recent_error").at(0).get<double>(), state.at("recent_error").at(1).get<double>()};
+  recent_error_ = {state.at("recent_error").at(0).get<double>(),
+                   state.at("recent_error").at(1).get<double>()};
   expected_ = {state.at("expected").at(0).get<double>(), state.at("expected").at(1).get<double>()};
   rng_.load(state.at("rng").get<std::string>());
 }

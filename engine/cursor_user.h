@@ -26,14 +26,14 @@ namespace mimi {
 
 struct CursorUserProfile {
   std::string name = "adaptive";
-  bool goal_directed = true;   // false: random commands (the MI should be near 0)
+  bool goal_directed = true;     // false: random commands (the MI should be near 0)
   bool knows_interface = false;  // true: the oracle, always straight to the target
   double rate = 0.004;           // belief update per step, fraction of the observed error
   double retention = 0.5;        // fraction of the learnt offset kept from one episode to the next
   double flip_chance = 0.06;     // per step, while the recent error is near pi
   double noise_base = 0.15;      // angular noise sd (rad) with a matching belief
-  double noise_per_mismatch = 0.35;  // extra sd per radian of mismatch
-  double explore_base = 0.02;        // chance of a random command with a matching belief
+  double noise_per_mismatch = 0.35;    // extra sd per radian of mismatch
+  double explore_base = 0.02;          // chance of a random command with a matching belief
   double explore_per_mismatch = 0.15;  // extra chance per radian of mismatch
 };
 

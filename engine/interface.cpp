@@ -51,7 +51,9 @@ ParamSpace linear_space() {
   ParamSpace space;
   for (int row = 0; row < 2; ++row)
     for (int col = 0; col < 4; ++col)
-      space.dims.push_back({std::string{'w', static_cast<char>('0' + row), static_cast<char>('0' + col)}, -1.0, 1.0, false});
+      space.dims.push_back(
+          {std::string{'w', static_cast<char>('0' + row), static_cast<char>('0' + col)}, -1.0, 1.0,
+           false});
   return space;
 }
 }  // namespace

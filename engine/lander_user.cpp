@@ -21,7 +21,8 @@ LanderUserProfile lander_user_profile(const std::string& name) {
     p.knows_interface = true;
     return p;
   }
-  throw std::invalid_argument("unknown lander user profile '" + name + "' (expected pilot or oracle)");
+  throw std::invalid_argument("unknown lander user profile '" + name +
+                              "' (expected pilot or oracle)");
 }
 
 LanderUser::Matrix24 LanderUser::intuitive_mapping() {
@@ -34,7 +35,8 @@ LanderUser::Matrix24 LanderUser::intuitive_mapping() {
 LanderUser::LanderUser(LanderUserProfile profile, std::uint64_t seed)
     : profile_(std::move(profile)), model_(intuitive_mapping()), rng_(seed) {}
 
-Eigen::Vector4d LanderUser::solve(const Matrix24& m, const Eigen::Vector2d& wanted, double lambda) const {
+Eigen::Vector4d LanderUser::solve(const Matrix24& m, const Eigen::Vector2d& wanted,
+                                  double lambda) const {
   const Eigen::Vector4d rest = Eigen::Vector4d::Constant(profile_.rest);
   const Eigen::Matrix4d normal_matrix = m.transpose() * m + lambda * Eigen::Matrix4d::Identity();
   const Eigen::Vector4d c = rest + normal_matrix.ldlt().solve(m.transpose() * (wanted - m * rest));

@@ -1,11 +1,11 @@
 #include "engine/recorder.h"
 
-#include "engine/questionnaire.h"
-
 #include <chrono>
 #include <ctime>
 #include <filesystem>
 #include <stdexcept>
+
+#include "engine/questionnaire.h"
 
 namespace mimi {
 
@@ -49,7 +49,8 @@ class Statement {
   Statement& bind(int i, long long v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
   Statement& bind(int i, double v) { return check(sqlite3_bind_double(stmt_, i, v)); }
   Statement& bind(int i, const std::string& v) {
-    return check(sqlite3_bind_text(stmt_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    return check(
+        sqlite3_bind_text(stmt_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
   Statement& bind_null(int i) { return check(sqlite3_bind_null(stmt_, i)); }
   Statement& bind(int i, const std::optional<double>& v) {
@@ -115,7 +116,8 @@ sqlite3* open_db(const std::string& path, int flags) {
 std::string utc_now() {
   const auto now = std::chrono::system_clock::now();
   const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
   std::tm tm{};
   gmtime_r(&seconds, &tm);
   char buf[40];
@@ -151,12 +153,18 @@ Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
       r.exec("BEGIN");
       r.exec(kSchema);
       r.exec(("PRAGMA user_version=" + std::to_string(kRecordingSchemaVersion)).c_str());
-      Statement insert(r.db_,
-                       "INSERT INTO session(id, task, config, seed, participant, phase_order, source,"
-                       " app_version, started_at, status) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, 'running')");
-      insert.bind(1, s.task).bind(2, s.config.dump()).bind(3, static_cast<long long>(s.seed))
-          .bind(4, static_cast<long long>(s.participant)).bind(5, s.phase_order).bind(6, s.source.dump())
-          .bind(7, s.app_version).bind(8, utc_now());
+      Statement insert(
+          r.db_,
+          "INSERT INTO session(id, task, config, seed, participant, phase_order, source,"
+          " app_version, started_at, status) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, 'running')");
+      insert.bind(1, s.task)
+          .bind(2, s.config.dump())
+          .bind(3, static_cast<long long>(s.seed))
+          .bind(4, static_cast<long long>(s.participant))
+          .bind(5, s.phase_order)
+          .bind(6, s.source.dump())
+          .bind(7, s.app_version)
+          .bind(8, utc_now());
       insert.run();
       r.exec("COMMIT");
     } catch (...) {
@@ -192,14 +200,16 @@ Recorder Recorder::open(const std::string& path) {
     {
       Statement check(r.db_, "PRAGMA quick_check");
       check.step();
-      if (check.text(0) != "ok") throw std::invalid_argument("recording " + path + " is damaged: " + check.text(0));
+      if (check.text(0) != "ok")
+        throw std::invalid_argument("recording " + path + " is damaged: " + check.text(0));
     }
     if (v == 1)  // version 2 added the device reading of each step
       r.exec("BEGIN; ALTER TABLE steps ADD COLUMN device TEXT; PRAGMA user_version=2; COMMIT;");
     r.exec("PRAGMA foreign_keys=ON; PRAGMA synchronous=FULL;");
   } catch (const std::runtime_error& e) {
     // SQLite's own errors here mean the file is not a database (or is damaged).
-    throw std::invalid_argument("recording " + path + " is damaged or not a MIMI recording (" + e.what() + ")");
+    throw std::invalid_argument("recording " + path + " is damaged or not a MIMI recording (" +
+                                e.what() + ")");
   }
   return r;
 }
@@ -213,9 +223,10 @@ Recorder::Recorder(Recorder&& other) noexcept : db_(other.db_), path_(std::move(
 }
 
 SessionRecord Recorder::session() const {
-  Statement q(db_,
-              "SELECT task, config, seed, participant, phase_order, source, app_version, started_at,"
-              " ended_at, status FROM session WHERE id = 1");
+  Statement q(
+      db_,
+      "SELECT task, config, seed, participant, phase_order, source, app_version, started_at,"
+      " ended_at, status FROM session WHERE id = 1");
   if (!q.step()) throw std::invalid_argument("recording " + path_ + " has no session row");
   SessionRecord s;
   s.task = q.text(0);
@@ -245,19 +256,29 @@ int Recorder::add_block(const BlockRecord& b) {
   Statement q(db_,
               "INSERT INTO blocks(phase, phase_index, params, acquisition, predicted_mean,"
               " predicted_std, optimizer_state, proposal_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-  q.bind(1, b.phase).bind(2, static_cast<long long>(b.phase_index)).bind(3, vector_json(b.params))
-      .bind(4, b.acquisition).bind(5, b.predicted_mean).bind(6, b.predicted_std)
+  q.bind(1, b.phase)
+      .bind(2, static_cast<long long>(b.phase_index))
+      .bind(3, vector_json(b.params))
+      .bind(4, b.acquisition)
+      .bind(5, b.predicted_mean)
+      .bind(6, b.predicted_std)
       .bind(7, b.optimizer_state.is_null() ? std::string() : b.optimizer_state.dump())
       .bind(8, b.proposal_seconds);
   q.run();
   return static_cast<int>(sqlite3_last_insert_rowid(db_));
 }
 
-void Recorder::set_block_score(int block_id, double mi, double mi_std, double true_reward, double wait_seconds) {
-  Statement q(db_,
-              "UPDATE blocks SET mi = ?, mi_std = ?, true_reward = ?, wait_seconds = ?, scored_at = ?"
-              " WHERE id = ?");
-  q.bind(1, mi).bind(2, mi_std).bind(3, true_reward).bind(4, wait_seconds).bind(5, utc_now())
+void Recorder::set_block_score(int block_id, double mi, double mi_std, double true_reward,
+                               double wait_seconds) {
+  Statement q(
+      db_,
+      "UPDATE blocks SET mi = ?, mi_std = ?, true_reward = ?, wait_seconds = ?, scored_at = ?"
+      " WHERE id = ?");
+  q.bind(1, mi)
+      .bind(2, mi_std)
+      .bind(3, true_reward)
+      .bind(4, wait_seconds)
+      .bind(5, utc_now())
       .bind(6, static_cast<long long>(block_id));
   q.run();
 }
@@ -267,21 +288,31 @@ void Recorder::add_episode(const EpisodeRecord& e) {
   try {
     Statement ep(db_,
                  "INSERT INTO episodes(block_id, idx, seed, goal, success, true_reward, length,"
-                 " final_state, source_state, started_at, ended_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    ep.bind(1, static_cast<long long>(e.block_id)).bind(2, static_cast<long long>(e.index))
-        .bind(3, static_cast<long long>(e.seed)).bind(4, vector_json(e.goal))
-        .bind(5, static_cast<long long>(e.success)).bind(6, e.true_reward)
-        .bind(7, static_cast<long long>(e.length)).bind(8, vector_json(e.final_state))
+                 " final_state, source_state, started_at, ended_at) VALUES (?, ?, ?, ?, ?, ?, ?, "
+                 "?, ?, ?, ?)");
+    ep.bind(1, static_cast<long long>(e.block_id))
+        .bind(2, static_cast<long long>(e.index))
+        .bind(3, static_cast<long long>(e.seed))
+        .bind(4, vector_json(e.goal))
+        .bind(5, static_cast<long long>(e.success))
+        .bind(6, e.true_reward)
+        .bind(7, static_cast<long long>(e.length))
+        .bind(8, vector_json(e.final_state))
         .bind(9, e.source_state.is_null() ? std::string() : e.source_state.dump())
-        .bind(10, e.started_at).bind(11, e.ended_at);
+        .bind(10, e.started_at)
+        .bind(11, e.ended_at);
     ep.run();
     const long long id = sqlite3_last_insert_rowid(db_);
     Statement st(db_,
                  "INSERT INTO steps(episode_id, t, wall_time, state, command, action, device)"
                  " VALUES (?, ?, ?, ?, ?, ?, ?)");
     for (const StepRecord& s : e.steps) {
-      st.bind(1, id).bind(2, static_cast<long long>(s.t)).bind(3, s.wall_time).bind(4, vector_json(s.state))
-          .bind(5, vector_json(s.command)).bind(6, vector_json(s.action));
+      st.bind(1, id)
+          .bind(2, static_cast<long long>(s.t))
+          .bind(3, s.wall_time)
+          .bind(4, vector_json(s.state))
+          .bind(5, vector_json(s.command))
+          .bind(6, vector_json(s.action));
       if (s.device.is_null())
         st.bind_null(7);
       else
@@ -298,14 +329,22 @@ void Recorder::add_episode(const EpisodeRecord& e) {
 void Recorder::add_questionnaire(const QuestionnaireRecord& a) {
   exec("BEGIN IMMEDIATE");
   try {
-    Statement q(db_, "INSERT OR REPLACE INTO questionnaire(phase, item, question, likert, text) VALUES (?, ?, ?, ?, ?)");
+    Statement q(db_,
+                "INSERT OR REPLACE INTO questionnaire(phase, item, question, likert, text) VALUES "
+                "(?, ?, ?, ?, ?)");
     for (std::size_t i = 0; i < a.likert.size() && i < 4; ++i) {
-      q.bind(1, a.phase).bind(2, static_cast<long long>(i)).bind(3, std::string(kLikertItems[i]))
-          .bind(4, static_cast<long long>(a.likert[i])).bind(5, std::string());
+      q.bind(1, a.phase)
+          .bind(2, static_cast<long long>(i))
+          .bind(3, std::string(kLikertItems[i]))
+          .bind(4, static_cast<long long>(a.likert[i]))
+          .bind(5, std::string());
       q.run();
     }
-    q.bind(1, a.phase).bind(2, 4LL).bind(3, std::string(kStrategyQuestion))
-        .bind(4, std::optional<double>()).bind(5, a.text);
+    q.bind(1, a.phase)
+        .bind(2, 4LL)
+        .bind(3, std::string(kStrategyQuestion))
+        .bind(4, std::optional<double>())
+        .bind(5, a.text);
     q.run();
     exec("COMMIT");
   } catch (...) {
@@ -357,7 +396,9 @@ std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) con
               "SELECT id, idx, seed, goal, success, true_reward, length, final_state, source_state,"
               " started_at, ended_at FROM episodes WHERE block_id = ? ORDER BY idx");
   q.bind(1, static_cast<long long>(block_id));
-  Statement steps(db_, "SELECT t, wall_time, state, command, action, device FROM steps WHERE episode_id = ? ORDER BY t");
+  Statement steps(db_,
+                  "SELECT t, wall_time, state, command, action, device FROM steps WHERE episode_id "
+                  "= ? ORDER BY t");
   std::vector<EpisodeRecord> out;
   while (q.step()) {
     EpisodeRecord e;
@@ -376,9 +417,10 @@ std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) con
     if (with_steps) {
       steps.bind(1, q.integer(0));
       while (steps.step())
-        e.steps.push_back({static_cast<int>(steps.integer(0)), steps.real(1), parse_vector(steps.text(2)),
-                           parse_vector(steps.text(3)), parse_vector(steps.text(4)),
-                           steps.is_null(5) ? nlohmann::json() : parse_json_or_null(steps.text(5))});
+        e.steps.push_back(
+            {static_cast<int>(steps.integer(0)), steps.real(1), parse_vector(steps.text(2)),
+             parse_vector(steps.text(3)), parse_vector(steps.text(4)),
+             steps.is_null(5) ? nlohmann::json() : parse_json_or_null(steps.text(5))});
       steps.reset();
     }
     out.push_back(std::move(e));

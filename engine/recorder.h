@@ -99,7 +99,8 @@ class Recorder {
   void set_status(const std::string& status);  // also stamps ended_at unless "running"
 
   int add_block(const BlockRecord& block);
-  void set_block_score(int block_id, double mi, double mi_std, double true_reward, double wait_seconds);
+  void set_block_score(int block_id, double mi, double mi_std, double true_reward,
+                       double wait_seconds);
   // One transaction: the episode row and all its steps.
   void add_episode(const EpisodeRecord& episode);
   void add_questionnaire(const QuestionnaireRecord& answers);

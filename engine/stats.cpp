@@ -13,7 +13,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 std::vector<double> ranks(const std::vector<double>& v) {
   std::vector<std::size_t> order(v.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return v[i] < v[j]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t i, std::size_t j) { return v[i] < v[j]; });
   std::vector<double> r(v.size());
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i;
@@ -47,7 +48,8 @@ double standard_error(const std::vector<double>& values) {
   const double m = mean(values);
   double ss = 0;
   for (double v : values) ss += (v - m) * (v - m);
-  return std::sqrt(ss / static_cast<double>(values.size() - 1) / static_cast<double>(values.size()));
+  return std::sqrt(ss / static_cast<double>(values.size() - 1) /
+                   static_cast<double>(values.size()));
 }
 
 double percentile(std::vector<double> values, double q) {

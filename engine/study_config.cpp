@@ -44,8 +44,8 @@ Setter int_field(int StudyConfig::*field, int low, int high) {
     if (!v.is_number_integer()) throw std::invalid_argument("expected an integer, got " + v.dump());
     const long long x = v.get<long long>();
     if (x < low || x > high)
-      throw std::invalid_argument("must be in " + std::to_string(low) + ".." + std::to_string(high) +
-                                  ", got " + v.dump());
+      throw std::invalid_argument("must be in " + std::to_string(low) + ".." +
+                                  std::to_string(high) + ", got " + v.dump());
     c.*field = static_cast<int>(x);
   };
 }
@@ -64,13 +64,15 @@ const std::map<std::string, Setter>& setters() {
       {"practice_params",
        [](StudyConfig& c, const nlohmann::json& v) {
          const auto values = get<std::vector<double>>(v, "an array of numbers");
-         c.practice_params = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<long>(values.size()));
+         c.practice_params =
+             Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<long>(values.size()));
        }},
       {"order",
        [](StudyConfig& c, const nlohmann::json& v) {
          const auto s = get<std::string>(v, "a string");
          if (s != "participant" && s != "AB" && s != "BA")
-           throw std::invalid_argument("expected \"participant\", \"AB\" or \"BA\", got " + v.dump());
+           throw std::invalid_argument("expected \"participant\", \"AB\" or \"BA\", got " +
+                                       v.dump());
          c.order = s;
        }},
       {"acquisition",
@@ -81,18 +83,22 @@ const std::map<std::string, Setter>& setters() {
        }},
       {"delta",
        [](StudyConfig& c, const nlohmann::json& v) {
-         const std::string s = v.is_number_integer() ? std::to_string(v.get<long long>()) : get<std::string>(v, "an integer or \"end\"");
+         const std::string s = v.is_number_integer() ? std::to_string(v.get<long long>())
+                                                     : get<std::string>(v, "an integer or \"end\"");
          parse_delta(s);  // throws on anything but a positive integer or "end"
          c.delta = s;
        }},
       {"between_block_seconds",
        [](StudyConfig& c, const nlohmann::json& v) {
          const double x = get<double>(v, "a number");
-         if (!(x >= 0.0 && x <= 3600.0)) throw std::invalid_argument("must be in 0..3600, got " + v.dump());
+         if (!(x >= 0.0 && x <= 3600.0))
+           throw std::invalid_argument("must be in 0..3600, got " + v.dump());
          c.between_block_seconds = x;
        }},
       {"questionnaire",
-       [](StudyConfig& c, const nlohmann::json& v) { c.questionnaire = get<bool>(v, "true or false"); }},
+       [](StudyConfig& c, const nlohmann::json& v) {
+         c.questionnaire = get<bool>(v, "true or false");
+       }},
   };
   return table;
 }
@@ -102,7 +108,8 @@ StudyConfig parse_study_config(const nlohmann::json& json, const std::string& so
   if (!json.is_object()) throw std::invalid_argument(source + ": a study config is a JSON object");
   std::string task = "cursor";
   if (json.contains("task")) {
-    if (!json["task"].is_string()) throw std::invalid_argument(source + ": task: expected a string");
+    if (!json["task"].is_string())
+      throw std::invalid_argument(source + ": task: expected a string");
     task = json["task"].get<std::string>();
   }
   StudyConfig config;
@@ -143,22 +150,24 @@ StudyConfig load_study_config(const std::string& path) {
 }
 
 nlohmann::json to_json(const StudyConfig& c) {
-  return {{"task", c.task},
-          {"practice_episodes", c.practice_episodes},
-          {"practice_params", std::vector<double>(c.practice_params.data(), c.practice_params.data() + c.practice_params.size())},
-          {"episodes_per_block", c.episodes_per_block},
-          {"phase_a_interfaces", c.phase_a_interfaces},
-          {"phase_b_interfaces", c.phase_b_interfaces},
-          {"n_initial", c.n_initial},
-          {"order", c.order},
-          {"acquisition", c.acquisition},
-          {"between_block_seconds", c.between_block_seconds},
-          {"step_period_ms", c.step_period_ms},
-          {"questionnaire", c.questionnaire},
-          {"estimator_seeds", c.estimator_seeds},
-          {"estimator_steps", c.estimator_steps},
-          {"delta", c.delta},
-          {"threads", c.threads}};
+  return {
+      {"task", c.task},
+      {"practice_episodes", c.practice_episodes},
+      {"practice_params", std::vector<double>(c.practice_params.data(),
+                                              c.practice_params.data() + c.practice_params.size())},
+      {"episodes_per_block", c.episodes_per_block},
+      {"phase_a_interfaces", c.phase_a_interfaces},
+      {"phase_b_interfaces", c.phase_b_interfaces},
+      {"n_initial", c.n_initial},
+      {"order", c.order},
+      {"acquisition", c.acquisition},
+      {"between_block_seconds", c.between_block_seconds},
+      {"step_period_ms", c.step_period_ms},
+      {"questionnaire", c.questionnaire},
+      {"estimator_seeds", c.estimator_seeds},
+      {"estimator_steps", c.estimator_steps},
+      {"delta", c.delta},
+      {"threads", c.threads}};
 }
 
 std::string phase_order(const StudyConfig& config, int participant) {

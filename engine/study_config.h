@@ -16,7 +16,7 @@ struct StudyConfig {
   int phase_a_interfaces = 5;   // random interfaces
   int phase_b_interfaces = 30;  // MIMI: n_initial random, then GP-proposed
   int n_initial = 5;
-  std::string order = "participant";  // "participant" (even: AB, odd: BA), "AB" or "BA"
+  std::string order = "participant";   // "participant" (even: AB, odd: BA), "AB" or "BA"
   std::string acquisition = "random";  // random | ei | pi | lcb | hedge
   double between_block_seconds = 2.0;  // the pause screen between blocks, for people
   int step_period_ms = 75;             // one step every this many ms, for people

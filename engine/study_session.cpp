@@ -40,19 +40,22 @@ struct BlockOutcome {
   double mi = 0, mi_std = 0;
 };
 
-BlockOutcome score_block(const Task& task, const StudyConfig& config, const std::vector<EpisodeRecord>& episodes,
-                         std::uint64_t seed) {
+BlockOutcome score_block(const Task& task, const StudyConfig& config,
+                         const std::vector<EpisodeRecord>& episodes, std::uint64_t seed) {
   const std::vector<EpisodeData> data = to_episode_data(task, episodes);
   EstimatorConfig estimator;
   estimator.steps = config.estimator_steps;
-  const MultiSeedResult r = score_seeds(build_transitions(data, parse_delta(config.delta)), estimator,
-                                        config.estimator_seeds, seed, resolve_threads(config.threads));
+  const MultiSeedResult r =
+      score_seeds(build_transitions(data, parse_delta(config.delta)), estimator,
+                  config.estimator_seeds, seed, resolve_threads(config.threads));
   if (!std::isfinite(r.mean))
     throw std::runtime_error("every estimator seed diverged on this block");
   return {r.mean, r.std};
 }
 
-std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+std::vector<double> to_std(const Eigen::VectorXd& v) {
+  return {v.data(), v.data() + v.size()};
+}
 }  // namespace
 
 std::vector<PlannedBlock> plan_blocks(const StudyConfig& config, const std::string& phase_order) {
@@ -60,7 +63,8 @@ std::vector<PlannedBlock> plan_blocks(const StudyConfig& config, const std::stri
   if (config.practice_episodes > 0) plan.push_back({"practice", 0, config.practice_episodes});
   for (char phase : phase_order) {
     const int n = phase == 'A' ? config.phase_a_interfaces : config.phase_b_interfaces;
-    for (int i = 0; i < n; ++i) plan.push_back({std::string(1, phase), i, config.episodes_per_block});
+    for (int i = 0; i < n; ++i)
+      plan.push_back({std::string(1, phase), i, config.episodes_per_block});
   }
   return plan;
 }
@@ -75,7 +79,8 @@ StudySession::StudySession(Recorder recorder, SessionSetup setup, CommandSource&
   for (const PlannedBlock& b : plan_) episodes_total_ += b.episodes;
 }
 
-std::unique_ptr<StudySession> StudySession::create(const std::string& path, SessionSetup setup, CommandSource& source) {
+std::unique_ptr<StudySession> StudySession::create(const std::string& path, SessionSetup setup,
+                                                   CommandSource& source) {
   if (setup.phase_order.empty()) setup.phase_order = phase_order(setup.config, setup.participant);
   if (setup.phase_order != "AB" && setup.phase_order != "BA")
     throw std::invalid_argument("phase order must be AB or BA, got '" + setup.phase_order + "'");
@@ -90,13 +95,15 @@ std::unique_ptr<StudySession> StudySession::create(const std::string& path, Sess
   s.app_version = MIMI_ENGINE_VERSION;
   Recorder recorder = Recorder::create(path, s);
   recorder.add_event("start", "source " + source.name());
-  return std::unique_ptr<StudySession>(new StudySession(std::move(recorder), std::move(setup), source));
+  return std::unique_ptr<StudySession>(
+      new StudySession(std::move(recorder), std::move(setup), source));
 }
 
 std::unique_ptr<StudySession> StudySession::resume(const std::string& path, CommandSource& source) {
   Recorder recorder = Recorder::open(path);
   const SessionRecord s = recorder.session();
-  if (s.status == "finished") throw std::invalid_argument("recording " + path + " is already finished");
+  if (s.status == "finished")
+    throw std::invalid_argument("recording " + path + " is already finished");
   SessionSetup setup;
   setup.config = parse_study_config(s.config, path + " (session config)");
   setup.seed = s.seed;
@@ -105,7 +112,8 @@ std::unique_ptr<StudySession> StudySession::resume(const std::string& path, Comm
   setup.source = s.source;
   recorder.set_status("running");
   recorder.add_event("resume", "source " + source.name());
-  return std::unique_ptr<StudySession>(new StudySession(std::move(recorder), std::move(setup), source));
+  return std::unique_ptr<StudySession>(
+      new StudySession(std::move(recorder), std::move(setup), source));
 }
 
 BlockRecord StudySession::open_block(std::size_t k, const std::vector<BlockRecord>& done) {
@@ -137,7 +145,8 @@ BlockRecord StudySession::open_block(std::size_t k, const std::vector<BlockRecor
       opt.emplace(space, o);
     } else {
       const BlockRecord& prev = done.back();
-      if (prev.phase != "B" || !prev.mi) throw std::logic_error("phase B block without a scored predecessor");
+      if (prev.phase != "B" || !prev.mi)
+        throw std::logic_error("phase B block without a scored predecessor");
       opt.emplace(BayesOptimizer::from_json(prev.optimizer_state));
       opt->tell(prev.params, *prev.mi);
     }
@@ -157,7 +166,8 @@ EpisodeRecord StudySession::run_episode(const BlockRecord& block, int index) {
   EpisodeRecord e;
   e.block_id = block.id;
   e.index = index;
-  e.seed = derive_seed(setup_.seed, kEpisode, static_cast<std::uint64_t>(block.id) * 100000 + index);
+  e.seed =
+      derive_seed(setup_.seed, kEpisode, static_cast<std::uint64_t>(block.id) * 100000 + index);
   e.started_at = utc_now();
   task_->reset(e.seed);
   e.goal = task_->goal();
@@ -195,12 +205,18 @@ EpisodeRecord StudySession::run_episode(const BlockRecord& block, int index) {
 
 const char* stage_name(SessionStage stage) {
   switch (stage) {
-    case SessionStage::kInstructions: return "instructions";
-    case SessionStage::kEpisode: return "episode";
-    case SessionStage::kBetweenBlocks: return "between_blocks";
-    case SessionStage::kQuestionnaire: return "questionnaire";
-    case SessionStage::kFinished: return "finished";
-    case SessionStage::kAborted: return "aborted";
+    case SessionStage::kInstructions:
+      return "instructions";
+    case SessionStage::kEpisode:
+      return "episode";
+    case SessionStage::kBetweenBlocks:
+      return "between_blocks";
+    case SessionStage::kQuestionnaire:
+      return "questionnaire";
+    case SessionStage::kFinished:
+      return "finished";
+    case SessionStage::kAborted:
+      return "aborted";
   }
   return "?";
 }
@@ -229,16 +245,20 @@ bool StudySession::finish_phase(const std::string& phase) {
   PhaseExperience experience{setup_.config.task, {}};
   for (const BlockRecord& b : recorder_.blocks())
     if (b.phase == phase)
-      for (const EpisodeRecord& e : recorder_.episodes(b.id, false)) experience.true_rewards.push_back(e.true_reward);
+      for (const EpisodeRecord& e : recorder_.episodes(b.id, false))
+        experience.true_rewards.push_back(e.true_reward);
   std::optional<QuestionnaireAnswers> answers = source_.answer_questionnaire(experience);
   if (gate_) answers = gate_->questionnaire(phase, answers);
   if (abort_) return false;
-  if (answers) recorder_.add_questionnaire({phase, {answers->likert.begin(), answers->likert.end()}, answers->strategy});
+  if (answers)
+    recorder_.add_questionnaire(
+        {phase, {answers->likert.begin(), answers->likert.end()}, answers->strategy});
   return true;
 }
 
 void StudySession::set_paused(bool paused) {
-  if (paused_.exchange(paused) != paused) post_event(paused ? "pause" : "resume", "by the experimenter");
+  if (paused_.exchange(paused) != paused)
+    post_event(paused ? "pause" : "resume", "by the experimenter");
 }
 
 void StudySession::post_event(const std::string& kind, const std::string& detail) {
@@ -265,7 +285,8 @@ bool StudySession::abort_session(std::size_t block, const std::string& where) {
 
 bool StudySession::run() {
   std::vector<BlockRecord> recorded = recorder_.blocks();
-  if (recorded.size() > plan_.size()) throw std::invalid_argument("recording has more blocks than its protocol");
+  if (recorded.size() > plan_.size())
+    throw std::invalid_argument("recording has more blocks than its protocol");
   std::vector<BlockRecord> done;  // blocks opened so far, in order
   // A resumed source continues from the last committed episode.
   for (auto it = recorded.rbegin(); it != recorded.rend(); ++it) {
@@ -281,7 +302,8 @@ bool StudySession::run() {
     if (k < recorded.size()) {
       block = recorded[k];
       if (block.phase != plan_[k].phase || block.phase_index != plan_[k].phase_index)
-        throw std::invalid_argument("recording's block " + std::to_string(block.id) + " does not match its protocol");
+        throw std::invalid_argument("recording's block " + std::to_string(block.id) +
+                                    " does not match its protocol");
       episodes = recorder_.episodes(block.id, true);
     } else {
       block = open_block(k, done);
@@ -302,8 +324,8 @@ bool StudySession::run() {
     for (int i = static_cast<int>(episodes.size()); i < plan_[k].episodes; ++i) {
       EpisodeRecord e = run_episode(block, i);
       if (abort_)
-        return abort_session(k, "during block " + std::to_string(block.id) + ", episode " + std::to_string(i) +
-                                    " (not recorded)");
+        return abort_session(k, "during block " + std::to_string(block.id) + ", episode " +
+                                    std::to_string(i) + " (not recorded)");
       recorder_.add_episode(e);
       flush_events();
       episodes.push_back(std::move(e));
@@ -319,7 +341,8 @@ bool StudySession::run() {
     done.push_back(block);
     if (k + 1 == plan_.size() || plan_[k + 1].phase != block.phase) {
       report(k, SessionStage::kQuestionnaire);
-      if (!finish_phase(block.phase)) return abort_session(k, "at the questionnaire of phase " + block.phase);
+      if (!finish_phase(block.phase))
+        return abort_session(k, "at the questionnaire of phase " + block.phase);
     }
   }
   flush_events();
@@ -329,13 +352,16 @@ bool StudySession::run() {
   return true;
 }
 
-bool StudySession::score_finished_block(std::size_t k, BlockRecord& block, const std::vector<EpisodeRecord>& episodes) {
+bool StudySession::score_finished_block(std::size_t k, BlockRecord& block,
+                                        const std::vector<EpisodeRecord>& episodes) {
   // The worker scores the block while the between-block screen shows.
   const auto pause_start = Clock::now();
   const std::uint64_t estimator_seed = derive_seed(setup_.seed, kEstimator, block.id);
-  auto outcome = std::async(std::launch::async, score_block, std::cref(*task_), std::cref(setup_.config),
-                            std::cref(episodes), estimator_seed);
-  const auto ready = [&] { return outcome.wait_for(std::chrono::seconds(0)) == std::future_status::ready; };
+  auto outcome = std::async(std::launch::async, score_block, std::cref(*task_),
+                            std::cref(setup_.config), std::cref(episodes), estimator_seed);
+  const auto ready = [&] {
+    return outcome.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+  };
   const bool pausing = !source_.simulated() || setup_.paced || setup_.between_block_pauses;
   const double pause = pausing ? setup_.config.between_block_seconds : 0.0;
   report(k, SessionStage::kBetweenBlocks, false);
@@ -361,8 +387,9 @@ bool StudySession::score_finished_block(std::size_t k, BlockRecord& block, const
   block.mi_std = scored.mi_std;
   block.true_reward = mean(rewards);
   block.wait_seconds = waited;
-  spdlog::info("block {} ({} {}): mi {:.3f} +- {:.3f}, true reward {:.4f}, waited {:.0f} ms", block.id, block.phase,
-               block.phase_index, scored.mi, scored.mi_std, mean(rewards), 1000 * waited);
+  spdlog::info("block {} ({} {}): mi {:.3f} +- {:.3f}, true reward {:.4f}, waited {:.0f} ms",
+               block.id, block.phase, block.phase_index, scored.mi, scored.mi_std, mean(rewards),
+               1000 * waited);
   return true;
 }
 
@@ -370,7 +397,9 @@ SessionSummary summarize(const Recorder& recorder) {
   const SessionRecord s = recorder.session();
   SessionSummary out;
   out.task = s.task;
-  out.user = s.source.is_object() && s.source.contains("profile") ? s.source["profile"].get<std::string>() : s.source.dump();
+  out.user = s.source.is_object() && s.source.contains("profile")
+                 ? s.source["profile"].get<std::string>()
+                 : s.source.dump();
   out.order = s.phase_order;
   out.finished = s.status == "finished";
   std::vector<double> mis, trues, a_rewards, b_rewards, a_mi, b_mi, waits;
@@ -399,7 +428,8 @@ SessionSummary summarize(const Recorder& recorder) {
   out.b_true_reward = mean(b_rewards);
   out.b_mi = mean(b_mi);
   const std::size_t last = std::min<std::size_t>(50, b_rewards.size());
-  out.b_last50_true_reward = mean(std::vector<double>(b_rewards.end() - static_cast<long>(last), b_rewards.end()));
+  out.b_last50_true_reward =
+      mean(std::vector<double>(b_rewards.end() - static_cast<long>(last), b_rewards.end()));
   out.spearman_mi_true = spearman(mis, trues);
   out.wait_p95_seconds = percentile(waits, 0.95);
   return out;
@@ -407,7 +437,9 @@ SessionSummary summarize(const Recorder& recorder) {
 
 nlohmann::json to_json(const SessionSummary& s) {
   // JSON has no NaN: an undefined figure (an empty phase, too few blocks) is null.
-  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  const auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
   return {{"task", s.task},
           {"user", s.user},
           {"order", s.order},

@@ -53,8 +53,8 @@ class ParticipantGate {
   virtual bool instructions(const std::string& phase) = 0;
   // prefill: what a simulated source answered (the app shows it before recording it); nullopt
   // for a person.
-  virtual std::optional<QuestionnaireAnswers> questionnaire(const std::string& phase,
-                                                            const std::optional<QuestionnaireAnswers>& prefill) = 0;
+  virtual std::optional<QuestionnaireAnswers> questionnaire(
+      const std::string& phase, const std::optional<QuestionnaireAnswers>& prefill) = 0;
 };
 
 // One block of the protocol, before it runs.
@@ -66,7 +66,14 @@ struct PlannedBlock {
 std::vector<PlannedBlock> plan_blocks(const StudyConfig& config, const std::string& phase_order);
 
 // Where a session is, for whoever shows it.
-enum class SessionStage { kInstructions, kEpisode, kBetweenBlocks, kQuestionnaire, kFinished, kAborted };
+enum class SessionStage {
+  kInstructions,
+  kEpisode,
+  kBetweenBlocks,
+  kQuestionnaire,
+  kFinished,
+  kAborted
+};
 const char* stage_name(SessionStage stage);
 
 struct SessionProgress {
@@ -81,7 +88,8 @@ struct SessionProgress {
 class StudySession {
  public:
   // A new recording at path (which must not exist).
-  static std::unique_ptr<StudySession> create(const std::string& path, SessionSetup setup, CommandSource& source);
+  static std::unique_ptr<StudySession> create(const std::string& path, SessionSetup setup,
+                                              CommandSource& source);
   // Continues the recording at path. Throws std::invalid_argument if it cannot be resumed.
   static std::unique_ptr<StudySession> resume(const std::string& path, CommandSource& source);
 
@@ -116,7 +124,8 @@ class StudySession {
   bool finish_phase(const std::string& phase);
   void report(std::size_t block, SessionStage stage, bool next_ready = true);
   // Scores a finished block on the worker while the between-block screen shows; false if aborted.
-  bool score_finished_block(std::size_t k, BlockRecord& block, const std::vector<EpisodeRecord>& episodes);
+  bool score_finished_block(std::size_t k, BlockRecord& block,
+                            const std::vector<EpisodeRecord>& episodes);
   bool abort_session(std::size_t block, const std::string& where);
 
   Recorder recorder_;
@@ -137,8 +146,8 @@ class StudySession {
 // The headline numbers of a recording (what `mimi sim --json` prints, less timing).
 struct SessionSummary {
   std::string task, user, order;
-  int blocks = 0;    // scored blocks of phases A and B
-  int episodes = 0;  // all recorded episodes, practice included
+  int blocks = 0;                                 // scored blocks of phases A and B
+  int episodes = 0;                               // all recorded episodes, practice included
   std::vector<double> final_params, best_params;  // the last phase-B interface; the best-MI one
   double a_true_reward = 0, a_mi = 0, b_true_reward = 0, b_mi = 0, b_last50_true_reward = 0;
   double spearman_mi_true = 0;  // over the scored blocks of A and B

@@ -46,7 +46,9 @@ class CursorTask final : public Task {
   bool success() const override { return env_.success(); }
   int steps() const override { return env_.steps(); }
   Eigen::VectorXd state() const override { return env_.position(); }
-  Eigen::VectorXd mi_features(const Eigen::VectorXd& state) const override { return state.head<2>(); }
+  Eigen::VectorXd mi_features(const Eigen::VectorXd& state) const override {
+    return state.head<2>();
+  }
   Eigen::VectorXd goal() const override { return env_.goal(); }
   double true_reward() const override;
   Scene scene(const Eigen::VectorXd& command, const Eigen::VectorXd& action) const override;
@@ -72,7 +74,9 @@ class LanderTask final : public Task {
     return Eigen::Vector3d(env_.pad_x1(), env_.pad_x2(), env_.pad_y());
   }
   double true_reward() const override { return success() ? 1.0 : 0.0; }
-  Scene scene(const Eigen::VectorXd&, const Eigen::VectorXd&) const override { return env_.scene(); }
+  Scene scene(const Eigen::VectorXd&, const Eigen::VectorXd&) const override {
+    return env_.scene();
+  }
   const LunarLander* lander() const override { return &env_; }
 
  private:

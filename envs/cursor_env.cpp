@@ -12,7 +12,8 @@ void CursorEnv::reset(std::uint64_t seed) {
   Rng rng(seed);
   goal_angle_ = rng.uniform(0.0, 2.0 * std::numbers::pi);
   position_ = Eigen::Vector2d::Constant(0.5);
-  goal_ = position_ + config_.goal_radius * Eigen::Vector2d(std::cos(goal_angle_), std::sin(goal_angle_));
+  goal_ = position_ +
+          config_.goal_radius * Eigen::Vector2d(std::cos(goal_angle_), std::sin(goal_angle_));
   steps_ = 0;
   done_ = false;
   success_ = false;
@@ -51,8 +52,12 @@ Scene CursorEnv::scene(const Eigen::Vector2d& command, const Eigen::Vector2d& ac
   s.world_max = Eigen::Vector2f(1.05f, 1.05f);
   s.background = Color{20, 20, 24};
   s.add(ScenePolygon{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, Color{0, 0, 0}, true, grey, 0.004f});
-  s.add(SceneCircle{goal_.cast<float>(), static_cast<float>(config_.success_radius),
-                    Color{40, 200, 90}, true, {}, 0.0f});
+  s.add(SceneCircle{goal_.cast<float>(),
+                    static_cast<float>(config_.success_radius),
+                    Color{40, 200, 90},
+                    true,
+                    {},
+                    0.0f});
   const Eigen::Vector2f p = position_.cast<float>();
   auto arrow = [&](const Eigen::Vector2d& v, Color c) {
     if (!(v.norm() > 0.0)) return;
@@ -60,7 +65,8 @@ Scene CursorEnv::scene(const Eigen::Vector2d& command, const Eigen::Vector2d& ac
     const Eigen::Vector2f tip = p + 0.12f * dir;
     const Eigen::Vector2f side(-dir.y(), dir.x());
     s.add(ScenePolyline{{p, tip}, c, 0.006f});
-    s.add(ScenePolygon{{tip + 0.025f * dir, tip + 0.015f * side, tip - 0.015f * side}, c, true, {}, 0});
+    s.add(ScenePolygon{
+        {tip + 0.025f * dir, tip + 0.015f * side, tip - 0.015f * side}, c, true, {}, 0});
   };
   arrow(command, Color{240, 180, 40});
   arrow(action, Color{90, 160, 255});

@@ -11,10 +11,10 @@
 namespace mimi {
 
 struct CursorConfig {
-  double speed = 0.02;          // distance moved per step
+  double speed = 0.02;  // distance moved per step
   double success_radius = 0.05;
-  double goal_radius = 0.5;     // targets lie on this circle around the centre
-  int max_steps = 300;          // T
+  double goal_radius = 0.5;  // targets lie on this circle around the centre
+  int max_steps = 300;       // T
 };
 
 struct CursorStep {

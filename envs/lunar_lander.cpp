@@ -18,7 +18,9 @@ constexpr double kS = LunarLander::kScale;
 // Collision filters: the hull and legs collide with the terrain only.
 constexpr std::uint16_t kTerrainBits = 0x0001, kHullBits = 0x0010, kLegBits = 0x0020;
 
-b2Vec2 vec(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast<float>(y)); }
+b2Vec2 vec(double x, double y) {
+  return b2Vec2(static_cast<float>(x), static_cast<float>(y));
+}
 }  // namespace
 
 // Hull contact with anything is a crash; legs report ground contact while touching.
@@ -179,7 +181,8 @@ LanderStep LunarLander::step(const Eigen::Vector2d& raw_action) {
     const double ox = tip.x() * (4 / kS + 2 * dispersion0) + side.x() * dispersion1;
     const double oy = -tip.y() * (4 / kS + 2 * dispersion0) - side.y() * dispersion1;
     const double impulse = kMainEnginePower * main_power_;
-    lander_->ApplyLinearImpulse(vec(-ox * impulse, -oy * impulse), vec(pos.x + ox, pos.y + oy), true);
+    lander_->ApplyLinearImpulse(vec(-ox * impulse, -oy * impulse), vec(pos.x + ox, pos.y + oy),
+                                true);
   }
 
   side_power_ = 0.0;
@@ -191,7 +194,8 @@ LanderStep LunarLander::step(const Eigen::Vector2d& raw_action) {
     const double ox = tip.x() * dispersion0 + side.x() * away;
     const double oy = -tip.y() * dispersion0 - side.y() * away;
     const double impulse = kSideEnginePower * side_power_;
-    const b2Vec2 at = vec(pos.x + ox - tip.x() * 17 / kS, pos.y + oy + tip.y() * kSideEngineHeight / kS);
+    const b2Vec2 at =
+        vec(pos.x + ox - tip.x() * 17 / kS, pos.y + oy + tip.y() * kSideEngineHeight / kS);
     lander_->ApplyLinearImpulse(vec(-ox * impulse, -oy * impulse), at, true);
   }
 
@@ -219,8 +223,8 @@ LanderStep LunarLander::step(const Eigen::Vector2d& raw_action) {
     out.reward = +100;
   }
   const double x = lander_->GetPosition().x;
-  out.success = out.at_rest && !out.crashed && leg_contact_[0] && leg_contact_[1] &&
-                x >= pad_x1_ && x <= pad_x2_;
+  out.success = out.at_rest && !out.crashed && leg_contact_[0] && leg_contact_[1] && x >= pad_x1_ &&
+                x <= pad_x2_;
   if (steps_ >= config_.max_steps) out.done = true;
 
   done_ = out.done;
@@ -238,14 +242,23 @@ Scene LunarLander::scene() const {
   s.background = sky;
   for (int i = 0; i < kChunks - 1; ++i) {
     const float x1 = chunk_x_[i], x2 = chunk_x_[i + 1];
-    s.add(ScenePolygon{{{x1, 0}, {x2, 0}, {x2, float(terrain_y_[i + 1])}, {x1, float(terrain_y_[i])}},
-                       ground, true, {}, 0});
+    s.add(
+        ScenePolygon{{{x1, 0}, {x2, 0}, {x2, float(terrain_y_[i + 1])}, {x1, float(terrain_y_[i])}},
+                     ground,
+                     true,
+                     {},
+                     0});
   }
   for (double x : {pad_x1_, pad_x2_}) {
     const float fx = x, y = pad_y_;
     s.add(ScenePolyline{{{fx, y}, {fx, y + float(50 / kS)}}, pole, float(1.5 / kS)});
-    s.add(ScenePolygon{{{fx, y + float(50 / kS)}, {fx, y + float(40 / kS)}, {fx + float(25 / kS), y + float(45 / kS)}},
-                       flag, true, {}, 0});
+    s.add(ScenePolygon{{{fx, y + float(50 / kS)},
+                        {fx, y + float(40 / kS)},
+                        {fx + float(25 / kS), y + float(45 / kS)}},
+                       flag,
+                       true,
+                       {},
+                       0});
   }
   if (!lander_) return s;
 
@@ -257,7 +270,10 @@ Scene LunarLander::scene() const {
     const float len = float((10 + 25 * main_power_) / kS);
     s.add(ScenePolygon{{to_world(lander_, -8 / kS, -10 / kS), to_world(lander_, 8 / kS, -10 / kS),
                         to_world(lander_, 0, -10 / kS - len)},
-                       flame, true, {}, 0});
+                       flame,
+                       true,
+                       {},
+                       0});
   }
   if (side_power_ > 0) {
     // Firing right (direction +1) pushes the lander right: the nozzle on its left side burns.
@@ -265,13 +281,19 @@ Scene LunarLander::scene() const {
     const double y = kSideEngineHeight / kS;
     s.add(ScenePolygon{{to_world(lander_, sx, y - 3 / kS), to_world(lander_, sx, y + 3 / kS),
                         to_world(lander_, sx + dir * 14 * side_power_ / kS, y)},
-                       flame, true, {}, 0});
+                       flame,
+                       true,
+                       {},
+                       0});
   }
   for (const b2Body* leg : legs_) {
     const double hw = kLegW / kS, hh = kLegH / kS;
     s.add(ScenePolygon{{to_world(leg, -hw, -hh), to_world(leg, hw, -hh), to_world(leg, hw, hh),
                         to_world(leg, -hw, hh)},
-                       hull_fill, true, hull_line, float(1.0 / kS)});
+                       hull_fill,
+                       true,
+                       hull_line,
+                       float(1.0 / kS)});
   }
   ScenePolygon hull{{}, hull_fill, true, hull_line, float(1.5 / kS)};
   for (const auto& p : kLanderPoly) hull.points.push_back(to_world(lander_, p[0] / kS, p[1] / kS));

@@ -30,9 +30,9 @@ struct CriticBatch {
   Eigen::MatrixXf ss;    // 2ds x n: [s; s']
   Eigen::MatrixXi perm;  // n x K: negative k of example j takes x from example perm(j, k)
   // Filled by critic_prepare:
-  Eigen::MatrixXf px;    // W_x x, width x n
-  Eigen::MatrixXf qs;    // W_s [s; s'] + b1, width x n
-  MlpWork a_work;        // a over the n examples
+  Eigen::MatrixXf px;      // W_x x, width x n
+  Eigen::MatrixXf qs;      // W_s [s; s'] + b1, width x n
+  MlpWork a_work;          // a over the n examples
   Eigen::VectorXf a_grad;  // gradient of a's parameters (critic_a_backward)
   Eigen::RowVectorXf da;   // dL/da per example, written by the shards
 };
@@ -41,9 +41,10 @@ CriticBatch make_critic_batch(const Critic& c, long n, int negatives);
 // Buffers of one shard: T over up to max_examples * (K + 1) columns.
 struct ShardWork {
   MlpWork t_work;
-  Eigen::MatrixXf x_cols;    // dx x cols: the x that fed each column (for dW_x)
-  Eigen::MatrixXf dz_sum;    // width x max_examples: layer-1 gradient summed over an example's columns
-  Eigen::VectorXf t_grad;    // gradient of T's parameters from this shard
+  Eigen::MatrixXf x_cols;  // dx x cols: the x that fed each column (for dW_x)
+  Eigen::MatrixXf
+      dz_sum;  // width x max_examples: layer-1 gradient summed over an example's columns
+  Eigen::VectorXf t_grad;  // gradient of T's parameters from this shard
 };
 ShardWork make_shard_work(const Critic& c, long max_examples, int negatives);
 

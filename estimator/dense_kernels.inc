@@ -14,8 +14,12 @@ namespace {
 using Mat = Eigen::Map<Eigen::MatrixXf>;
 using ConstMat = Eigen::Map<const Eigen::MatrixXf>;
 
-Mat map(mimi::MatView m) { return Mat(m.data, m.rows, m.cols); }
-ConstMat map(mimi::ConstMatView m) { return ConstMat(m.data, m.rows, m.cols); }
+Mat map(mimi::MatView m) {
+  return Mat(m.data, m.rows, m.cols);
+}
+ConstMat map(mimi::ConstMatView m) {
+  return ConstMat(m.data, m.rows, m.cols);
+}
 
 void forward(mimi::ConstMatView W_, const float* b_, mimi::ConstMatView in_, mimi::MatView out_,
              bool relu) {

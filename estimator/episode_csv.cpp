@@ -53,7 +53,8 @@ std::optional<float> parse_number(const std::string& cell, std::string& why) {
   double v = 0.0;
   const char* last = cell.data() + cell.size();
   const auto [ptr, ec] = std::from_chars(cell.data(), last, v);
-  if (ec == std::errc::result_out_of_range || (ec == std::errc() && ptr == last && !std::isfinite(v))) {
+  if (ec == std::errc::result_out_of_range ||
+      (ec == std::errc() && ptr == last && !std::isfinite(v))) {
     why = "'" + cell + "' is NaN, Inf or out of range";
     return std::nullopt;
   }
@@ -156,7 +157,8 @@ CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::str
       throw std::invalid_argument(where + ": " + std::to_string(cells.size()) +
                                   " cells, the header has " + std::to_string(header.size()));
     const std::string& id = cells[ep_col.index];
-    if (id.empty()) throw std::invalid_argument(where + ", column '" + episode_column + "': empty cell");
+    if (id.empty())
+      throw std::invalid_argument(where + ", column '" + episode_column + "': empty cell");
     if (id != current || states.empty()) {
       close_episode();
       if (finished.count(id))
@@ -186,8 +188,7 @@ CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::str
     }
     for (const Column& c : xs) {
       const auto v = parse_number(cells[c.index], why);
-      if (!v && pending_error.empty())
-        pending_error = where + ", column '" + c.name + "': " + why;
+      if (!v && pending_error.empty()) pending_error = where + ", column '" + c.name + "': " + why;
       x_row.push_back(v.value_or(0.0f));
     }
     states.push_back(std::move(s_row));

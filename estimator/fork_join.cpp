@@ -31,7 +31,8 @@ void wait_until(const std::atomic<int>& a, Pred done) {
 }  // namespace
 
 ForkJoin::ForkJoin(int threads) {
-  for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this, i] { worker_loop(i); });
+  for (int i = 1; i < std::max(1, threads); ++i)
+    workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
 ForkJoin::~ForkJoin() {

@@ -46,9 +46,12 @@ FitResult stopped(FitResult r, FitStatus status, std::string message) {
 
 const char* to_string(FitStatus s) {
   switch (s) {
-    case FitStatus::ok: return "ok";
-    case FitStatus::diverged: return "diverged";
-    case FitStatus::cancelled: return "cancelled";
+    case FitStatus::ok:
+      return "ok";
+    case FitStatus::diverged:
+      return "diverged";
+    case FitStatus::cancelled:
+      return "cancelled";
   }
   return "?";
 }

@@ -13,17 +13,17 @@ class ForkJoin;
 
 // Every default is the paper's (DESIGN.md, "MI estimator").
 struct EstimatorConfig {
-  int hidden_layers = 2;       // of T and of a
+  int hidden_layers = 2;  // of T and of a
   int hidden_units = 64;
-  int batch_size = 64;         // capped at the training split's size
-  int negatives = 32;          // per example, by in-batch shuffles of x
-  int steps = 1000;            // Adam steps
+  int batch_size = 64;  // capped at the training split's size
+  int negatives = 32;   // per example, by in-batch shuffles of x
+  int steps = 1000;     // Adam steps
   float learning_rate = 1e-3f;
   float beta1 = 0.9f;
   float beta2 = 0.999f;
   float adam_epsilon = 1e-8f;
   double train_fraction = 0.9;
-  int validation_negatives = 32;  // shuffles of x within the validation split
+  int validation_negatives = 32;    // shuffles of x within the validation split
   long min_validation_samples = 5;  // fewer and the data is refused
   // Each batch is cut into this many fixed shards that may run in parallel. The score depends on
   // it (summation order), never on the number of threads.
@@ -43,7 +43,7 @@ struct FitResult {
   int steps_done = 0;
   long n_train = 0, n_val = 0;
   double seconds = 0.0;
-  std::string message;       // why it diverged or stopped
+  std::string message;  // why it diverged or stopped
 };
 
 // Where the time of one fit went (filled when passed to fit_and_score).

@@ -62,9 +62,15 @@ namespace {
 ConstMatView view(const Eigen::Map<const Eigen::MatrixXf>& m) {
   return {m.data(), m.rows(), m.cols()};
 }
-ConstMatView cview(const Eigen::MatrixXf& m, long cols) { return {m.data(), m.rows(), cols}; }
-MatView view(Eigen::MatrixXf& m, long cols) { return {m.data(), m.rows(), cols}; }
-MatView view(Eigen::Map<Eigen::MatrixXf> m) { return {m.data(), m.rows(), m.cols()}; }
+ConstMatView cview(const Eigen::MatrixXf& m, long cols) {
+  return {m.data(), m.rows(), cols};
+}
+MatView view(Eigen::MatrixXf& m, long cols) {
+  return {m.data(), m.rows(), cols};
+}
+MatView view(Eigen::Map<Eigen::MatrixXf> m) {
+  return {m.data(), m.rows(), m.cols()};
+}
 }  // namespace
 
 void mlp_forward_from(const Mlp& mlp, int first, MlpWork& w) {
@@ -79,8 +85,8 @@ void mlp_forward_from(const Mlp& mlp, int first, MlpWork& w) {
 void mlp_forward(const Mlp& mlp, const float* input, long cols, MlpWork& w) {
   w.cols = cols;
   dense_kernels().forward(view(layer_weights(mlp.sizes, mlp.params, 0)),
-                          layer_bias(mlp.sizes, mlp.params, 0).data(),
-                          {input, mlp.sizes[0], cols}, view(w.act[0], cols), num_layers(mlp) > 1);
+                          layer_bias(mlp.sizes, mlp.params, 0).data(), {input, mlp.sizes[0], cols},
+                          view(w.act[0], cols), num_layers(mlp) > 1);
   mlp_forward_from(mlp, 1, w);
 }
 

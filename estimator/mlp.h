@@ -18,7 +18,9 @@ struct Mlp {
 // Glorot-uniform weights and zero biases (TensorFlow's dense-layer defaults, as in the reference).
 Mlp make_mlp(int inputs, int hidden_layers, int width, std::mt19937_64& rng);
 
-inline int num_layers(const Mlp& m) { return static_cast<int>(m.sizes.size()) - 1; }
+inline int num_layers(const Mlp& m) {
+  return static_cast<int>(m.sizes.size()) - 1;
+}
 long weight_offset(const std::vector<int>& sizes, int layer);
 long bias_offset(const std::vector<int>& sizes, int layer);
 long num_params(const std::vector<int>& sizes);

@@ -11,7 +11,8 @@
 namespace mimi {
 
 int resolve_threads(int requested) {
-  return requested > 0 ? requested : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return requested > 0 ? requested
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 MultiSeedResult score_seeds(const TransitionSet& data, const EstimatorConfig& config, int seeds,
@@ -58,7 +59,8 @@ MultiSeedResult score_seeds(const TransitionSet& data, const EstimatorConfig& co
 
   // Seeds never started because of a cancel count as cancelled.
   for (FitResult& f : r.fits)
-    if (cancel && cancel->load() && f.steps_done == 0 && f.n_train == 0) f.status = FitStatus::cancelled;
+    if (cancel && cancel->load() && f.steps_done == 0 && f.n_train == 0)
+      f.status = FitStatus::cancelled;
   std::vector<double> ok;
   for (const FitResult& f : r.fits) {
     if (f.status == FitStatus::ok) ok.push_back(f.score);
@@ -93,11 +95,12 @@ BackgroundScore::BackgroundScore(TransitionSet data, EstimatorConfig config, int
   thread_ = std::thread(std::move(task));
 }
 
-BackgroundScore::~BackgroundScore() { cancel(); }
+BackgroundScore::~BackgroundScore() {
+  cancel();
+}
 
 bool BackgroundScore::ready() const {
-  return result_.valid() &&
-         result_.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+  return result_.valid() && result_.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
 }
 
 MultiSeedResult BackgroundScore::get() {

@@ -42,8 +42,8 @@ class BackgroundScore {
   BackgroundScore(const BackgroundScore&) = delete;
   BackgroundScore& operator=(const BackgroundScore&) = delete;
 
-  bool ready() const;       // the result (or an exception) is available
-  MultiSeedResult get();    // waits; rethrows what the scoring threw; call once
+  bool ready() const;     // the result (or an exception) is available
+  MultiSeedResult get();  // waits; rethrows what the scoring threw; call once
   void cancel();
 
  private:

@@ -6,7 +6,6 @@
 
 namespace mimi {
 
-
 // Uniform integer in [0, n) (Lemire's multiply-shift; the bias is below n / 2^64).
 inline std::uint64_t uniform_index(std::mt19937_64& rng, std::uint64_t n) {
   return static_cast<std::uint64_t>((static_cast<unsigned __int128>(rng()) * n) >> 64);

@@ -17,7 +17,9 @@ Delta parse_delta(const std::string& text) {
   return {value, false};
 }
 
-std::string to_string(Delta d) { return d.to_end ? "end" : std::to_string(d.steps); }
+std::string to_string(Delta d) {
+  return d.to_end ? "end" : std::to_string(d.steps);
+}
 
 TransitionSet build_transitions(const std::vector<EpisodeData>& episodes, Delta delta) {
   if (episodes.empty()) throw std::invalid_argument("no episodes to build transitions from");
@@ -66,8 +68,7 @@ TransitionSet build_transitions(const std::vector<EpisodeData>& episodes, Delta 
 
 void check_finite(const TransitionSet& data) {
   for (long i = 0; i < data.size(); ++i)
-    if (!data.x.col(i).allFinite() || !data.s.col(i).allFinite() ||
-        !data.s_next.col(i).allFinite())
+    if (!data.x.col(i).allFinite() || !data.s.col(i).allFinite() || !data.s_next.col(i).allFinite())
       throw std::invalid_argument("transition " + std::to_string(i) + " holds NaN or Inf");
 }
 
@@ -96,10 +97,10 @@ SplitSets split_and_standardize(const TransitionSet& data, double train_fraction
   const long n_val = validation_size(n, train_fraction);
   const long n_train = n - n_val;
   if (n_val < min_val || n_train < 2)
-    throw std::invalid_argument(
-        "too few samples: " + std::to_string(n) + " transitions give " + std::to_string(n_train) +
-        " for training and " + std::to_string(n_val) + " for validation; at least " +
-        std::to_string(min_val) + " validation samples are needed");
+    throw std::invalid_argument("too few samples: " + std::to_string(n) + " transitions give " +
+                                std::to_string(n_train) + " for training and " +
+                                std::to_string(n_val) + " for validation; at least " +
+                                std::to_string(min_val) + " validation samples are needed");
   std::vector<int> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   shuffle_in_place(order, rng);

@@ -153,7 +153,8 @@ GaussianProcess BayesOptimizer::fit_gp() {
 }
 
 GaussianProcess BayesOptimizer::posterior() const {
-  if (observations_.empty()) throw std::logic_error("BayesOptimizer::posterior without observations");
+  if (observations_.empty())
+    throw std::logic_error("BayesOptimizer::posterior without observations");
   Eigen::MatrixXd X;
   Eigen::VectorXd y;
   observation_matrix(X, y);

@@ -81,7 +81,8 @@ class BayesOptimizer {
   const std::optional<MaternKernel>& hyperparameters() const { return kernel_; }
 
  private:
-  void observation_matrix(Eigen::MatrixXd& X, Eigen::VectorXd& y) const;  // unit-cube columns, rewards
+  void observation_matrix(Eigen::MatrixXd& X,
+                          Eigen::VectorXd& y) const;  // unit-cube columns, rewards
   GaussianProcess fit_gp();
   Proposal propose_with_gp(const GaussianProcess& gp);
 

@@ -137,8 +137,10 @@ void HandTrackingThread::run() {
       const HandObservation obs = tracker_.process(frame->image);
       if (!options_.save_video.empty()) {
         if (!video.isOpened() &&
-            !video.open(options_.save_video.string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
-                        capture_->source_fps() > 0 ? capture_->source_fps() : 30.0, frame->image.size()))
+            !video.open(options_.save_video.string(), cv::CAP_OPENCV_MJPEG,
+                        cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                        capture_->source_fps() > 0 ? capture_->source_fps() : 30.0,
+                        frame->image.size()))
           throw std::runtime_error("cannot write the camera video " + options_.save_video.string());
         video.write(frame->image);
         ++state.video_frame;

@@ -21,7 +21,8 @@ std::string params_text(const Eigen::VectorXd& p) {
 }  // namespace
 
 void update_posterior_curve(Dashboard& d) {
-  d.gp_theta.clear(), d.gp_mean.clear(), d.gp_lo.clear(), d.gp_hi.clear(), d.obs_theta.clear(), d.obs_mi.clear();
+  d.gp_theta.clear(), d.gp_mean.clear(), d.gp_lo.clear(), d.gp_hi.clear(), d.obs_theta.clear(),
+      d.obs_mi.clear();
   const BlockRecord* last = nullptr;
   for (const BlockRecord& b : d.blocks)
     if (b.phase == "B" && b.optimizer_state.is_object()) last = &b;
@@ -46,14 +47,16 @@ void update_posterior_curve(Dashboard& d) {
   }
 }
 
-DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const LiveView& view, const FrameStats& frames,
-                               const std::string& recording, bool paused) {
+DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const LiveView& view,
+                               const FrameStats& frames, const std::string& recording,
+                               bool paused) {
   if (link.blocks_if_newer(d.blocks_version, d.blocks)) update_posterior_curve(d);
   if (!d.visible) return DashboardAction::kNone;
   DashboardAction action = DashboardAction::kNone;
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(display.x - 20, 20), ImGuiCond_Appearing, ImVec2(1, 0));
-  ImGui::SetNextWindowSize(ImVec2(std::min(560.0f, display.x - 40), display.y - 40), ImGuiCond_Appearing);
+  ImGui::SetNextWindowSize(ImVec2(std::min(560.0f, display.x - 40), display.y - 40),
+                           ImGuiCond_Appearing);
   ImGui::SetNextWindowBgAlpha(0.96f);
   if (!ImGui::Begin("Experimenter dashboard (F2)", &d.visible)) {
     ImGui::End();
@@ -61,9 +64,13 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   }
   const SessionProgress& p = view.progress;
   ImGui::TextWrapped("Recording: %s", recording.c_str());
-  ImGui::Text("Stage: %s   phase %s   block %d of %d", stage_name(p.stage), p.phase.c_str(), p.block + 1, p.blocks_total);
-  ImGui::ProgressBar(p.episodes_total ? static_cast<float>(p.episodes_done) / p.episodes_total : 0.0f, ImVec2(-1, 0),
-                     (std::to_string(p.episodes_done) + " / " + std::to_string(p.episodes_total) + " episodes").c_str());
+  ImGui::Text("Stage: %s   phase %s   block %d of %d", stage_name(p.stage), p.phase.c_str(),
+              p.block + 1, p.blocks_total);
+  ImGui::ProgressBar(
+      p.episodes_total ? static_cast<float>(p.episodes_done) / p.episodes_total : 0.0f,
+      ImVec2(-1, 0),
+      (std::to_string(p.episodes_done) + " / " + std::to_string(p.episodes_total) + " episodes")
+          .c_str());
   if (!d.blocks.empty()) {
     const BlockRecord& b = d.blocks.back();
     ImGui::Text("Interface: [%s]  (%s)", params_text(b.params).c_str(), b.acquisition.c_str());
@@ -71,13 +78,15 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   std::vector<double> waits;
   for (const BlockRecord& b : d.blocks)
     if (b.mi) waits.push_back(b.wait_seconds);
-  ImGui::Text("Wait beyond the pause screen: last %.0f ms, p95 %.0f ms", waits.empty() ? 0.0 : 1000 * waits.back(),
+  ImGui::Text("Wait beyond the pause screen: last %.0f ms, p95 %.0f ms",
+              waits.empty() ? 0.0 : 1000 * waits.back(),
               waits.empty() ? 0.0 : 1000 * percentile(waits, 0.95));
-  ImGui::Text("Display: %.0f FPS, frame p99 %.1f ms, max %.1f ms", frames.fps(), frames.percentile_ms(0.99),
-              frames.max_ms());
+  ImGui::Text("Display: %.0f FPS, frame p99 %.1f ms, max %.1f ms", frames.fps(),
+              frames.percentile_ms(0.99), frames.max_ms());
 
   if (view.ended) {
-    ImGui::TextColored(ImColor(gui_colors::kGood), view.finished ? "Session finished." : "Session stopped.");
+    ImGui::TextColored(ImColor(gui_colors::kGood),
+                       view.finished ? "Session finished." : "Session stopped.");
   } else {
     if (ImGui::Button(paused ? "Resume" : "Pause", ImVec2(120, 0)))
       action = paused ? DashboardAction::kResume : DashboardAction::kPause;
@@ -85,7 +94,8 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     if (ImGui::Button("Abort...", ImVec2(120, 0))) ImGui::OpenPopup("Abort the session?");
   }
   if (ImGui::BeginPopupModal("Abort the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::TextUnformatted("The episode in progress is dropped; every finished episode stays recorded,");
+    ImGui::TextUnformatted(
+        "The episode in progress is dropped; every finished episode stays recorded,");
     ImGui::TextUnformatted("and the session can be resumed from the setup screen.");
     if (ImGui::Button("Abort session", ImVec2(160, 0))) {
       action = DashboardAction::kAbort;
@@ -97,7 +107,8 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   }
 
   ImGui::Separator();
-  PlotSeries mi_a{{}, {}, {}, {}, IM_COL32(160, 160, 170, 255)}, mi_b{{}, {}, {}, {}, IM_COL32(250, 140, 40, 255)};
+  PlotSeries mi_a{{}, {}, {}, {}, IM_COL32(160, 160, 170, 255)},
+      mi_b{{}, {}, {}, {}, IM_COL32(250, 140, 40, 255)};
   PlotSeries true_a = mi_a, true_b = mi_b;
   int scored = 0;
   for (const BlockRecord& b : d.blocks) {
@@ -115,20 +126,24 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   ImGui::TextColored(ImColor(IM_COL32(160, 160, 170, 255)), "grey: random interfaces (A)");
   ImGui::SameLine();
   ImGui::TextColored(ImColor(IM_COL32(250, 140, 40, 255)), "orange: MIMI (B)");
-  draw_plot({"MI score per block (nats, +- std over seeds)", "scored block"}, {mi_a, mi_b}, ImVec2(w, 150));
+  draw_plot({"MI score per block (nats, +- std over seeds)", "scored block"}, {mi_a, mi_b},
+            ImVec2(w, 150));
   draw_plot({"Ground-truth reward per block", "scored block"}, {true_a, true_b}, ImVec2(w, 150));
   if (!d.gp_theta.empty()) {
     PlotSeries band{d.gp_theta, d.gp_mean, d.gp_lo, d.gp_hi, IM_COL32(90, 160, 255, 255)};
     band.points = false;
     PlotSeries obs{d.obs_theta, d.obs_mi, {}, {}, IM_COL32(250, 140, 40, 255)};
     obs.lines = false;
-    PlotAxes axes{"GP posterior over theta (mean +- 2 sd; dots: phase-B MI)", "theta (rad)", 0.0, 2 * M_PI};
+    PlotAxes axes{"GP posterior over theta (mean +- 2 sd; dots: phase-B MI)", "theta (rad)", 0.0,
+                  2 * M_PI};
     draw_plot(axes, {band, obs}, ImVec2(w, 170));
   }
-  if (ImGui::BeginTable("blocks", 5, ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg,
+  if (ImGui::BeginTable("blocks", 5,
+                        ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg,
                         ImVec2(0, std::max(120.0f, ImGui::GetContentRegionAvail().y)))) {
     ImGui::TableSetupScrollFreeze(0, 1);
-    for (const char* h : {"block", "params", "MI", "true reward", "wait ms"}) ImGui::TableSetupColumn(h);
+    for (const char* h : {"block", "params", "MI", "true reward", "wait ms"})
+      ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     for (auto it = d.blocks.rbegin(); it != d.blocks.rend(); ++it) {
       ImGui::TableNextRow();
@@ -137,11 +152,20 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(params_text(it->params).c_str());
       ImGui::TableNextColumn();
-      if (it->mi) ImGui::Text("%.3f +- %.3f", *it->mi, it->mi_std.value_or(0)); else ImGui::TextUnformatted("-");
+      if (it->mi)
+        ImGui::Text("%.3f +- %.3f", *it->mi, it->mi_std.value_or(0));
+      else
+        ImGui::TextUnformatted("-");
       ImGui::TableNextColumn();
-      if (it->true_reward) ImGui::Text("%.4f", *it->true_reward); else ImGui::TextUnformatted("-");
+      if (it->true_reward)
+        ImGui::Text("%.4f", *it->true_reward);
+      else
+        ImGui::TextUnformatted("-");
       ImGui::TableNextColumn();
-      if (it->mi) ImGui::Text("%.0f", 1000 * it->wait_seconds); else ImGui::TextUnformatted("-");
+      if (it->mi)
+        ImGui::Text("%.0f", 1000 * it->wait_seconds);
+      else
+        ImGui::TextUnformatted("-");
     }
     ImGui::EndTable();
   }

@@ -27,7 +27,8 @@ DashboardAction draw_dashboard(Dashboard& dash, const SessionLink& link, const L
                                const FrameStats& frames, const std::string& recording, bool paused);
 
 // The GP posterior of the latest phase-B optimizer over a 1-D space, told the newest score:
-// fills the gp_* and obs_* curves (cleared when there is no phase-B block yet or the space is not 1-D).
+// fills the gp_* and obs_* curves (cleared when there is no phase-B block yet or the space is not
+// 1-D).
 void update_posterior_curve(Dashboard& dash);
 
 }  // namespace mimi

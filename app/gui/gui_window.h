@@ -22,7 +22,7 @@ struct GuiFonts {
 // Frame intervals (start to start) in milliseconds, for the "never freezes" figures.
 struct FrameStats {
   std::vector<double> intervals_ms;
-  double fps() const;                   // over the last second of frames
+  double fps() const;                    // over the last second of frames
   double percentile_ms(double q) const;  // over every frame so far
   double max_ms() const;
   // {"frames", "fps" (over all of them), "p50_ms", "p99_ms", "max_ms"}: what the events record.

@@ -10,7 +10,8 @@ namespace mimi {
 
 namespace {
 constexpr ImGuiWindowFlags kFullWindow = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
-                                         ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
+                                         ImGuiWindowFlags_NoSavedSettings |
+                                         ImGuiWindowFlags_NoBringToFrontOnFocus;
 
 // A centred column of readable width, from a fraction of the window height down; a child window,
 // so that wrapping and centring measure the column, not the window.
@@ -21,7 +22,9 @@ void begin_column(float top_fraction, float max_width = 900.0f) {
   ImGui::BeginChild("##column", ImVec2(width, size.y * (1 - top_fraction) - 20), false,
                     ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoScrollbar);
 }
-void end_column() { ImGui::EndChild(); }
+void end_column() {
+  ImGui::EndChild();
+}
 
 void wrapped(ImFont* font, ImU32 color, const std::string& text) {
   ImGui::PushFont(font);
@@ -34,7 +37,8 @@ void wrapped(ImFont* font, ImU32 color, const std::string& text) {
 // A big button centred in the column.
 bool big_button(const GuiFonts& fonts, const char* label, bool enabled = true) {
   ImGui::PushFont(fonts.large);
-  const ImVec2 size(std::max(260.0f, ImGui::CalcTextSize(label).x + 60), ImGui::GetFontSize() * 2.0f);
+  const ImVec2 size(std::max(260.0f, ImGui::CalcTextSize(label).x + 60),
+                    ImGui::GetFontSize() * 2.0f);
   ImGui::SetCursorPosX(ImGui::GetCursorPosX() + (ImGui::GetContentRegionAvail().x - size.x) / 2);
   if (!enabled) ImGui::BeginDisabled();
   ImGui::PushStyleColor(ImGuiCol_Button, IM_COL32(40, 110, 200, 255));
@@ -48,13 +52,17 @@ bool big_button(const GuiFonts& fonts, const char* label, bool enabled = true) {
 
 std::string device_instructions(const std::string& task, const std::string& device) {
   if (device == "keyboard")
-    return "Hold the keys A/D, S/W, J/L and K/I (four pairs) to control the lander. Which key does what is "
+    return "Hold the keys A/D, S/W, J/L and K/I (four pairs) to control the lander. Which key does "
+           "what is "
            "not fixed: it changes from block to block, and the system learns from how you play.";
   if (task == "lander")
-    return "Control the lander with your hand. How your hand moves the lander changes from block to block, "
+    return "Control the lander with your hand. How your hand moves the lander changes from block "
+           "to block, "
            "and the system learns from how you play.";
-  return "Move the mouse to steer the white dot to the green target. The dot moves in a direction set by where "
-         "the pointer is relative to the centre of the window. How the direction is turned changes from block "
+  return "Move the mouse to steer the white dot to the green target. The dot moves in a direction "
+         "set by where "
+         "the pointer is relative to the centre of the window. How the direction is turned changes "
+         "from block "
          "to block, and the system learns from how you move.";
 }
 }  // namespace
@@ -69,30 +77,37 @@ ImDrawList* begin_participant_window(const char* id) {
   return ImGui::GetWindowDrawList();
 }
 
-void end_participant_window() { ImGui::End(); }
+void end_participant_window() {
+  ImGui::End();
+}
 
 std::string phase_title(const std::string& phase, const std::string& order) {
   if (phase == "practice") return "Practice";
   const std::size_t part = order.find(phase);
-  return part == std::string::npos ? "Part" : "Part " + std::to_string(part + 1) + " of " + std::to_string(order.size());
+  return part == std::string::npos
+             ? "Part"
+             : "Part " + std::to_string(part + 1) + " of " + std::to_string(order.size());
 }
 
 bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std::string& device,
-                       const std::string& phase, const std::string& order, int episodes_per_block, bool simulated,
-                       bool space_pressed) {
+                       const std::string& phase, const std::string& order, int episodes_per_block,
+                       bool simulated, bool space_pressed) {
   begin_participant_window("##instructions");
   begin_column(0.16f);
   centered_text(fonts.title, gui_colors::kText, phase_title(phase, order));
   ImGui::Dummy(ImVec2(0, 24));
   if (phase == "practice")
-    wrapped(fonts.large, gui_colors::kText, "Let's practise first. " + device_instructions(task, device));
+    wrapped(fonts.large, gui_colors::kText,
+            "Let's practise first. " + device_instructions(task, device));
   else
     wrapped(fonts.large, gui_colors::kText,
-            device_instructions(task, device) + " Each block has " + std::to_string(episodes_per_block) +
+            device_instructions(task, device) + " Each block has " +
+                std::to_string(episodes_per_block) +
                 " rounds; there is a short break between blocks.");
   ImGui::Dummy(ImVec2(0, 16));
-  wrapped(fonts.large, gui_colors::kMuted, task == "lander" ? "Land softly between the two flags."
-                                                            : "Reach the target as quickly as you can.");
+  wrapped(fonts.large, gui_colors::kMuted,
+          task == "lander" ? "Land softly between the two flags."
+                           : "Reach the target as quickly as you can.");
   ImGui::Dummy(ImVec2(0, 40));
   bool start = big_button(fonts, "Start");
   ImGui::Dummy(ImVec2(0, 12));
@@ -104,14 +119,15 @@ bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std
   return start && !simulated;
 }
 
-bool draw_calibration(const GuiFonts& fonts, ImTextureID preview, float aspect, const std::string& status,
-                      bool enter_pressed) {
+bool draw_calibration(const GuiFonts& fonts, ImTextureID preview, float aspect,
+                      const std::string& status, bool enter_pressed) {
   begin_participant_window("##calibration");
   begin_column(0.06f, 1000.0f);
   centered_text(fonts.title, gui_colors::kText, "Hand calibration");
   ImGui::Dummy(ImVec2(0, 12));
   wrapped(fonts.large, gui_colors::kText,
-          "Hold your hand up to the camera. Open it wide, then touch each fingertip to your thumb, one after "
+          "Hold your hand up to the camera. Open it wide, then touch each fingertip to your thumb, "
+          "one after "
           "another.");
   ImGui::Dummy(ImVec2(0, 12));
   const float h = ImGui::GetIO().DisplaySize.y * 0.4f, w = h * aspect;
@@ -125,7 +141,8 @@ bool draw_calibration(const GuiFonts& fonts, ImTextureID preview, float aspect, 
   ImGui::Dummy(ImVec2(0, 12));
   const bool done = big_button(fonts, "Done") || enter_pressed;
   ImGui::Dummy(ImVec2(0, 8));
-  centered_text(fonts.body, gui_colors::kMuted, "The experimenter ends the calibration (or presses Enter)");
+  centered_text(fonts.body, gui_colors::kMuted,
+                "The experimenter ends the calibration (or presses Enter)");
   end_column();
   end_participant_window();
   return done;
@@ -138,7 +155,8 @@ void draw_task(const GuiFonts& fonts, const LiveView& view, const std::string& o
   // Status line: the phase and the block, never the interface.
   std::string status = phase_title(p.phase, order);
   if (p.phase != "practice")
-    status += "   ·   Block " + std::to_string(p.phase_block + 1) + " of " + std::to_string(p.phase_blocks);
+    status += "   ·   Block " + std::to_string(p.phase_block + 1) + " of " +
+              std::to_string(p.phase_blocks);
   ImGui::SetCursorPos(ImVec2(0, 14));
   centered_text(fonts.large, gui_colors::kMuted, status);
   // The task area: as large as fits under the status line, centred on the window's centre.
@@ -150,7 +168,8 @@ void draw_task(const GuiFonts& fonts, const LiveView& view, const std::string& o
                                  (view.scene.world_max.y() - view.scene.world_min.y());
   const float half_w = std::min(size.x / 2 - 20.0f, half_h * aspect);
   const ImVec2 centre(size.x / 2, size.y / 2);
-  const ImVec2 min(centre.x - half_w, centre.y - half_w / aspect), max(centre.x + half_w, centre.y + half_w / aspect);
+  const ImVec2 min(centre.x - half_w, centre.y - half_w / aspect),
+      max(centre.x + half_w, centre.y + half_w / aspect);
   if (view.scene.items.empty()) {
     ImGui::SetCursorPos(ImVec2(0, centre.y - 20));
     centered_text(fonts.large, gui_colors::kMuted, "Get ready");
@@ -165,18 +184,20 @@ void draw_between_blocks(const GuiFonts& fonts, const LiveView& view, double sec
   const SessionProgress& p = view.progress;
   begin_column(0.30f);
   centered_text(fonts.title, gui_colors::kText,
-                "Block " + std::to_string(p.phase_block + 1) + " of " + std::to_string(p.phase_blocks) + " done");
+                "Block " + std::to_string(p.phase_block + 1) + " of " +
+                    std::to_string(p.phase_blocks) + " done");
   ImGui::Dummy(ImVec2(0, 28));
   const bool last = p.phase_block + 1 == p.phase_blocks;
   if (view.progress.next_ready) {
     centered_text(fonts.large, gui_colors::kMuted,
-                  last ? "Well done. A few questions follow." : "Take a breath. The next block starts in a moment.");
+                  last ? "Well done. A few questions follow."
+                       : "Take a breath. The next block starts in a moment.");
   } else {
     centered_text(fonts.large, gui_colors::kMuted, "Preparing the next block...");
     ImGui::Dummy(ImVec2(0, 30));
     const ImVec2 at = ImGui::GetCursorScreenPos();
-    draw_spinner(list, ImVec2(at.x + ImGui::GetContentRegionAvail().x / 2, at.y + 30), 26.0f, gui_colors::kAccent,
-                 seconds);
+    draw_spinner(list, ImVec2(at.x + ImGui::GetContentRegionAvail().x / 2, at.y + 30), 26.0f,
+                 gui_colors::kAccent, seconds);
     ImGui::Dummy(ImVec2(0, 60));
   }
   end_column();
@@ -187,7 +208,8 @@ bool QuestionnaireForm::complete() const {
   return std::all_of(likert.begin(), likert.end(), [](int v) { return v >= 1 && v <= 7; });
 }
 
-bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const std::string& title, bool simulated) {
+bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const std::string& title,
+                        bool simulated) {
   begin_participant_window("##questionnaire");
   begin_column(0.04f, 1100.0f);
   centered_text(fonts.title, gui_colors::kText, title);
@@ -215,7 +237,9 @@ bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const st
       ImGui::TableNextRow(ImGuiTableRowFlags_None, button + 8);
       ImGui::TableNextColumn();
       ImGui::PushFont(fonts.large);
-      const float text_h = ImGui::CalcTextSize(kLikertItems[item], nullptr, false, ImGui::GetContentRegionAvail().x).y;
+      const float text_h =
+          ImGui::CalcTextSize(kLikertItems[item], nullptr, false, ImGui::GetContentRegionAvail().x)
+              .y;
       ImGui::SetCursorPosY(ImGui::GetCursorPosY() + std::max(0.0f, (button - text_h) / 2));
       ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kText);
       ImGui::TextWrapped("%s", kLikertItems[item]);
@@ -224,10 +248,13 @@ bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const st
       for (int v = 1; v <= 7; ++v) {
         if (v > 1) ImGui::SameLine(0, gap);
         const bool chosen = form.likert[item] == v;
-        ImGui::PushStyleColor(ImGuiCol_Button, chosen ? IM_COL32(40, 110, 200, 255) : IM_COL32(50, 52, 60, 255));
-        ImGui::PushStyleColor(ImGuiCol_ButtonHovered, chosen ? IM_COL32(60, 135, 230, 255) : IM_COL32(75, 78, 90, 255));
+        ImGui::PushStyleColor(ImGuiCol_Button,
+                              chosen ? IM_COL32(40, 110, 200, 255) : IM_COL32(50, 52, 60, 255));
+        ImGui::PushStyleColor(ImGuiCol_ButtonHovered,
+                              chosen ? IM_COL32(60, 135, 230, 255) : IM_COL32(75, 78, 90, 255));
         ImGui::PushID(v);
-        if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button)) && !simulated) form.likert[item] = v;
+        if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button)) && !simulated)
+          form.likert[item] = v;
         ImGui::PopID();
         ImGui::PopStyleColor(2);
       }
@@ -240,7 +267,8 @@ bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const st
   ImGui::Dummy(ImVec2(0, 6));
   wrapped(fonts.large, gui_colors::kText, kStrategyQuestion);
   ImGui::PushFont(fonts.large);
-  const ImGuiInputTextFlags flags = simulated ? ImGuiInputTextFlags_ReadOnly : ImGuiInputTextFlags_None;
+  const ImGuiInputTextFlags flags =
+      simulated ? ImGuiInputTextFlags_ReadOnly : ImGuiInputTextFlags_None;
   ImGui::InputTextMultiline("##strategy", form.strategy.data(), form.strategy.size(),
                             ImVec2(width, ImGui::GetFontSize() * 2.6f), flags);
   ImGui::PopFont();
@@ -261,7 +289,8 @@ void draw_thank_you(const GuiFonts& fonts) {
   begin_column(0.32f);
   centered_text(fonts.title, gui_colors::kText, "Thank you!");
   ImGui::Dummy(ImVec2(0, 28));
-  centered_text(fonts.large, gui_colors::kMuted, "The session is complete. Please let the experimenter know.");
+  centered_text(fonts.large, gui_colors::kMuted,
+                "The session is complete. Please let the experimenter know.");
   end_column();
   end_participant_window();
 }
@@ -274,7 +303,8 @@ void draw_stopped(const GuiFonts& fonts, const std::string& why, const std::stri
   wrapped(fonts.large, gui_colors::kText, why);
   ImGui::Dummy(ImVec2(0, 16));
   wrapped(fonts.body, gui_colors::kMuted,
-          "Every finished episode is saved in " + recording + ". Start MIMI Studio again to resume this session.");
+          "Every finished episode is saved in " + recording +
+              ". Start MIMI Studio again to resume this session.");
   end_column();
   end_participant_window();
 }

@@ -21,8 +21,8 @@ std::string phase_title(const std::string& phase, const std::string& order);
 // comes from the window's key events, since a press and release within one frame never shows in
 // ImGui 1.86's key state).
 bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std::string& device,
-                       const std::string& phase, const std::string& order, int episodes_per_block, bool simulated,
-                       bool space_pressed);
+                       const std::string& phase, const std::string& order, int episodes_per_block,
+                       bool simulated, bool space_pressed);
 
 // The task as it is now, with a status line above it. The task area is centred on the window's
 // centre, so the mouse command (from the window centre) starts at the cursor's home.
@@ -31,8 +31,8 @@ void draw_task(const GuiFonts& fonts, const LiveView& view, const std::string& o
 // The webcam's calibration, before the practice: the participant opens the hand wide and touches
 // each fingertip to the thumb while the camera preview (a texture, 0 before the first frame)
 // shows the tracked hand. True when the experimenter ends it (the button, or Enter).
-bool draw_calibration(const GuiFonts& fonts, ImTextureID preview, float aspect, const std::string& status,
-                      bool enter_pressed);
+bool draw_calibration(const GuiFonts& fonts, ImTextureID preview, float aspect,
+                      const std::string& status, bool enter_pressed);
 
 void draw_between_blocks(const GuiFonts& fonts, const LiveView& view, double seconds);
 
@@ -43,7 +43,8 @@ struct QuestionnaireForm {
   bool complete() const;
 };
 // Returns true when the participant submits a complete form.
-bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const std::string& title, bool simulated);
+bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const std::string& title,
+                        bool simulated);
 
 void draw_thank_you(const GuiFonts& fonts);
 // For the experimenter: the session stopped early (abort or error); committed episodes are kept.

@@ -62,21 +62,27 @@ void draw_episode_list(ReplayState& s, const Recorder& recorder) {
       if (open) ImGui::TreePop();
       shown_block = it.block.id;
       char label[160];
-      const std::string name = it.block.phase == "practice" ? "Practice" : it.block.phase + " " + std::to_string(it.block.phase_index + 1);
+      const std::string name =
+          it.block.phase == "practice"
+              ? "Practice"
+              : it.block.phase + " " + std::to_string(it.block.phase_index + 1);
       if (it.block.mi)
-        std::snprintf(label, sizeof label, "%s   %s   MI %.2f###b%d", name.c_str(), vector_text(it.block.params).c_str(),
-                      *it.block.mi, it.block.id);
+        std::snprintf(label, sizeof label, "%s   %s   MI %.2f###b%d", name.c_str(),
+                      vector_text(it.block.params).c_str(), *it.block.mi, it.block.id);
       else
-        std::snprintf(label, sizeof label, "%s   %s###b%d", name.c_str(), vector_text(it.block.params).c_str(), it.block.id);
-      const bool contains_current = s.current >= 0 && s.index.items[s.current].block.id == it.block.id;
+        std::snprintf(label, sizeof label, "%s   %s###b%d", name.c_str(),
+                      vector_text(it.block.params).c_str(), it.block.id);
+      const bool contains_current =
+          s.current >= 0 && s.index.items[s.current].block.id == it.block.id;
       if (contains_current) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
       open = ImGui::TreeNodeEx(label, ImGuiTreeNodeFlags_SpanAvailWidth);
     }
     if (!open) continue;
     char label[128];
-    std::snprintf(label, sizeof label, "#%d  %s  %.3f  %d steps", it.number, it.episode.success ? "hit " : "miss",
-                  it.episode.true_reward, it.episode.length);
-    if (ImGui::Selectable(label, static_cast<int>(i) == s.current)) load_episode(s, recorder, static_cast<int>(i));
+    std::snprintf(label, sizeof label, "#%d  %s  %.3f  %d steps", it.number,
+                  it.episode.success ? "hit " : "miss", it.episode.true_reward, it.episode.length);
+    if (ImGui::Selectable(label, static_cast<int>(i) == s.current))
+      load_episode(s, recorder, static_cast<int>(i));
   }
   if (open) ImGui::TreePop();
   ImGui::EndChild();
@@ -119,7 +125,8 @@ int run_replay_app(const ReplayAppOptions& o) {
   bool open = true;
   while (open) {
     open = window.poll_events([&](const SDL_Event& e) {
-      if (e.type == SDL_KEYDOWN && e.key.keysym.sym == SDLK_SPACE && !ImGui::GetIO().WantTextInput) s.playing = !s.playing;
+      if (e.type == SDL_KEYDOWN && e.key.keysym.sym == SDLK_SPACE && !ImGui::GetIO().WantTextInput)
+        s.playing = !s.playing;
     });
     const auto now = std::chrono::steady_clock::now();
     advance(s, std::chrono::duration<double>(now - last).count(), recorder);
@@ -139,15 +146,16 @@ int run_replay_app(const ReplayAppOptions& o) {
     const int count = static_cast<int>(s.frames.scenes.size());
     ImGui::TextUnformatted(replay_caption(item, s.frame, count).c_str());
     if (s.frames.diverged_at >= 0)
-      ImGui::TextColored(ImColor(gui_colors::kWarn), "The re-simulation departs from the recorded states at step %d.",
+      ImGui::TextColored(ImColor(gui_colors::kWarn),
+                         "The re-simulation departs from the recorded states at step %d.",
                          s.frames.diverged_at);
     // The task, as large as fits above the controls.
     const float controls = ImGui::GetTextLineHeightWithSpacing() * 4.5f;
     const ImVec2 at = ImGui::GetCursorScreenPos();
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const ImVec2 view(avail.x, std::max(100.0f, avail.y - controls));
-    draw_scene(ImGui::GetWindowDrawList(), s.frames.scenes[s.frame], at, ImVec2(at.x + view.x, at.y + view.y),
-               window.fonts().body);
+    draw_scene(ImGui::GetWindowDrawList(), s.frames.scenes[s.frame], at,
+               ImVec2(at.x + view.x, at.y + view.y), window.fonts().body);
     ImGui::Dummy(view);
     draw_vector_bars("command", s.frames.commands[s.frame], IM_COL32(240, 180, 40, 255));
     draw_vector_bars("action", s.frames.actions[s.frame], IM_COL32(90, 160, 255, 255));
@@ -174,7 +182,8 @@ int run_replay_app(const ReplayAppOptions& o) {
     }
     window.end_frame();
   }
-  if (!o.screenshot.empty() && window.screenshot_failed()) throw UsageError("no screenshot written to " + o.screenshot);
+  if (!o.screenshot.empty() && window.screenshot_failed())
+    throw UsageError("no screenshot written to " + o.screenshot);
   return 0;
 }
 

@@ -9,10 +9,10 @@ namespace mimi {
 
 struct ReplayAppOptions {
   std::string recording;
-  int episode = 1;     // the episode shown first (1-based, recording order)
-  bool play = false;   // start playing
-  double speed = 1.0;  // 0.25 .. 8
-  int frame = 0;       // the frame shown first
+  int episode = 1;         // the episode shown first (1-based, recording order)
+  bool play = false;       // start playing
+  double speed = 1.0;      // 0.25 .. 8
+  int frame = 0;           // the frame shown first
   std::string screenshot;  // write a PNG of the window after after_frames frames, and exit
   int after_frames = 30;
   int width = 1280, height = 800;

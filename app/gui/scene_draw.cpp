@@ -5,7 +5,9 @@
 namespace mimi {
 
 namespace {
-ImU32 im_color(Color c) { return IM_COL32(c.r, c.g, c.b, c.a); }
+ImU32 im_color(Color c) {
+  return IM_COL32(c.r, c.g, c.b, c.a);
+}
 }  // namespace
 
 SceneFit draw_scene(ImDrawList* list, const Scene& scene, ImVec2 min, ImVec2 max, ImFont* font) {
@@ -20,7 +22,9 @@ SceneFit draw_scene(ImDrawList* list, const Scene& scene, ImVec2 min, ImVec2 max
   for (const SceneItem& item : scene.items) {
     if (const auto* poly = std::get_if<ScenePolygon>(&item)) {
       to_screen(poly->points);
-      if (poly->filled) list->AddConvexPolyFilled(points.data(), static_cast<int>(points.size()), im_color(poly->fill));
+      if (poly->filled)
+        list->AddConvexPolyFilled(points.data(), static_cast<int>(points.size()),
+                                  im_color(poly->fill));
       if (poly->outline_width > 0)
         list->AddPolyline(points.data(), static_cast<int>(points.size()), im_color(poly->outline),
                           ImDrawFlags_Closed, poly->outline_width * fit.scale);
@@ -32,11 +36,11 @@ SceneFit draw_scene(ImDrawList* list, const Scene& scene, ImVec2 min, ImVec2 max
         list->AddCircle(c, r, im_color(circle->outline), 48, circle->outline_width * fit.scale);
     } else if (const auto* line = std::get_if<ScenePolyline>(&item)) {
       to_screen(line->points);
-      list->AddPolyline(points.data(), static_cast<int>(points.size()), im_color(line->color), ImDrawFlags_None,
-                        line->width * fit.scale);
+      list->AddPolyline(points.data(), static_cast<int>(points.size()), im_color(line->color),
+                        ImDrawFlags_None, line->width * fit.scale);
     } else if (const auto* text = std::get_if<SceneText>(&item)) {
-      list->AddText(font, text->height * fit.scale, scene_point(fit, min, text->position), im_color(text->color),
-                    text->text.c_str());
+      list->AddText(font, text->height * fit.scale, scene_point(fit, min, text->position),
+                    im_color(text->color), text->text.c_str());
     }
   }
   list->PopClipRect();

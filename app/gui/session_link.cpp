@@ -27,7 +27,8 @@ void SessionLink::attach(StudySession& session) {
 }
 
 void SessionLink::set_stage_locked(const SessionProgress& p) {
-  const bool new_stage = !view_.started || p.stage != view_.progress.stage || p.block != view_.progress.block;
+  const bool new_stage =
+      !view_.started || p.stage != view_.progress.stage || p.block != view_.progress.block;
   if (new_stage) stage_start_ = Clock::now();
   if (p.stage == SessionStage::kEpisode && p.episodes_done != view_.progress.episodes_done) {
     view_.scene = {};  // a new episode: its first state arrives with the first step
@@ -99,8 +100,8 @@ bool SessionLink::instructions(const std::string& phase) {
   return wait_gate(lock);
 }
 
-std::optional<QuestionnaireAnswers> SessionLink::questionnaire(const std::string& phase,
-                                                               const std::optional<QuestionnaireAnswers>& prefill) {
+std::optional<QuestionnaireAnswers> SessionLink::questionnaire(
+    const std::string& phase, const std::optional<QuestionnaireAnswers>& prefill) {
   std::unique_lock lock(mutex_);
   view_.waiting_for = "questionnaire";
   view_.gate_phase = phase;

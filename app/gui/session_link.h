@@ -27,7 +27,7 @@ struct LiveView {
   std::string waiting_for, gate_phase;
   std::optional<QuestionnaireAnswers> prefill;
   bool ended = false, finished = false;
-  std::string error;  // what stopped the runner, if it threw
+  std::string error;         // what stopped the runner, if it threw
   double stage_seconds = 0;  // time since the stage began
   long blocks_version = 0;
 };
@@ -46,15 +46,15 @@ class SessionLink final : public ParticipantGate {
   bool blocks_if_newer(long& version, std::vector<BlockRecord>& out) const;
 
   // From the render loop.
-  void participant_ready();                       // "Start" pressed on the instructions
+  void participant_ready();                          // "Start" pressed on the instructions
   void submit(const QuestionnaireAnswers& answers);  // the questionnaire's answers
-  void abort();                                   // unblocks the gates; the session aborts
+  void abort();                                      // unblocks the gates; the session aborts
   // From the runner thread, when run() returns or throws.
   void ended(bool finished, const std::string& error);
 
   bool instructions(const std::string& phase) override;
-  std::optional<QuestionnaireAnswers> questionnaire(const std::string& phase,
-                                                    const std::optional<QuestionnaireAnswers>& prefill) override;
+  std::optional<QuestionnaireAnswers> questionnaire(
+      const std::string& phase, const std::optional<QuestionnaireAnswers>& prefill) override;
 
  private:
   using Clock = std::chrono::steady_clock;

@@ -49,15 +49,21 @@ std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir) 
       Recorder r = Recorder::open(entry.path().string());
       const SessionRecord s = r.session();
       if (s.status == "finished") continue;
-      UnfinishedSession u{entry.path().string(), s.task, s.phase_order, s.status, s.started_at,
-                          s.source.value("device", s.source.value("profile", std::string("?"))), s.participant,
+      UnfinishedSession u{entry.path().string(),
+                          s.task,
+                          s.phase_order,
+                          s.status,
+                          s.started_at,
+                          s.source.value("device", s.source.value("profile", std::string("?"))),
+                          s.participant,
                           r.episode_count()};
       out.push_back(std::move(u));
     } catch (const std::exception&) {
       // Not a recording, or a damaged one: not offered for resuming.
     }
   }
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.started_at > b.started_at; });
+  std::sort(out.begin(), out.end(),
+            [](const auto& a, const auto& b) { return a.started_at > b.started_at; });
   return out;
 }
 
@@ -65,7 +71,8 @@ StudyConfig form_config(const SetupForm& form) {
   const std::string path = text_of(form.config_path);
   StudyConfig config = path.empty() ? default_study_config(form.task) : load_study_config(path);
   if (config.task != form.task)
-    throw std::invalid_argument("the config " + path + " is for the " + config.task + " task, not " + form.task);
+    throw std::invalid_argument("the config " + path + " is for the " + config.task +
+                                " task, not " + form.task);
   return config;
 }
 
@@ -89,8 +96,9 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   ImGui::PushFont(fonts.large);
   ImGui::TextUnformatted("MIMI Studio: new session");
   ImGui::PopFont();
-  ImGui::TextColored(ImColor(gui_colors::kMuted), "Set up the session, then press Start. F2 shows the experimenter "
-                                                  "dashboard, F11 toggles fullscreen.");
+  ImGui::TextColored(ImColor(gui_colors::kMuted),
+                     "Set up the session, then press Start. F2 shows the experimenter "
+                     "dashboard, F11 toggles fullscreen.");
   ImGui::Dummy(ImVec2(0, 8));
   ImGui::BeginChild("##fields", ImVec2(width, form.device == "webcam" ? 410 : 330), true);
   ImGui::PushItemWidth(-1);
@@ -118,11 +126,12 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   }
   if (form.device == "webcam") {
     label("Camera");
-    ImGui::InputTextWithHint("##camera", "a camera index (0, 1, ...) or a video file", form.camera.data(),
-                             form.camera.size());
+    ImGui::InputTextWithHint("##camera", "a camera index (0, 1, ...) or a video file",
+                             form.camera.data(), form.camera.size());
     label("Resolution, models");
     char size[32];
-    std::snprintf(size, sizeof size, "%dx%d", kCameraSizes[form.camera_size][0], kCameraSizes[form.camera_size][1]);
+    std::snprintf(size, sizeof size, "%dx%d", kCameraSizes[form.camera_size][0],
+                  kCameraSizes[form.camera_size][1]);
     ImGui::SetNextItemWidth(200);
     if (ImGui::BeginCombo("##camera_size", size)) {
       for (int i = 0; i < static_cast<int>(std::size(kCameraSizes)); ++i) {
@@ -145,17 +154,21 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     config_error = e.what();
   }
   const std::string from_participant =
-      config_error.empty() ? "From participant number: " + phase_order(config, form.participant) : "From participant number";
+      config_error.empty() ? "From participant number: " + phase_order(config, form.participant)
+                           : "From participant number";
   label("A/B order");
-  if (ImGui::BeginCombo("##order", form.order == "participant" ? from_participant.c_str() : form.order.c_str())) {
+  if (ImGui::BeginCombo(
+          "##order", form.order == "participant" ? from_participant.c_str() : form.order.c_str())) {
     for (const char* o : kOrders)
-      if (ImGui::Selectable(std::strcmp(o, "participant") == 0 ? from_participant.c_str() : o, form.order == o))
+      if (ImGui::Selectable(std::strcmp(o, "participant") == 0 ? from_participant.c_str() : o,
+                            form.order == o))
         form.order = o;
     ImGui::EndCombo();
   }
   label("Study config");
-  ImGui::InputTextWithHint("##config", form.task == "cursor" ? "the paper's cursor study" : "the paper's lander study",
-                           form.config_path.data(), form.config_path.size());
+  ImGui::InputTextWithHint(
+      "##config", form.task == "cursor" ? "the paper's cursor study" : "the paper's lander study",
+      form.config_path.data(), form.config_path.size());
   label("Data folder");
   ImGui::InputText("##data", form.data_dir.data(), form.data_dir.size());
   label("Seed");
@@ -170,13 +183,15 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   std::string problem = config_error;
   if (problem.empty() && (form.participant < 0 || form.participant > 1000000))
     problem = "The participant ID must be between 0 and 1000000.";
-  if (problem.empty() && text_of(form.data_dir).empty()) problem = "Choose a data folder for the recording.";
+  if (problem.empty() && text_of(form.data_dir).empty())
+    problem = "Choose a data folder for the recording.";
   if (problem.empty() && form.seed < -1) problem = "The seed must be -1 or a non-negative number.";
   if (problem.empty() && form.device == "webcam" && text_of(form.camera).empty())
     problem = "Name the camera: an index such as 0, or a video file.";
   ImGui::Dummy(ImVec2(0, 6));
   if (!problem.empty()) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", problem.c_str());
-  if (!form.message.empty()) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", form.message.c_str());
+  if (!form.message.empty())
+    ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", form.message.c_str());
   if (problem.empty() && form.message.empty())
     ImGui::TextColored(ImColor(gui_colors::kGood), "Ready: %d practice episodes, then phases %s.",
                        config.practice_episodes, form_order(form, config).c_str());
@@ -193,7 +208,8 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     ImGui::TextColored(ImColor(gui_colors::kMuted), "None.");
   } else if (ImGui::BeginTable("##unfinished", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg,
                                ImVec2(width, 0))) {
-    for (const char* h : {"participant", "task", "device", "episodes", "started", ""}) ImGui::TableSetupColumn(h);
+    for (const char* h : {"participant", "task", "device", "episodes", "started", ""})
+      ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     for (const UnfinishedSession& u : form.unfinished) {
       ImGui::TableNextRow();

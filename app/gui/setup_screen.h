@@ -23,15 +23,15 @@ std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir);
 struct SetupForm {
   int participant = 0;
   std::string task = "cursor";
-  std::string device = "mouse";  // mouse | keyboard | webcam | sim
+  std::string device = "mouse";       // mouse | keyboard | webcam | sim
   std::array<char, 512> camera{'0'};  // webcam: a camera index, or a video file
   int camera_size = 0;                // webcam: an index into kCameraSizes
-  bool full_models = false;           // webcam: MediaPipe's full hand models instead of the lite ones
-  bool save_camera_video = false;     // webcam: keep the camera's frames beside the recording
-  std::string order = "participant";  // participant | AB | BA
+  bool full_models = false;        // webcam: MediaPipe's full hand models instead of the lite ones
+  bool save_camera_video = false;  // webcam: keep the camera's frames beside the recording
+  std::string order = "participant";    // participant | AB | BA
   std::array<char, 512> config_path{};  // empty: the task's default protocol
   std::array<char, 512> data_dir{};
-  int seed = -1;  // -1: the participant number
+  int seed = -1;        // -1: the participant number
   std::string message;  // the last validation error
   std::vector<UnfinishedSession> unfinished;
   double scanned_at = -1e9;  // when unfinished was last refreshed (seconds)

@@ -28,14 +28,17 @@ using Clock = std::chrono::steady_clock;
 
 // How long a simulated participant looks at a screen that waits for a person: as long as the
 // between-block screen lasts (at least a moment, so that it can be seen).
-double simulated_gate_seconds(const StudyConfig& config) { return std::max(0.2, config.between_block_seconds); }
+double simulated_gate_seconds(const StudyConfig& config) {
+  return std::max(0.2, config.between_block_seconds);
+}
 
 // A session being run: its source, its runner thread and what the render loop shares with it.
 struct RunningSession {
   std::string path, device;
   std::unique_ptr<SessionLog> log;
   std::unique_ptr<CommandSource> source;
-  LatestCommandSource* feed = nullptr;  // the device the render loop feeds; null for a simulated user
+  LatestCommandSource* feed =
+      nullptr;  // the device the render loop feeds; null for a simulated user
   std::unique_ptr<WebcamInput> webcam;  // with the webcam device; feeds `feed` from its own threads
   std::unique_ptr<SessionLink> link;
   std::unique_ptr<StudySession> session;
@@ -62,7 +65,8 @@ std::string timestamp() {
 
 // The worker leaves a core to the render loop: a participant's display must not stutter.
 void leave_a_core_for_the_display(StudyConfig& config) {
-  if (config.threads == 0) config.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+  if (config.threads == 0)
+    config.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
 }
 
 void start_runner(RunningSession& r) {
@@ -95,17 +99,21 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   leave_a_core_for_the_display(setup.config);
   setup.participant = form.participant;
   setup.phase_order = form_order(form, setup.config);
-  setup.seed = form.seed >= 0 ? static_cast<std::uint64_t>(form.seed) : static_cast<std::uint64_t>(form.participant);
+  setup.seed = form.seed >= 0 ? static_cast<std::uint64_t>(form.seed)
+                              : static_cast<std::uint64_t>(form.participant);
   const std::string dir(form.data_dir.data(), strnlen(form.data_dir.data(), form.data_dir.size()));
   std::filesystem::create_directories(dir);
-  r->path = (std::filesystem::path(dir) / ("p" + std::to_string(form.participant) + "_" + form.task + "_" +
-                                           timestamp() + ".sqlite"))
+  r->path = (std::filesystem::path(dir) / ("p" + std::to_string(form.participant) + "_" +
+                                           form.task + "_" + timestamp() + ".sqlite"))
                 .string();
-  if (std::filesystem::exists(r->path)) throw std::invalid_argument("a recording named " + r->path + " exists already");
+  if (std::filesystem::exists(r->path))
+    throw std::invalid_argument("a recording named " + r->path + " exists already");
   r->device = form.device;
   if (form.device == "sim") {
-    const std::string user = o.user.empty() ? (form.task == "cursor" ? "adaptive" : "pilot") : o.user;
-    setup.source = sim_source_description(form.task, user, o.intuitive_angle, setup.seed * 1000003 + 17);
+    const std::string user =
+        o.user.empty() ? (form.task == "cursor" ? "adaptive" : "pilot") : o.user;
+    setup.source =
+        sim_source_description(form.task, user, o.intuitive_angle, setup.seed * 1000003 + 17);
     setup.paced = true;
   } else {
     setup.source = device_source_description(form.device, form.task == "cursor" ? 2 : 4);
@@ -114,14 +122,16 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   r->source = source_from(setup.source);
   r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
   if (form.device == "webcam") {
-    r->webcam = std::make_unique<WebcamInput>(webcam_settings(form), *r->feed, r->path);  // models and camera, or throws
+    r->webcam = std::make_unique<WebcamInput>(webcam_settings(form), *r->feed,
+                                              r->path);  // models and camera, or throws
     r->webcam->begin_calibration();
   }
   r->log = std::make_unique<SessionLog>(r->path);
-  r->link = std::make_unique<SessionLink>(form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0);
+  r->link = std::make_unique<SessionLink>(
+      form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0);
   r->session = StudySession::create(r->path, setup, *r->source);
-  spdlog::info("session {}: participant {}, task {}, device {}, order {}, seed {}", r->path, form.participant,
-               form.task, form.device, setup.phase_order, setup.seed);
+  spdlog::info("session {}: participant {}, task {}, device {}, order {}, seed {}", r->path,
+               form.participant, form.task, form.device, setup.phase_order, setup.seed);
   start_runner(*r);
   return r;
 }
@@ -140,7 +150,8 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path) {
     r->webcam = std::make_unique<WebcamInput>(WebcamSettings::from_json(s.source), *r->feed, path);
     if (!r->webcam->calibrated()) r->webcam->begin_calibration();
   }
-  r->link = std::make_unique<SessionLink>(r->feed ? 0.0 : simulated_gate_seconds(r->session->setup().config));
+  r->link = std::make_unique<SessionLink>(
+      r->feed ? 0.0 : simulated_gate_seconds(r->session->setup().config));
   if (!r->feed) r->session->set_paced(true);
   spdlog::info("resuming {} (participant {}, task {})", path, s.participant, s.task);
   start_runner(*r);
@@ -160,10 +171,12 @@ Eigen::VectorXd mouse_command(const GuiWindow& window) {
 // Four key pairs, one command dimension each, -1..1 (0 at rest).
 Eigen::VectorXd keyboard_command() {
   const Uint8* k = SDL_GetKeyboardState(nullptr);
-  const auto axis = [&](SDL_Scancode minus, SDL_Scancode plus) { return double(k[plus]) - double(k[minus]); };
+  const auto axis = [&](SDL_Scancode minus, SDL_Scancode plus) {
+    return double(k[plus]) - double(k[minus]);
+  };
   Eigen::VectorXd v(4);
-  v << axis(SDL_SCANCODE_A, SDL_SCANCODE_D), axis(SDL_SCANCODE_S, SDL_SCANCODE_W), axis(SDL_SCANCODE_J, SDL_SCANCODE_L),
-      axis(SDL_SCANCODE_K, SDL_SCANCODE_I);
+  v << axis(SDL_SCANCODE_A, SDL_SCANCODE_D), axis(SDL_SCANCODE_S, SDL_SCANCODE_W),
+      axis(SDL_SCANCODE_J, SDL_SCANCODE_L), axis(SDL_SCANCODE_K, SDL_SCANCODE_I);
   return v;
 }
 
@@ -174,12 +187,17 @@ std::string screen_of(const LiveView& v) {
   if (v.waiting_for == "questionnaire") return "questionnaire";
   if (!v.started) return "task";
   switch (v.progress.stage) {
-    case SessionStage::kInstructions: return "instructions";
-    case SessionStage::kEpisode: return "task";
+    case SessionStage::kInstructions:
+      return "instructions";
+    case SessionStage::kEpisode:
+      return "task";
     case SessionStage::kBetweenBlocks:
-    case SessionStage::kQuestionnaire: return "between_blocks";
-    case SessionStage::kFinished: return "thanks";
-    case SessionStage::kAborted: return "stopped";
+    case SessionStage::kQuestionnaire:
+      return "between_blocks";
+    case SessionStage::kFinished:
+      return "thanks";
+    case SessionStage::kAborted:
+      return "stopped";
   }
   return "task";
 }
@@ -203,17 +221,21 @@ int run_study_app(const StudyAppOptions& o) {
   std::snprintf(form.config_path.data(), form.config_path.size(), "%s", o.config.c_str());
   std::snprintf(form.data_dir.data(), form.data_dir.size(), "%s", o.data_dir.c_str());
   if (!o.config.empty()) {
-    const StudyConfig c = load_study_config(o.config);  // a bad file is a usage error before any window
+    const StudyConfig c =
+        load_study_config(o.config);  // a bad file is a usage error before any window
     form.task = c.task;
   }
   const std::vector<std::string> devices = devices_for(form.task);
   form.device = o.device.empty() ? devices.front() : o.device;
   if (std::find(devices.begin(), devices.end(), form.device) == devices.end())
     throw UsageError("--device " + form.device + " is not an input of the " + form.task + " task");
-  if (!o.resume.empty() && !std::filesystem::exists(o.resume)) throw UsageError("--resume " + o.resume + ": no such file");
+  if (!o.resume.empty() && !std::filesystem::exists(o.resume))
+    throw UsageError("--resume " + o.resume + ": no such file");
   std::snprintf(form.camera.data(), form.camera.size(), "%s", o.camera.c_str());
   for (int i = 0; i < static_cast<int>(std::size(kCameraSizes)); ++i)
-    if (o.camera_size == std::to_string(kCameraSizes[i][0]) + "x" + std::to_string(kCameraSizes[i][1])) form.camera_size = i;
+    if (o.camera_size ==
+        std::to_string(kCameraSizes[i][0]) + "x" + std::to_string(kCameraSizes[i][1]))
+      form.camera_size = i;
   form.full_models = o.full_models;
   form.save_camera_video = o.save_camera_video;
   if (o.after_frames < 1) throw UsageError("--after-frames must be at least 1");
@@ -225,11 +247,15 @@ int run_study_app(const StudyAppOptions& o) {
   dash.visible = o.dashboard;
   QuestionnaireForm questionnaire;
   const auto app_start = Clock::now();
-  const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - app_start).count(); };
+  const auto seconds = [&] {
+    return std::chrono::duration<double>(Clock::now() - app_start).count();
+  };
 
   // Starts what the options ask for before the first frame (a bad recording is a usage error).
-  if (!o.resume.empty()) running = start_resume(o.resume);
-  else if (o.start || form.device == "sim") running = start_new(form, o);
+  if (!o.resume.empty())
+    running = start_resume(o.resume);
+  else if (o.start || form.device == "sim")
+    running = start_new(form, o);
 
   long screenshot_trigger = -1;  // the frame the screenshot's screen first showed
   double ended_at = -1;
@@ -240,7 +266,8 @@ int run_study_app(const StudyAppOptions& o) {
     open = window.poll_events([&](const SDL_Event& e) {
       if (e.type != SDL_KEYDOWN || e.key.repeat) return;
       if (e.key.keysym.sym == SDLK_SPACE) space_pressed = true;
-      if (e.key.keysym.sym == SDLK_RETURN || e.key.keysym.sym == SDLK_KP_ENTER) enter_pressed = true;
+      if (e.key.keysym.sym == SDLK_RETURN || e.key.keysym.sym == SDLK_KP_ENTER)
+        enter_pressed = true;
       if (e.key.keysym.sym == SDLK_F2) dash.visible = !dash.visible;
       if (e.key.keysym.sym == SDLK_F11) window.set_fullscreen(!window.fullscreen());
       if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen()) window.set_fullscreen(false);
@@ -254,7 +281,8 @@ int run_study_app(const StudyAppOptions& o) {
         if (!choice.resume_path.empty()) running = start_resume(choice.resume_path);
         form.message.clear();
       } catch (const std::exception& e) {
-        form.message = e.what();  // the recording could not be made: say why, stay on the setup screen
+        form.message =
+            e.what();  // the recording could not be made: say why, stay on the setup screen
         running.reset();
       }
     } else {
@@ -264,7 +292,8 @@ int run_study_app(const StudyAppOptions& o) {
         webcam->poll(*running->session);
         running->paused = running->session->paused();  // a failed camera pauses the session
       } else if (running->feed) {
-        running->feed->set(running->device == "keyboard" ? keyboard_command() : mouse_command(window));
+        running->feed->set(running->device == "keyboard" ? keyboard_command()
+                                                         : mouse_command(window));
       }
       const std::string order = running->session->setup().phase_order;
       const std::string task = running->session->setup().config.task;
@@ -273,15 +302,16 @@ int run_study_app(const StudyAppOptions& o) {
       if (screen == "calibration") {
         const vision::HandSnapshot& hand = webcam->snapshot();
         const std::string status = webcam->camera_failed() ? "Camera: " + hand.message
-                                   : hand.hand                ? "Hand found."
-                                                              : "Looking for your hand...";
-        if (draw_calibration(window.fonts(), webcam->preview_texture(), webcam->preview_aspect(), status,
-                             enter_pressed) &&
+                                   : hand.hand             ? "Hand found."
+                                                           : "Looking for your hand...";
+        if (draw_calibration(window.fonts(), webcam->preview_texture(), webcam->preview_aspect(),
+                             status, enter_pressed) &&
             !webcam->end_calibration(*running->session))
           spdlog::warn("calibration: no hand seen yet, it goes on");
       } else if (screen == "instructions") {
         if (draw_instructions(window.fonts(), task, running->device, view.gate_phase, order,
-                              running->session->setup().config.episodes_per_block, !running->feed, space_pressed))
+                              running->session->setup().config.episodes_per_block, !running->feed,
+                              space_pressed))
           running->link->participant_ready();
       } else if (screen == "questionnaire") {
         if (questionnaire.phase != view.gate_phase) {
@@ -290,9 +320,11 @@ int run_study_app(const StudyAppOptions& o) {
         }
         if (view.prefill) {
           questionnaire.likert = view.prefill->likert;
-          std::snprintf(questionnaire.strategy.data(), questionnaire.strategy.size(), "%s", view.prefill->strategy.c_str());
+          std::snprintf(questionnaire.strategy.data(), questionnaire.strategy.size(), "%s",
+                        view.prefill->strategy.c_str());
         }
-        if (draw_questionnaire(window.fonts(), questionnaire, phase_title(view.gate_phase, order) + ": a few questions",
+        if (draw_questionnaire(window.fonts(), questionnaire,
+                               phase_title(view.gate_phase, order) + ": a few questions",
                                !running->feed)) {
           QuestionnaireAnswers answers;
           answers.likert = questionnaire.likert;
@@ -307,7 +339,8 @@ int run_study_app(const StudyAppOptions& o) {
       } else if (screen == "thanks") {
         draw_thank_you(window.fonts());
       } else {
-        draw_stopped(window.fonts(), view.error.empty() ? "The experimenter stopped the session." : view.error,
+        draw_stopped(window.fonts(),
+                     view.error.empty() ? "The experimenter stopped the session." : view.error,
                      running->path);
       }
       if (view.started && view.progress.block != last_block_posted) {
@@ -315,7 +348,8 @@ int run_study_app(const StudyAppOptions& o) {
         last_block_posted = view.progress.block;
       }
       if (webcam && dash.visible) draw_camera_panel(*webcam, *running->session);
-      switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path, running->paused)) {
+      switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
+                             running->paused)) {
         case DashboardAction::kPause:
         case DashboardAction::kResume:
           running->paused = !running->paused;
@@ -325,7 +359,8 @@ int run_study_app(const StudyAppOptions& o) {
           running->session->request_abort();
           running->link->abort();
           break;
-        case DashboardAction::kNone: break;
+        case DashboardAction::kNone:
+          break;
       }
       if (view.ended && ended_at < 0) ended_at = seconds();
       if (o.exit_when_done && ended_at >= 0 && seconds() - ended_at > 1.0) open = false;
@@ -333,7 +368,8 @@ int run_study_app(const StudyAppOptions& o) {
     if (!o.screenshot.empty()) {
       if (screenshot_trigger < 0 && (o.screenshot_screen.empty() || o.screenshot_screen == screen))
         screenshot_trigger = window.frame_count();
-      if (screenshot_trigger >= 0 && window.frame_count() - screenshot_trigger + 1 >= o.after_frames) {
+      if (screenshot_trigger >= 0 &&
+          window.frame_count() - screenshot_trigger + 1 >= o.after_frames) {
         window.request_screenshot(o.screenshot);
         open = false;
       }
@@ -351,7 +387,9 @@ int run_study_app(const StudyAppOptions& o) {
     Recorder recorder = Recorder::open(running->path);
     const auto& all = window.frames().intervals_ms;
     if (static_cast<int>(all.size()) > running->frames_posted)
-      recorder.add_event("frame_times", FrameStats{{all.begin() + running->frames_posted, all.end()}}.summary().dump());
+      recorder.add_event(
+          "frame_times",
+          FrameStats{{all.begin() + running->frames_posted, all.end()}}.summary().dump());
     recorder.add_event("frame_times_session", window.frames().summary().dump());
     report["recording"] = running->path;
     report["status"] = recorder.session().status;

@@ -16,19 +16,20 @@ struct StudyAppOptions {
   std::string data_dir = "data";
   std::optional<int> participant;
   std::optional<std::uint64_t> seed;  // default: the participant number
-  std::string device;  // mouse | keyboard | webcam | sim; empty: the task's first device
+  std::string device;        // mouse | keyboard | webcam | sim; empty: the task's first device
   std::string camera = "0";  // webcam: a camera index or a video file
   std::string camera_size = "640x480";
-  bool full_models = false;  // webcam: MediaPipe's full hand models
+  bool full_models = false;        // webcam: MediaPipe's full hand models
   bool save_camera_video = false;  // webcam: keep the camera's frames beside the recording
-  std::string user;    // the simulated user's profile with device sim
+  std::string user;                // the simulated user's profile with device sim
   double intuitive_angle = 0.0;
-  bool start = false;        // skip the setup screen (device sim implies it)
-  std::string resume;        // resume this recording at once
-  std::string screenshot;    // write a PNG of the window and exit...
-  int after_frames = 30;     // ...this many frames after the screen below first shows
-  std::string screenshot_screen;  // setup|calibration|instructions|task|between_blocks|questionnaire|thanks|stopped; empty: any
-  bool dashboard = false;    // open the dashboard at once
+  bool start = false;      // skip the setup screen (device sim implies it)
+  std::string resume;      // resume this recording at once
+  std::string screenshot;  // write a PNG of the window and exit...
+  int after_frames = 30;   // ...this many frames after the screen below first shows
+  std::string screenshot_screen;  // setup|calibration|instructions|task|between_blocks|questionnaire|thanks|stopped;
+                                  // empty: any
+  bool dashboard = false;  // open the dashboard at once
   bool fullscreen = false;
   bool exit_when_done = false;  // close once the session has ended (for scripts and tests)
   bool json = false;            // print a JSON report at exit

@@ -12,7 +12,9 @@ namespace mimi {
 
 namespace {
 // Two decimals of a pixel are finer than the tracker's precision and keep the rows short.
-double rounded(float v) { return std::round(static_cast<double>(v) * 100.0) / 100.0; }
+double rounded(float v) {
+  return std::round(static_cast<double>(v) * 100.0) / 100.0;
+}
 
 // What the recording keeps of a tracked frame with each step.
 nlohmann::json step_reading(const vision::HandSnapshot& s) {
@@ -22,8 +24,11 @@ nlohmann::json step_reading(const vision::HandSnapshot& s) {
       for (int k = 0; k < 3; ++k) landmarks.push_back(rounded(p[k]));
     for (int k = 0; k < 4; ++k) distances.push_back(rounded(s.distances[k]));
   }
-  nlohmann::json reading = {{"frame", s.frame_index}, {"hand", s.hand}, {"presence", rounded(s.presence)},
-                            {"landmarks", landmarks}, {"distances", distances}};
+  nlohmann::json reading = {{"frame", s.frame_index},
+                            {"hand", s.hand},
+                            {"presence", rounded(s.presence)},
+                            {"landmarks", landmarks},
+                            {"distances", distances}};
   if (s.video_frame >= 0) reading["video_frame"] = s.video_frame;
   return reading;
 }
@@ -34,7 +39,10 @@ bool is_index(const std::string& s) {
 }  // namespace
 
 nlohmann::json WebcamSettings::to_json() const {
-  return {{"camera", camera}, {"width", width}, {"height", height}, {"models", full_models ? "full" : "lite"},
+  return {{"camera", camera},
+          {"width", width},
+          {"height", height},
+          {"models", full_models ? "full" : "lite"},
           {"save_video", save_video}};
 }
 
@@ -49,7 +57,8 @@ WebcamSettings WebcamSettings::from_json(const nlohmann::json& source) {
 }
 
 vision::CaptureSource capture_source(const WebcamSettings& settings) {
-  if (settings.width < 64 || settings.height < 64 || settings.width > 4096 || settings.height > 4096)
+  if (settings.width < 64 || settings.height < 64 || settings.width > 4096 ||
+      settings.height > 4096)
     throw std::invalid_argument("camera resolution " + std::to_string(settings.width) + "x" +
                                 std::to_string(settings.height) + " is out of range");
   vision::CaptureSource source;
@@ -57,7 +66,8 @@ vision::CaptureSource capture_source(const WebcamSettings& settings) {
     source = vision::CaptureSource::camera(std::stoi(settings.camera));
   } else {
     if (!std::filesystem::is_regular_file(settings.camera))
-      throw std::invalid_argument("camera '" + settings.camera + "' is neither a camera index nor a video file");
+      throw std::invalid_argument("camera '" + settings.camera +
+                                  "' is neither a camera index nor a video file");
     source = vision::CaptureSource::video_file(settings.camera, true);
   }
   source.width = settings.width;
@@ -65,7 +75,8 @@ vision::CaptureSource capture_source(const WebcamSettings& settings) {
   return source;
 }
 
-WebcamInput::WebcamInput(const WebcamSettings& settings, LatestCommandSource& feed, const std::string& recording)
+WebcamInput::WebcamInput(const WebcamSettings& settings, LatestCommandSource& feed,
+                         const std::string& recording)
     : settings_(settings), feed_(feed), recording_(recording) {
   start_tracking();
 }
@@ -79,7 +90,8 @@ void WebcamInput::start_tracking() {
   if (tracking_) tracking_->stop();
   vision::HandTrackingOptions options;
   options.source = capture_source(settings_);
-  options.tracker.variant = settings_.full_models ? vision::ModelVariant::full : vision::ModelVariant::lite;
+  options.tracker.variant =
+      settings_.full_models ? vision::ModelVariant::full : vision::ModelVariant::lite;
   if (settings_.save_video) {
     for (int n = 1; options.save_video.empty(); ++n) {
       const std::string path = recording_ + ".camera-" + std::to_string(n) + ".avi";
@@ -93,8 +105,9 @@ void WebcamInput::start_tracking() {
     tracking_->load_normaliser(stored["normaliser"]);  // a resumed session keeps its calibration
     calibrated_ = true;
   }
-  tracking_->set_snapshot_callback(
-      [this](const vision::HandSnapshot& s) { feed_.set(s.command.cast<double>(), step_reading(s)); });
+  tracking_->set_snapshot_callback([this](const vision::HandSnapshot& s) {
+    feed_.set(s.command.cast<double>(), step_reading(s));
+  });
   tracking_->start();
   last_status_ = vision::TrackingStatus::starting;
 }
@@ -106,7 +119,8 @@ void WebcamInput::poll(StudySession& session) {
   using vision::TrackingStatus;
   const nlohmann::json detail = {{"frame", snapshot_.frame_index}, {"message", snapshot_.message}};
   if (status == TrackingStatus::lost) session.post_event("hand_lost", detail.dump());
-  if (status == TrackingStatus::ok && last_status_ == TrackingStatus::lost) session.post_event("hand_found", detail.dump());
+  if (status == TrackingStatus::ok && last_status_ == TrackingStatus::lost)
+    session.post_event("hand_found", detail.dump());
   if (camera_failed()) {
     spdlog::error("camera: {}", snapshot_.message);
     session.post_event("camera_failed", detail.dump());
@@ -119,7 +133,8 @@ void WebcamInput::poll(StudySession& session) {
 }
 
 bool WebcamInput::camera_failed() const {
-  return snapshot_.status == vision::TrackingStatus::camera_failed || snapshot_.status == vision::TrackingStatus::ended;
+  return snapshot_.status == vision::TrackingStatus::camera_failed ||
+         snapshot_.status == vision::TrackingStatus::ended;
 }
 
 void WebcamInput::restart(StudySession& session) {
@@ -159,7 +174,8 @@ ImTextureID WebcamInput::preview_texture() {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, rgba.cols, rgba.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, rgba.cols, rgba.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 rgba.data);
     texture_sequence_ = snapshot_.sequence;
   }
   return texture_ ? reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(texture_)) : nullptr;
@@ -185,16 +201,19 @@ void draw_camera_panel(WebcamInput& webcam, StudySession& session) {
   else
     ImGui::Dummy(ImVec2(width, width * 0.75f));
   const ImVec4 colour = s.status == vision::TrackingStatus::ok ? ImVec4(0.45f, 0.85f, 0.45f, 1)
-                                                                : ImVec4(0.95f, 0.6f, 0.3f, 1);
+                                                               : ImVec4(0.95f, 0.6f, 0.3f, 1);
   ImGui::TextColored(colour, "Tracking: %s", vision::to_string(s.status));
   if (!s.message.empty()) ImGui::TextWrapped("%s", s.message.c_str());
-  ImGui::Text("%.1f FPS, latency %.0f ms (mean %.0f), inference %.0f ms", s.fps, s.latency_ms, s.mean_latency_ms,
-              s.inference_ms);
+  ImGui::Text("%.1f FPS, latency %.0f ms (mean %.0f), inference %.0f ms", s.fps, s.latency_ms,
+              s.mean_latency_ms, s.inference_ms);
   ImGui::Text("frames %lld, with hand %lld, palm detections %lld, dropped %lld",
               static_cast<long long>(s.frames_tracked), static_cast<long long>(s.frames_with_hand),
               static_cast<long long>(s.palm_detections), static_cast<long long>(s.frames_dropped));
-  ImGui::Text("command %+.2f %+.2f %+.2f %+.2f", s.command[0], s.command[1], s.command[2], s.command[3]);
-  ImGui::Text("calibration: %s", webcam.calibrating() ? "running" : webcam.calibrated() ? "done" : "running min/max");
+  ImGui::Text("command %+.2f %+.2f %+.2f %+.2f", s.command[0], s.command[1], s.command[2],
+              s.command[3]);
+  ImGui::Text("calibration: %s", webcam.calibrating()  ? "running"
+                                 : webcam.calibrated() ? "done"
+                                                       : "running min/max");
   if (webcam.camera_failed() && ImGui::Button("Restart camera")) webcam.restart(session);
   ImGui::End();
 }
@@ -211,7 +230,8 @@ void draw_participant_preview(WebcamInput& webcam, const ImFont* font) {
   if (s.hand) return;
   const char* text = webcam.camera_failed() ? "Camera stopped" : "Hand not visible";
   list->AddRect(min, max, IM_COL32(240, 150, 60, 255), 0, 0, 3);
-  list->AddText(font, font->FontSize, ImVec2(min.x, min.y - font->FontSize - 6), IM_COL32(240, 150, 60, 255), text);
+  list->AddText(font, font->FontSize, ImVec2(min.x, min.y - font->FontSize - 6),
+                IM_COL32(240, 150, 60, 255), text);
 }
 
 }  // namespace mimi

@@ -18,7 +18,8 @@
 namespace mimi {
 
 struct WebcamSettings {
-  std::string camera = "0";  // a camera index, or a video file (tests, replaying a recorded session)
+  std::string camera =
+      "0";  // a camera index, or a video file (tests, replaying a recorded session)
   int width = 640, height = 480;
   bool full_models = false;  // MediaPipe's full models instead of the lite ones
   bool save_video = false;   // also keep the camera's frames, beside the recording
@@ -37,7 +38,8 @@ class WebcamInput {
   // missing model and the command that rebuilds it, a bad camera). The calibrated range comes
   // from the feed's device state when a resumed session had one. With save_video the frames go
   // to RECORDING.camera-N.avi (N = 1, 2, ...: each start of the camera its own file).
-  WebcamInput(const WebcamSettings& settings, LatestCommandSource& feed, const std::string& recording);
+  WebcamInput(const WebcamSettings& settings, LatestCommandSource& feed,
+              const std::string& recording);
   ~WebcamInput();
   WebcamInput(const WebcamInput&) = delete;
   WebcamInput& operator=(const WebcamInput&) = delete;

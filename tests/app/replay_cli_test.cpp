@@ -16,8 +16,9 @@ using testing::scratch_dir;
 
 std::string short_recording(const std::filesystem::path& dir, const std::string& task = "cursor") {
   const auto config = dir / "short.json";
-  std::ofstream(config) << R"({"task": ")" << task
-                        << R"(", "practice_episodes": 1, "episodes_per_block": 2, "phase_a_interfaces": 1,
+  std::ofstream(config)
+      << R"({"task": ")" << task
+      << R"(", "practice_episodes": 1, "episodes_per_block": 2, "phase_a_interfaces": 1,
     "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
   const std::string out = (dir / "s.sqlite").string();
   const auto r = run_mimi("sim --config " + config.string() + " --seed 4 --out " + out);
@@ -50,7 +51,8 @@ TEST(ReplayCli, ExportsTheChosenEpisodesAsAVideo) {
   const auto dir = scratch_dir("replay_video");
   const std::string recording = short_recording(dir);
   const std::string video = (dir / "v.mp4").string();
-  const auto r = run_mimi("replay " + recording + " --export-video " + video + " --episodes 2-3 --json");
+  const auto r =
+      run_mimi("replay " + recording + " --export-video " + video + " --episodes 2-3 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(r.out);
   EXPECT_EQ(report["episodes"], 2);

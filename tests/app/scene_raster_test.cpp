@@ -8,7 +8,9 @@
 namespace mimi {
 namespace {
 
-cv::Vec3b pixel(const cv::Mat& image, int x, int y) { return image.at<cv::Vec3b>(y, x); }
+cv::Vec3b pixel(const cv::Mat& image, int x, int y) {
+  return image.at<cv::Vec3b>(y, x);
+}
 
 TEST(SceneRaster, MapsWorldToPixelsWithYUp) {
   Scene scene;

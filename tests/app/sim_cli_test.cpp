@@ -27,12 +27,13 @@ std::string write_short_config(const std::filesystem::path& dir) {
 TEST(SimCli, ShortSessionPrintsTheSummary) {
   const auto dir = testing::scratch_dir("sim_short");
   const std::string out = (dir / "s.sqlite").string();
-  const auto r = run_mimi("sim --config " + write_short_config(dir) + " --seed 3 --out " + out + " --json");
+  const auto r =
+      run_mimi("sim --config " + write_short_config(dir) + " --seed 3 --out " + out + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(count_lines(r.out), 1);
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"task", "user", "order", "blocks", "episodes", "seconds", "final_params", "best_params",
-                          "phases", "spearman_mi_true"})
+  for (const char* key : {"task", "user", "order", "blocks", "episodes", "seconds", "final_params",
+                          "best_params", "phases", "spearman_mi_true"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["blocks"], 6);
   EXPECT_EQ(j["episodes"], 20);
@@ -66,13 +67,14 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
   struct Case {
     std::string args, mentions;
   };
-  for (const Case& c : {Case{"sim --config " + (dir / "typo.json").string() + out, "episodes_per_blok"},
-                        Case{"sim --config " + (dir / "none.json").string() + out, "none.json"},
-                        Case{"sim --user wizard" + out, "wizard"},
-                        Case{"sim --task lander --user adaptive" + out, "adaptive"},
-                        Case{"sim --participant 2 --order BA" + out, "order"},
-                        Case{"sim --resume --out " + (dir / "garbage.sqlite").string(), "garbage.sqlite"},
-                        Case{"sim", "--out"}}) {
+  for (const Case& c :
+       {Case{"sim --config " + (dir / "typo.json").string() + out, "episodes_per_blok"},
+        Case{"sim --config " + (dir / "none.json").string() + out, "none.json"},
+        Case{"sim --user wizard" + out, "wizard"},
+        Case{"sim --task lander --user adaptive" + out, "adaptive"},
+        Case{"sim --participant 2 --order BA" + out, "order"},
+        Case{"sim --resume --out " + (dir / "garbage.sqlite").string(), "garbage.sqlite"},
+        Case{"sim", "--out"}}) {
     const auto r = run_mimi(c.args);
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_EQ(count_lines(r.err), 1) << c.args << ": " << r.err;
@@ -85,14 +87,16 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
 TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {
   const auto dir = testing::scratch_dir("sim_sigkill");
   const std::string config = write_short_config(dir);
-  const std::string whole = (dir / "whole.sqlite").string(), killed = (dir / "killed.sqlite").string();
+  const std::string whole = (dir / "whole.sqlite").string(),
+                    killed = (dir / "killed.sqlite").string();
   ASSERT_EQ(run_mimi("sim --config " + config + " --seed 4 --out " + whole).status, 0);
 
   std::mt19937 rng(2024);
   std::uniform_int_distribution<int> delay_ms(20, 400);
   int kills = 0, status = -1;
   for (int attempt = 0; attempt < 60 && status != 0; ++attempt) {
-    const pid_t pid = testing::spawn_mimi({"sim", "--config", config, "--seed", "4", "--out", killed, "--resume"});
+    const pid_t pid = testing::spawn_mimi(
+        {"sim", "--config", config, "--seed", "4", "--out", killed, "--resume"});
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     if (::kill(pid, SIGKILL) == 0) ++kills;
     status = testing::wait_for(pid);

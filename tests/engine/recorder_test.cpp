@@ -34,8 +34,12 @@ EpisodeRecord episode(int block_id, int index) {
   e.source_state = {{"belief", 0.25}};
   e.started_at = e.ended_at = utc_now();
   for (int t = 0; t < 2; ++t)
-    e.steps.push_back({t, 1.5 + t, Eigen::Vector2d(0.5, 0.5 + 0.02 * t), Eigen::Vector2d(0.6, 0.8),
-                       Eigen::Vector2d(-0.8, 0.6), {}});
+    e.steps.push_back({t,
+                       1.5 + t,
+                       Eigen::Vector2d(0.5, 0.5 + 0.02 * t),
+                       Eigen::Vector2d(0.6, 0.8),
+                       Eigen::Vector2d(-0.8, 0.6),
+                       {}});
   return e;
 }
 
@@ -132,7 +136,8 @@ TEST(Recorder, DeviceReadingsRoundTripAndVersionOneFilesAreUpgraded) {
   // The same file as version 1 wrote it: no device column.
   sqlite3* db = nullptr;
   sqlite3_open(path.c_str(), &db);
-  ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE steps DROP COLUMN device; PRAGMA user_version = 1", nullptr, nullptr, nullptr),
+  ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE steps DROP COLUMN device; PRAGMA user_version = 1",
+                         nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
   Recorder r = Recorder::open(path);

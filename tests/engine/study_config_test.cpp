@@ -38,13 +38,15 @@ TEST(StudyConfig, DefaultsAreThePapers) {
 
 TEST(StudyConfig, AssetsSpellOutTheDefaults) {
   for (const std::string task : {"cursor", "lander"}) {
-    const StudyConfig file = load_study_config(std::string(MIMI_SOURCE_DIR) + "/assets/" + task + "_study.json");
+    const StudyConfig file =
+        load_study_config(std::string(MIMI_SOURCE_DIR) + "/assets/" + task + "_study.json");
     EXPECT_EQ(to_json(file), to_json(default_study_config(task))) << task;
   }
 }
 
 TEST(StudyConfig, KeysOverrideTheTasksDefaults) {
-  const StudyConfig c = parse_study_config({{"task", "lander"}, {"phase_b_interfaces", 4}, {"delta", "end"}}, "x");
+  const StudyConfig c =
+      parse_study_config({{"task", "lander"}, {"phase_b_interfaces", 4}, {"delta", "end"}}, "x");
   EXPECT_EQ(c.phase_b_interfaces, 4);
   EXPECT_EQ(c.phase_a_interfaces, 3);
   EXPECT_EQ(c.delta, "end");
@@ -53,15 +55,18 @@ TEST(StudyConfig, KeysOverrideTheTasksDefaults) {
 }
 
 TEST(StudyConfig, ErrorsNameTheKey) {
-  EXPECT_NE(error_of({{"phase_b_blocks", 3}}).find("unknown key 'phase_b_blocks'"), std::string::npos);
-  EXPECT_NE(error_of({{"episodes_per_block", "ten"}}).find("episodes_per_block"), std::string::npos);
+  EXPECT_NE(error_of({{"phase_b_blocks", 3}}).find("unknown key 'phase_b_blocks'"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"episodes_per_block", "ten"}}).find("episodes_per_block"),
+            std::string::npos);
   EXPECT_NE(error_of({{"episodes_per_block", 0}}).find("episodes_per_block"), std::string::npos);
   EXPECT_NE(error_of({{"order", "CD"}}).find("order"), std::string::npos);
   EXPECT_NE(error_of({{"acquisition", "ucb"}}).find("acquisition"), std::string::npos);
   EXPECT_NE(error_of({{"delta", 0}}).find("delta"), std::string::npos);
   EXPECT_NE(error_of({{"task", "pong"}}).find("task"), std::string::npos);
   EXPECT_NE(error_of({{"practice_params", {1.0, 2.0}}}).find("practice_params"), std::string::npos);
-  EXPECT_NE(error_of({{"between_block_seconds", -1}}).find("between_block_seconds"), std::string::npos);
+  EXPECT_NE(error_of({{"between_block_seconds", -1}}).find("between_block_seconds"),
+            std::string::npos);
   EXPECT_NE(error_of({{"n_initial", 40}}).find("n_initial"), std::string::npos);
   EXPECT_NE(error_of(nlohmann::json::array()).find("object"), std::string::npos);
   for (const std::string& e : {error_of({{"x", 1}}), error_of({{"order", 3}})})

@@ -106,8 +106,9 @@ TEST(StudySession, ResumeAfterAbortEndsLikeAnUninterruptedRun) {
   const std::string path = (dir / "resumed.sqlite").string();
   for (int stop_after : {1, 4, 9, 13}) {
     CursorSimSource user("adaptive", 0.0, 99);
-    std::unique_ptr<StudySession> session =
-        std::filesystem::exists(path) ? StudySession::resume(path, user) : StudySession::create(path, short_setup(), user);
+    std::unique_ptr<StudySession> session = std::filesystem::exists(path)
+                                                ? StudySession::resume(path, user)
+                                                : StudySession::create(path, short_setup(), user);
     StudySession* s = session.get();
     session->on_progress = [s, stop_after](const SessionProgress& p) {
       if (p.episodes_done >= stop_after) s->request_abort();
@@ -160,8 +161,8 @@ class ScriptedGate final : public ParticipantGate {
     if (abort_at == "instructions:" + phase) return session->request_abort(), false;
     return true;
   }
-  std::optional<QuestionnaireAnswers> questionnaire(const std::string& phase,
-                                                    const std::optional<QuestionnaireAnswers>& prefill) override {
+  std::optional<QuestionnaireAnswers> questionnaire(
+      const std::string& phase, const std::optional<QuestionnaireAnswers>& prefill) override {
     questionnaires_shown.push_back(phase);
     EXPECT_TRUE(prefill.has_value());  // the simulated user answered first
     if (abort_at == "questionnaire:" + phase) return session->request_abort(), std::nullopt;
@@ -181,7 +182,8 @@ TEST(StudySession, ParticipantGateShowsEachPhaseAndRecordsItsAnswers) {
   session->set_participant(&gate);
   std::vector<std::string> stages;
   session->on_progress = [&](const SessionProgress& p) {
-    if (stages.empty() || stages.back() != stage_name(p.stage)) stages.push_back(stage_name(p.stage));
+    if (stages.empty() || stages.back() != stage_name(p.stage))
+      stages.push_back(stage_name(p.stage));
   };
   int steps = 0;
   session->on_step = [&](const Task&, const StepRecord&) { ++steps; };
@@ -197,7 +199,8 @@ TEST(StudySession, ParticipantGateShowsEachPhaseAndRecordsItsAnswers) {
   EXPECT_NE(std::find(stages.begin(), stages.end(), "between_blocks"), stages.end());
   int recorded_steps = 0;
   for (const BlockRecord& b : session->recorder().blocks())
-    for (const EpisodeRecord& e : session->recorder().episodes(b.id, false)) recorded_steps += e.length;
+    for (const EpisodeRecord& e : session->recorder().episodes(b.id, false))
+      recorded_steps += e.length;
   EXPECT_EQ(steps, recorded_steps);
 }
 
@@ -216,7 +219,8 @@ TEST(StudySession, AbortAtAGateKeepsEveryCommittedEpisode) {
     const Recorder r = Recorder::open(path);
     EXPECT_EQ(r.session().status, "aborted") << where;
     EXPECT_EQ(r.episode_count(), 2 + 2 * 3) << where;  // practice and phase A, nothing of B
-    // Phase A's answers were in before phase B's instructions; an aborted questionnaire leaves none.
+    // Phase A's answers were in before phase B's instructions; an aborted questionnaire leaves
+    // none.
     EXPECT_EQ(r.questionnaires().size(), where == "instructions:B" ? 1u : 0u) << where;
   }
 }
@@ -275,9 +279,10 @@ TEST(LatestCommandSource, KeepsTheReadingOfTheCommandTakenAndItsDeviceState) {
   const std::unique_ptr<Interface> iface = make_task_interface("lander");
   EXPECT_EQ(device.command(*task, *iface), Eigen::Vector4d(0.1, 0.2, 0.3, 0.4));
   device.set(Eigen::Vector4d(0.5, 0.5, 0.5, 0.5), {{"frame", 2}});
-  EXPECT_EQ(device.device_reading(), nlohmann::json({{"frame", 1}}));  // what came with the command taken
-  device.set(Eigen::Vector3d(1, 1, 1), {{"frame", 3}});                   // wrong size: ignored
-  device.set(Eigen::Vector4d(NAN, 0, 0, 0), {{"frame", 4}});               // not finite: ignored
+  EXPECT_EQ(device.device_reading(),
+            nlohmann::json({{"frame", 1}}));                  // what came with the command taken
+  device.set(Eigen::Vector3d(1, 1, 1), {{"frame", 3}});       // wrong size: ignored
+  device.set(Eigen::Vector4d(NAN, 0, 0, 0), {{"frame", 4}});  // not finite: ignored
   EXPECT_EQ(device.command(*task, *iface), Eigen::Vector4d(0.5, 0.5, 0.5, 0.5));
   EXPECT_EQ(device.device_reading(), nlohmann::json({{"frame", 2}}));
 

@@ -11,7 +11,8 @@ namespace mimi {
 namespace {
 
 // Observations of an episode flown with seeded random actions.
-std::vector<LanderObservation> fly_random(std::uint64_t seed, std::uint64_t action_seed, int steps) {
+std::vector<LanderObservation> fly_random(std::uint64_t seed, std::uint64_t action_seed,
+                                          int steps) {
   LunarLander env;
   env.reset(seed);
   Rng actions(action_seed);
@@ -83,7 +84,7 @@ TEST(LunarLander, SideEnginesTurnTheLanderBothWays) {
     left.step({-1.0, -1.0});
     right.step({-1.0, 1.0});
   }
-  EXPECT_GT(left.observation()[5], 0.05);   // firing left spins counter-clockwise
+  EXPECT_GT(left.observation()[5], 0.05);  // firing left spins counter-clockwise
   EXPECT_LT(right.observation()[5], -0.05);
   // A lateral command inside the dead band does nothing beyond the noise-free free fall.
   LunarLander dead, idle;

@@ -105,7 +105,8 @@ TEST(Critic, BackpropMatchesFiniteDifferences) {
       params[i] = saved - h;
       const double down = critic_loss(c, b, works, false);
       params[i] = saved;
-      expect_close((up - down) / (2 * h), grad[i], std::string(net) + " param " + std::to_string(i));
+      expect_close((up - down) / (2 * h), grad[i],
+                   std::string(net) + " param " + std::to_string(i));
       ++checked;
     }
     EXPECT_EQ(checked, params.size());
@@ -174,7 +175,8 @@ TEST(DenseKernels, EveryInstructionSetAgreesWithGeneric) {
   const DenseKernels* generic = find_dense_kernels("generic");
   ASSERT_NE(generic, nullptr);
   Eigen::MatrixXf out_ref(64, 300), out(64, 300);
-  generic->forward({W.data(), 64, 64}, b.data(), {in.data(), 64, 300}, {out_ref.data(), 64, 300}, true);
+  generic->forward({W.data(), 64, 64}, b.data(), {in.data(), 64, 300}, {out_ref.data(), 64, 300},
+                   true);
   EXPECT_TRUE(((out_ref.array() >= 0.0f)).all());
   for (const char* isa : {"avx2", "avx512"}) {
     const DenseKernels* k = find_dense_kernels(isa);

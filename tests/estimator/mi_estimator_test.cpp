@@ -25,8 +25,8 @@ TEST(GaussianChannel, ScoreRisesWithAlphaAndStaysBelowTheTruth) {
     const TransitionSet data = testdata::gaussian_channel(3000, alpha, 11);
     const MultiSeedResult r = score_seeds(data, config, 2, 0, 2);
     const double truth = testdata::gaussian_channel_mi(alpha);
-    SCOPED_TRACE("alpha " + std::to_string(alpha) + " truth " + std::to_string(truth) +
-                 " score " + std::to_string(r.mean));
+    SCOPED_TRACE("alpha " + std::to_string(alpha) + " truth " + std::to_string(truth) + " score " +
+                 std::to_string(r.mean));
     EXPECT_EQ(r.diverged, 0);
     EXPECT_GT(r.mean, previous + 0.1);
     EXPECT_LT(r.mean, truth + 0.1);
@@ -48,8 +48,8 @@ TEST(GaussianChannel, IndependentCommandsScoreNearZero) {
 // Short episodes (at most 30 steps, 20 of them) so that every noise level gives about the same
 // amount of data, and position cannot stand in for the goal (DESIGN.md's pitfall).
 double cursor_score(double rotation, double noise, bool unrelated, int seeds = 2) {
-  const TransitionSet data = build_transitions(
-      testdata::cursor_episodes(20, rotation, noise, unrelated, 5, 30), Delta{});
+  const TransitionSet data =
+      build_transitions(testdata::cursor_episodes(20, rotation, noise, unrelated, 5, 30), Delta{});
   return score_seeds(data, quick(600), seeds, 0, 2).mean;
 }
 

@@ -31,19 +31,21 @@ std::string cursor_csv() {
   const auto eps = testdata::cursor_episodes(10, 0.0, 0.1, false, 3);
   for (size_t e = 0; e < eps.size(); ++e)
     for (long t = 0; t < eps[e].states.rows(); ++t) {
-      csv << e << ',' << std::to_string(eps[e].states(t, 0)) << ',' << std::to_string(eps[e].states(t, 1));
+      csv << e << ',' << std::to_string(eps[e].states(t, 0)) << ','
+          << std::to_string(eps[e].states(t, 1));
       if (t < eps[e].commands.rows())
-        csv << ',' << std::to_string(eps[e].commands(t, 0)) << ',' << std::to_string(eps[e].commands(t, 1)) << '\n';
+        csv << ',' << std::to_string(eps[e].commands(t, 0)) << ','
+            << std::to_string(eps[e].commands(t, 1)) << '\n';
       else
         csv << ",,\n";
     }
   return csv.str();
 }
 
-
 TEST(ScoreCli, PrintsOneJsonObject) {
   const std::string path = write_csv("cursor.csv", cursor_csv());
-  const testing::CommandResult r = run_mimi("score --input " + path + " --x cx,cy --s px,py --steps 200 --seeds 2 --json");
+  const testing::CommandResult r =
+      run_mimi("score --input " + path + " --x cx,cy --s px,py --steps 200 --seeds 2 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(testing::count_lines(r.out), 1);
   const auto j = nlohmann::json::parse(r.out);
@@ -53,11 +55,11 @@ TEST(ScoreCli, PrintsOneJsonObject) {
   EXPECT_GT(j["mi"].get<double>(), 0.3);
   EXPECT_GT(j["n_val"].get<int>(), 10);
   // Same seed, other thread count: the same number.
-  const testing::CommandResult again = run_mimi("score --input " + path +
-                             " --x cx,cy --s px,py --steps 200 --seeds 2 --threads 1 --json");
+  const testing::CommandResult again = run_mimi(
+      "score --input " + path + " --x cx,cy --s px,py --steps 200 --seeds 2 --threads 1 --json");
   EXPECT_EQ(nlohmann::json::parse(again.out)["mi"], j["mi"]);
-  const testing::CommandResult end = run_mimi("score --input " + path +
-                           " --x cx,cy --s px,py --steps 100 --seeds 1 --delta end --json");
+  const testing::CommandResult end = run_mimi(
+      "score --input " + path + " --x cx,cy --s px,py --steps 100 --seeds 1 --delta end --json");
   EXPECT_EQ(end.status, 0) << end.err;
 }
 
@@ -81,8 +83,8 @@ TEST(ScoreCli, BadInputExitsTwoWithOneLine) {
   text[text.find("\n0,") + 3] = 'x';  // the first px cell of episode 0
   const std::string bad = write_csv("nonnum.csv", text);
   expect_usage_error("score --input " + bad + base, "line 2, column 'px'");
-  const std::string nan_csv = write_csv(
-      "nan.csv", "episode,px,py,cx,cy\n0,0.5,0.5,1,0\n0,nan,0.5,1,0\n0,0.54,0.5,,\n");
+  const std::string nan_csv =
+      write_csv("nan.csv", "episode,px,py,cx,cy\n0,0.5,0.5,1,0\n0,nan,0.5,1,0\n0,0.54,0.5,,\n");
   expect_usage_error("score --input " + nan_csv + base, "line 3, column 'px': 'nan' is NaN");
   const std::string tiny = write_csv("tiny.csv",
                                      "episode,px,py,cx,cy\n0,0.5,0.5,1,0\n0,0.52,0.5,1,0\n"

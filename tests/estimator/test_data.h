@@ -1,8 +1,8 @@
 // Synthetic data sets with known structure for the estimator tests.
 #pragma once
 
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -22,13 +22,15 @@ inline TransitionSet gaussian_channel(long n, double alpha, std::uint64_t seed) 
   }
   return d;
 }
-inline double gaussian_channel_mi(double alpha) { return 0.5 * std::log(1.0 + alpha * alpha); }
+inline double gaussian_channel_mi(double alpha) {
+  return 0.5 * std::log(1.0 + alpha * alpha);
+}
 
 // Cursor-like episodes: start at the centre, target on the circle of radius 0.5, unit commands
 // pointing at the target in the user's belief (which ignores the interface's rotation), the
 // executed direction = rotation + Gaussian angle noise of the channel, moves of 0.02 refused at
-// the walls, success within 0.05, at most max_steps steps. With `unrelated`, the recorded command is a
-// fresh random direction that neither the goal nor the motion depends on.
+// the walls, success within 0.05, at most max_steps steps. With `unrelated`, the recorded command
+// is a fresh random direction that neither the goal nor the motion depends on.
 inline std::vector<EpisodeData> cursor_episodes(int episodes, double rotation, double noise,
                                                 bool unrelated, std::uint64_t seed,
                                                 int max_steps = 300) {

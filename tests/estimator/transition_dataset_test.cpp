@@ -1,11 +1,12 @@
 // Episodes -> (x_t, s_t, s_t+delta), the split and the standardisation; the CSV reader.
+#include "estimator/transition_dataset.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "estimator/episode_csv.h"
-#include "estimator/transition_dataset.h"
 
 namespace mimi {
 namespace {
@@ -25,8 +26,8 @@ TEST(Transitions, DeltaOneTwoAndEndStayWithinTheEpisode) {
   const std::vector<EpisodeData> eps = {ramp(3, 0.0f), ramp(2, 100.0f)};
   const TransitionSet one = build_transitions(eps, Delta{});
   ASSERT_EQ(one.size(), 5);
-  EXPECT_EQ(one.s_next(0, 2), 3.0f);    // last step of episode 0 -> its final state
-  EXPECT_EQ(one.s(0, 3), 100.0f);       // episode 1 starts fresh
+  EXPECT_EQ(one.s_next(0, 2), 3.0f);  // last step of episode 0 -> its final state
+  EXPECT_EQ(one.s(0, 3), 100.0f);     // episode 1 starts fresh
   EXPECT_EQ(one.x(0, 4), 101.5f);
   const TransitionSet two = build_transitions(eps, Delta{2, false});
   ASSERT_EQ(two.size(), 3);  // 2 from episode 0, 1 from episode 1
@@ -78,11 +79,11 @@ TEST(Transitions, SplitIsSeededAndStandardisedOnTrain) {
   EXPECT_NEAR(s1.train.x.array().square().mean(), 1.0f, 1e-4f);
   EXPECT_NEAR(s1.train.s_next.row(1).array().square().mean(), 1.0f, 1e-4f);
   EXPECT_TRUE((s1.train.s.row(0).array() == 0.0f).all());
-  EXPECT_THROW(split_and_standardize(d.size() ? TransitionSet{d.x.leftCols(40), d.s.leftCols(40),
-                                                              d.s_next.leftCols(40)}
-                                              : d,
-                                     0.9, 5, a),
-               std::invalid_argument);
+  EXPECT_THROW(
+      split_and_standardize(
+          d.size() ? TransitionSet{d.x.leftCols(40), d.s.leftCols(40), d.s_next.leftCols(40)} : d,
+          0.9, 5, a),
+      std::invalid_argument);
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
@@ -120,8 +121,9 @@ TEST(EpisodeCsv, ReadsEpisodesWithTheirFinalStates) {
 }
 
 TEST(EpisodeCsv, ErrorsNameTheLineAndColumn) {
-  EXPECT_NE(csv_error("episode,px,py,cx,cy\na,1,1,1,1\n", {"cx", "cz"}).find("column 'cz' not found"),
-            std::string::npos);
+  EXPECT_NE(
+      csv_error("episode,px,py,cx,cy\na,1,1,1,1\n", {"cx", "cz"}).find("column 'cz' not found"),
+      std::string::npos);
   EXPECT_NE(csv_error("episode,px,py,cx,cy\na,1,1,1,1\na,1,abc,1,1\n")
                 .find("line 3, column 'py': 'abc' is not a number"),
             std::string::npos);
@@ -130,8 +132,7 @@ TEST(EpisodeCsv, ErrorsNameTheLineAndColumn) {
   EXPECT_NE(csv_error("episode,px,py,cx,cy\na,1,1,inf,1\na,1,1,1,1\n").find("NaN, Inf"),
             std::string::npos);
   EXPECT_NE(csv_error("episode,px,py,cx,cy\na,1,1,1\n").find("line 2: 4 cells"), std::string::npos);
-  EXPECT_NE(csv_error("episode,px,py,cx,cy\na,1,1,1,1\nb,1,1,1,1\na,1,1,1,1\n")
-                .find("contiguous"),
+  EXPECT_NE(csv_error("episode,px,py,cx,cy\na,1,1,1,1\nb,1,1,1,1\na,1,1,1,1\n").find("contiguous"),
             std::string::npos);
   EXPECT_NE(csv_error("").find("empty file"), std::string::npos);
   EXPECT_NE(csv_error("episode,px,py,cx,cy\n").find("no data rows"), std::string::npos);

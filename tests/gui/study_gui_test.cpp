@@ -28,10 +28,12 @@ using testing::VirtualDisplay;
 
 #define REQUIRE_DISPLAY(display) \
   if (!(display).ok()) GTEST_SKIP() << "no virtual display: " << (display).problem()
-#define REQUIRE_XDOTOOL() \
-  if (std::system("command -v xdotool >/dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool is not installed"
+#define REQUIRE_XDOTOOL()                                     \
+  if (std::system("command -v xdotool >/dev/null 2>&1") != 0) \
+  GTEST_SKIP() << "xdotool is not installed"
 
-// A short cursor protocol: 2 practice episodes, phases of 2 and 3 blocks of 3 episodes, quick steps.
+// A short cursor protocol: 2 practice episodes, phases of 2 and 3 blocks of 3 episodes, quick
+// steps.
 std::string write_short_config(const std::filesystem::path& dir, const std::string& extra = "") {
   const auto path = dir / "short.json";
   std::ofstream(path) << R"({"task": "cursor", "practice_episodes": 2, "episodes_per_block": 3,
@@ -45,10 +47,12 @@ std::string write_short_config(const std::filesystem::path& dir, const std::stri
 // person would (xdotool); close() sends SIGTERM, as closing the window does.
 class BackgroundStudy {
  public:
-  BackgroundStudy(const VirtualDisplay& display, const std::filesystem::path& dir, const std::string& args)
+  BackgroundStudy(const VirtualDisplay& display, const std::filesystem::path& dir,
+                  const std::string& args)
       : env_(display.env()), dir_(dir) {
-    const std::string cmd = env_ + MIMI_BINARY + " study " + args + " >" + (dir / "out.txt").string() +
-                            " 2>&1 & echo $! > " + (dir / "pid").string();
+    const std::string cmd = env_ + MIMI_BINARY + " study " + args + " >" +
+                            (dir / "out.txt").string() + " 2>&1 & echo $! > " +
+                            (dir / "pid").string();
     if (std::system(cmd.c_str()) == 0) pid_ = std::stoi(testing::read_text(dir / "pid"));
   }
   ~BackgroundStudy() { close(); }
@@ -63,8 +67,8 @@ class BackgroundStudy {
     return false;
   }
   int xdotool(const std::string& command, int timeout_s = 5) const {
-    return std::system((env_ + "timeout " + std::to_string(timeout_s) + " xdotool " + command + " >>" +
-                        (dir_ / "xdotool.txt").string() + " 2>&1")
+    return std::system((env_ + "timeout " + std::to_string(timeout_s) + " xdotool " + command +
+                        " >>" + (dir_ / "xdotool.txt").string() + " 2>&1")
                            .c_str());
   }
   // True when the app exited within 15 s of SIGTERM (else it is killed).
@@ -80,7 +84,9 @@ class BackgroundStudy {
     pid_ = -1;
     return exited;
   }
-  std::string output() const { return testing::read_text(dir_ / "out.txt") + testing::read_text(dir_ / "xdotool.txt"); }
+  std::string output() const {
+    return testing::read_text(dir_ / "out.txt") + testing::read_text(dir_ / "xdotool.txt");
+  }
 
  private:
   std::string env_;
@@ -119,7 +125,8 @@ int count_color(const cv::Mat& bgr, int r, int g, int b, int tolerance = 12) {
   for (int y = 0; y < bgr.rows; ++y)
     for (int x = 0; x < bgr.cols; ++x) {
       const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
-      n += std::abs(p[2] - r) <= tolerance && std::abs(p[1] - g) <= tolerance && std::abs(p[0] - b) <= tolerance;
+      n += std::abs(p[2] - r) <= tolerance && std::abs(p[1] - g) <= tolerance &&
+           std::abs(p[0] - b) <= tolerance;
     }
   return n;
 }
@@ -133,10 +140,13 @@ int count_bright(const cv::Mat& bgr) {  // near-white text and shapes
   return n;
 }
 
-cv::Mat screenshot(const VirtualDisplay& display, const std::string& args, const std::filesystem::path& png) {
+cv::Mat screenshot(const VirtualDisplay& display, const std::string& args,
+                   const std::filesystem::path& png) {
   auto r = run_mimi(args + " --screenshot " + png.string(), display.env());
-  if (r.status != 0) {  // seen once on a machine loaded far past its cores: say so, and try once more
-    std::fprintf(stderr, "screenshot %s: first attempt exited %d: %s\n", png.c_str(), r.status, r.err.c_str());
+  if (r.status !=
+      0) {  // seen once on a machine loaded far past its cores: say so, and try once more
+    std::fprintf(stderr, "screenshot %s: first attempt exited %d: %s\n", png.c_str(), r.status,
+                 r.err.c_str());
     r = run_mimi(args + " --screenshot " + png.string(), display.env());
   }
   EXPECT_EQ(r.status, 0) << r.err;
@@ -150,8 +160,8 @@ TEST(StudyGui, SimulatedParticipantRunsTheWholeFlowIntoAValidRecording) {
   REQUIRE_DISPLAY(display);
   const auto dir = scratch_dir("gui_full");
   const std::string config = write_short_config(dir);
-  const auto r = run_mimi("study --drive sim --config " + config + " --data-dir " + (dir / "data").string() +
-                              " --participant 3 --exit-when-done --json",
+  const auto r = run_mimi("study --drive sim --config " + config + " --data-dir " +
+                              (dir / "data").string() + " --participant 3 --exit-when-done --json",
                           display.env());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(r.out);
@@ -166,7 +176,8 @@ TEST(StudyGui, SimulatedParticipantRunsTheWholeFlowIntoAValidRecording) {
   ASSERT_EQ(blocks.size(), 1u + 3 + 2);
   for (const BlockRecord& b : blocks) {
     EXPECT_EQ(b.mi.has_value(), b.phase != "practice") << b.id;
-    for (const EpisodeRecord& e : rec.episodes(b.id, true)) EXPECT_EQ(static_cast<int>(e.steps.size()), e.length);
+    for (const EpisodeRecord& e : rec.episodes(b.id, true))
+      EXPECT_EQ(static_cast<int>(e.steps.size()), e.length);
   }
   EXPECT_EQ(rec.questionnaires().size(), 2u);
   int frame_events = 0;
@@ -183,49 +194,58 @@ TEST(StudyGui, EveryScreenShowsWhatItMust) {
   REQUIRE_DISPLAY(display);
   const auto dir = scratch_dir("gui_screens");
   // As short as still shows every screen: one block per phase.
-  const std::string config = write_short_config(dir, R"(, "practice_episodes": 1, "episodes_per_block": 2,
+  const std::string config =
+      write_short_config(dir, R"(, "practice_episodes": 1, "episodes_per_block": 2,
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 100)");
-  const std::string sim = "study --drive sim --config " + config + " --data-dir " + (dir / "data").string();
+  const std::string sim =
+      "study --drive sim --config " + config + " --data-dir " + (dir / "data").string();
 
   // Setup: the experimenter's form and its Start button (ImGui's button colour), no task.
-  const cv::Mat setup = screenshot(display, "study --data-dir " + (dir / "setup").string() + " --after-frames 3",
-                                   dir / "setup.png");
+  const cv::Mat setup =
+      screenshot(display, "study --data-dir " + (dir / "setup").string() + " --after-frames 3",
+                 dir / "setup.png");
   ASSERT_FALSE(setup.empty());
   EXPECT_EQ(setup.cols, 1280);
   EXPECT_EQ(setup.rows, 800);
   EXPECT_GT(count_bright(setup), 2000);
   EXPECT_GT(count_color(setup, 41, 74, 122, 10), 5000);  // buttons and fields
-  EXPECT_GT(count_color(setup, 40, 200, 90), 100);       // the green "Ready" line: the defaults are valid
+  EXPECT_GT(count_color(setup, 40, 200, 90),
+            100);  // the green "Ready" line: the defaults are valid
 
-  const cv::Mat instructions = screenshot(display, sim + " --screenshot-screen instructions --after-frames 3",
-                                          dir / "instructions.png");
+  const cv::Mat instructions =
+      screenshot(display, sim + " --screenshot-screen instructions --after-frames 3",
+                 dir / "instructions.png");
   EXPECT_GT(count_color(instructions, 40, 110, 200), 10000);  // the big Start button
   EXPECT_GT(count_bright(instructions), 5000);                // the large instruction text
 
-  const cv::Mat task = screenshot(display, sim + " --screenshot-screen task --after-frames 3", dir / "task.png");
+  const cv::Mat task =
+      screenshot(display, sim + " --screenshot-screen task --after-frames 3", dir / "task.png");
   EXPECT_GT(count_color(task, 40, 200, 90), 1500);  // the target
   EXPECT_GT(count_bright(task), 300);               // the cursor and the status line
 
-  const cv::Mat between = screenshot(display, sim + " --screenshot-screen between_blocks --after-frames 2",
-                                     dir / "between.png");
-  EXPECT_GT(count_bright(between), 3000);          // "Block 1 of 1 done"
+  const cv::Mat between = screenshot(
+      display, sim + " --screenshot-screen between_blocks --after-frames 2", dir / "between.png");
+  EXPECT_GT(count_bright(between), 3000);           // "Block 1 of 1 done"
   EXPECT_EQ(count_color(between, 40, 200, 90), 0);  // no task
 
-  const cv::Mat questions = screenshot(display, sim + " --screenshot-screen questionnaire --after-frames 5",
-                                       dir / "questionnaire.png");
+  const cv::Mat questions =
+      screenshot(display, sim + " --screenshot-screen questionnaire --after-frames 5",
+                 dir / "questionnaire.png");
   // Four chosen Likert answers, one blue square each, besides the (disabled) Submit button.
   EXPECT_GT(count_color(questions, 40, 110, 200), 4 * 1500);
   EXPECT_GT(count_bright(questions), 5000);
 
-  const cv::Mat thanks = screenshot(display, sim + " --screenshot-screen thanks --after-frames 3", dir / "thanks.png");
+  const cv::Mat thanks =
+      screenshot(display, sim + " --screenshot-screen thanks --after-frames 3", dir / "thanks.png");
   EXPECT_GT(count_bright(thanks), 3000);
   EXPECT_EQ(count_color(thanks, 40, 110, 200), 0);
   EXPECT_EQ(count_color(thanks, 40, 200, 90), 0);
 
   // The dashboard over the participant view: its plots and table (dark grey frame), the phase-B
   // points in orange.
-  const cv::Mat dash = screenshot(display, sim + " --dashboard --screenshot-screen thanks --after-frames 3",
-                                  dir / "dashboard.png");
+  const cv::Mat dash =
+      screenshot(display, sim + " --dashboard --screenshot-screen thanks --after-frames 3",
+                 dir / "dashboard.png");
   EXPECT_GT(count_color(dash, 250, 140, 40, 20), 20);
 }
 
@@ -234,12 +254,14 @@ TEST(StudyGui, ReplayViewerDrawsTheTaskWithCommandAndAction) {
   REQUIRE_DISPLAY(display);
   const auto dir = scratch_dir("gui_replay");
   const std::string config = write_short_config(dir);
-  const auto sim = run_mimi("sim --config " + config + " --seed 2 --out " + (dir / "s.sqlite").string());
+  const auto sim =
+      run_mimi("sim --config " + config + " --seed 2 --out " + (dir / "s.sqlite").string());
   ASSERT_EQ(sim.status, 0) << sim.err;
   const cv::Mat replay = screenshot(
-      display, "replay " + (dir / "s.sqlite").string() + " --episode 4 --frame 5 --after-frames 3", dir / "replay.png");
-  EXPECT_GT(count_color(replay, 40, 200, 90), 1000);     // the target
-  EXPECT_GT(count_color(replay, 240, 180, 40), 300);     // the command arrow and bars
+      display, "replay " + (dir / "s.sqlite").string() + " --episode 4 --frame 5 --after-frames 3",
+      dir / "replay.png");
+  EXPECT_GT(count_color(replay, 40, 200, 90), 1000);      // the target
+  EXPECT_GT(count_color(replay, 240, 180, 40), 300);      // the command arrow and bars
   EXPECT_GT(count_color(replay, 90, 160, 255, 15), 300);  // the action arrow and bars
 }
 
@@ -249,10 +271,12 @@ TEST(StudyGui, RealPointerSteersTheCursorThroughTheRotation) {
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_pointer");
   // Practice through a quarter turn: the pointer right of centre must move the cursor up.
-  const std::string config = write_short_config(dir, R"(, "practice_episodes": 1, "practice_params": [1.5707963267948966],
+  const std::string config =
+      write_short_config(dir, R"(, "practice_episodes": 1, "practice_params": [1.5707963267948966],
     "step_period_ms": 4)");
   const auto data = dir / "data";
-  BackgroundStudy app(display, dir, "--start --device mouse --config " + config + " --data-dir " + data.string());
+  BackgroundStudy app(display, dir,
+                      "--start --device mouse --config " + config + " --data-dir " + data.string());
   // Put the pointer 200 px right of the centre and press Start (space).
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -283,14 +307,18 @@ TEST(StudyGui, WebcamHandDrivesTheLanderAndIsRecorded) {
   // The camera is a video of the test photo's hand moving (10 s at 30 FPS); quick lander steps.
   const auto video = dir / "hand.avi";
   ASSERT_TRUE(vision::testing::write_synthetic_video(video, 300));
-  std::ofstream(dir / "lander.json") << R"({"task": "lander", "practice_episodes": 1, "episodes_per_block": 1,
+  std::ofstream(dir / "lander.json")
+      << R"({"task": "lander", "practice_episodes": 1, "episodes_per_block": 1,
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50,
     "estimator_seeds": 1, "step_period_ms": 4, "between_block_seconds": 0.2})";
   const auto data = dir / "data";
-  BackgroundStudy app(display, dir, "--start --device webcam --save-camera-video --camera " + video.string() + " --config " +
-                                        (dir / "lander.json").string() + " --data-dir " + data.string());
+  BackgroundStudy app(display, dir,
+                      "--start --device webcam --save-camera-video --camera " + video.string() +
+                          " --config " + (dir / "lander.json").string() + " --data-dir " +
+                          data.string());
   ASSERT_TRUE(app.wait_for_window("windowfocus --sync %1")) << app.output();
-  ASSERT_TRUE(calibrate_and_start(app, std::chrono::milliseconds(1500))) << app.output();  // while the hand moves
+  ASSERT_TRUE(calibrate_and_start(app, std::chrono::milliseconds(1500)))
+      << app.output();  // while the hand moves
   const std::string recording = wait_for_committed_episode(data);
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
   ASSERT_FALSE(recording.empty()) << app.output();
@@ -337,11 +365,13 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   // A camera that stops after 2 s, in the middle of the first episode (500 steps of 20 ms).
   const auto video = dir / "short.avi";
   ASSERT_TRUE(vision::testing::write_synthetic_video(video, 60));
-  std::ofstream(dir / "lander.json") << R"({"task": "lander", "practice_episodes": 2, "episodes_per_block": 1,
+  std::ofstream(dir / "lander.json")
+      << R"({"task": "lander", "practice_episodes": 2, "episodes_per_block": 1,
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
   const auto data = dir / "data";
-  BackgroundStudy app(display, dir, "--start --device webcam --camera " + video.string() + " --config " +
-                                        (dir / "lander.json").string() + " --data-dir " + data.string());
+  BackgroundStudy app(display, dir,
+                      "--start --device webcam --camera " + video.string() + " --config " +
+                          (dir / "lander.json").string() + " --data-dir " + data.string());
   ASSERT_TRUE(app.wait_for_window("windowfocus --sync %1")) << app.output();
   ASSERT_TRUE(calibrate_and_start(app, std::chrono::milliseconds(500))) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(4000));  // the video has ended by now
@@ -355,7 +385,9 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   EXPECT_EQ(r.session().status, "aborted");
   std::vector<std::string> kinds;
   for (const auto& [kind, detail] : r.events()) kinds.push_back(kind);
-  const auto at = [&](const std::string& kind) { return std::find(kinds.begin(), kinds.end(), kind) - kinds.begin(); };
+  const auto at = [&](const std::string& kind) {
+    return std::find(kinds.begin(), kinds.end(), kind) - kinds.begin();
+  };
   ASSERT_LT(at("camera_failed"), static_cast<long>(kinds.size())) << app.output();
   ASSERT_LT(at("pause"), static_cast<long>(kinds.size()));
   EXPECT_LT(at("camera_failed"), at("pause"));  // the failure paused the session
@@ -369,8 +401,8 @@ TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
   const std::string config = write_short_config(dir);
   const auto data = dir / "data";
   // Leaving at the first between-block screen aborts the session after its first scored block.
-  const auto first = run_mimi("study --drive sim --config " + config + " --data-dir " + data.string() +
-                                  " --screenshot " + (dir / "b.png").string() +
+  const auto first = run_mimi("study --drive sim --config " + config + " --data-dir " +
+                                  data.string() + " --screenshot " + (dir / "b.png").string() +
                                   " --screenshot-screen between_blocks --after-frames 2 --json",
                               display.env());
   ASSERT_EQ(first.status, 0) << first.err;
@@ -384,7 +416,8 @@ TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
   EXPECT_EQ(unfinished[0].task, "cursor");
   EXPECT_EQ(unfinished[0].episodes, stopped["episodes"].get<int>());
 
-  const auto resumed = run_mimi("study --resume " + recording + " --exit-when-done --json", display.env());
+  const auto resumed =
+      run_mimi("study --resume " + recording + " --exit-when-done --json", display.env());
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   const auto done = nlohmann::json::parse(resumed.out);
   EXPECT_EQ(done["status"], "finished");
@@ -395,8 +428,10 @@ TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
 TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
   const auto dir = scratch_dir("gui_bad");
   for (const std::string& args :
-       {std::string("study --config ") + (dir / "missing.json").string(), std::string("study --device keyboard"),
-        std::string("study --resume ") + (dir / "missing.sqlite").string(), std::string("study --after-frames 0"),
+       {std::string("study --config ") + (dir / "missing.json").string(),
+        std::string("study --device keyboard"),
+        std::string("study --resume ") + (dir / "missing.sqlite").string(),
+        std::string("study --after-frames 0"),
         std::string("replay ") + (dir / "missing.sqlite").string()}) {
     const auto r = run_mimi(args, "DISPLAY= ");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;

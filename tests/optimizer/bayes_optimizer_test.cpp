@@ -1,5 +1,4 @@
 #include "optimizer/bayes_optimizer.h"
-#include "optimizer/benchmark_problems.h"
 
 #include <gtest/gtest.h>
 
@@ -9,6 +8,8 @@
 #include <map>
 #include <numbers>
 #include <random>
+
+#include "optimizer/benchmark_problems.h"
 
 namespace mimi {
 namespace {

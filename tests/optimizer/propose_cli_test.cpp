@@ -33,7 +33,9 @@ class ProposeCli : public ::testing::Test {
   void write(const std::string& name, const std::string& text) const {
     std::ofstream(path(name), std::ios::binary) << text;
   }
-  static testing::CommandResult run(const std::string& args) { return testing::run_mimi("propose " + args); }
+  static testing::CommandResult run(const std::string& args) {
+    return testing::run_mimi("propose " + args);
+  }
   std::string standard_args(const std::string& history = "history.csv") const {
     return "--space " + path("space.json") + " --history " + path(history);
   }
@@ -81,7 +83,8 @@ TEST_F(ProposeCli, ReplaysTheHistoryLikeAnInProcessOptimizer) {
   std::string csv = "w,theta,reward,note\n";  // columns in any order; extra columns ignored
   for (int k = 0; k < 7; ++k) {
     write("history.csv", csv);
-    const testing::CommandResult r = run(standard_args() + " --seed 9 --n-initial 3 --acq hedge --json");
+    const testing::CommandResult r =
+        run(standard_args() + " --seed 9 --n-initial 3 --acq hedge --json");
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     const Proposal p = bo.ask();
