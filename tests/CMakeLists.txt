@@ -35,3 +35,7 @@ mimi_add_test_suite(vision vision)
 add_test(NAME HandModels.ConverterMatchesReference
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/hand_models/test_convert.py)
 set_tests_properties(HandModels.ConverterMatchesReference PROPERTIES SKIP_RETURN_CODE 77 LABELS hand_models)
+
+# The layout of every C++ file against the checked-in .clang-format (skips without clang-format).
+add_test(NAME Layout.ClangFormat COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format)
+set_tests_properties(Layout.ClangFormat PROPERTIES SKIP_RETURN_CODE 77 LABELS layout)

@@ -27,8 +27,9 @@ struct StudyAppOptions {
   std::string resume;      // resume this recording at once
   std::string screenshot;  // write a PNG of the window and exit...
   int after_frames = 30;   // ...this many frames after the screen below first shows
-  std::string screenshot_screen;  // setup|calibration|instructions|task|between_blocks|questionnaire|thanks|stopped;
-                                  // empty: any
+  // The screen: setup, calibration, instructions, task, between_blocks, questionnaire, thanks or
+  // stopped; empty: any.
+  std::string screenshot_screen;
   bool dashboard = false;  // open the dashboard at once
   bool fullscreen = false;
   bool exit_when_done = false;  // close once the session has ended (for scripts and tests)
