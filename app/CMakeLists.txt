@@ -18,9 +18,15 @@ target_include_directories(mimi_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mimi_app_core PUBLIC engine ${OpenCV_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json
   spdlog::spdlog)
 
+# What the GUI's render loop and its study runner thread share; headless, so that TSan tests it.
+add_library(session_link STATIC gui/session_link.cpp)
+target_include_directories(session_link PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(session_link PUBLIC engine Threads::Threads)
+
 file(GLOB gui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
+list(REMOVE_ITEM gui_sources ${CMAKE_CURRENT_SOURCE_DIR}/gui/session_link.cpp)
 add_library(mimi_gui STATIC ${gui_sources})
-target_link_libraries(mimi_gui PUBLIC mimi_app_core vision imgui_backends Threads::Threads)
+target_link_libraries(mimi_gui PUBLIC mimi_app_core session_link vision imgui_backends Threads::Threads)
 target_compile_definitions(mimi_gui PRIVATE MIMI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp

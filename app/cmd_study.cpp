@@ -46,7 +46,7 @@ Subcommand add_study_command(CLI::App& app) {
   sub->add_option("--after-frames", o->after_frames, "Frames after the screen shows (default 30)")
       ->check(CLI::Range(1, 1000000));
   sub->add_option("--screenshot-screen", o->screenshot_screen,
-                  "The screen to capture (default: the first)")
+                  "The screen to capture (default: the first); --drive sim waits at its gate")
       ->check(CLI::IsMember({"setup", "calibration", "instructions", "task", "between_blocks",
                              "questionnaire", "thanks", "stopped"}));
   sub->add_flag("--dashboard", o->dashboard, "Open the experimenter dashboard at once");

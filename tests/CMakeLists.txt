@@ -28,6 +28,7 @@ mimi_add_test_suite(estimator estimator)
 mimi_add_test_suite(optimizer optimizer)
 mimi_add_test_suite(engine engine)
 mimi_add_test_suite(app mimi_cli)
+mimi_add_test_suite(session_link session_link)
 mimi_add_test_suite(gui mimi_cli)
 mimi_add_test_suite(vision vision)
 

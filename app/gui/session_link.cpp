@@ -84,7 +84,7 @@ void SessionLink::ended(bool finished, const std::string& error) {
 bool SessionLink::wait_gate(std::unique_lock<std::mutex>& lock) {
   gate_open_ = false;
   const auto opened = [this] { return gate_open_ || aborted_; };
-  if (auto_seconds_ > 0)
+  if (auto_seconds_ > 0 && view_.waiting_for != held_gate_)
     changed_.wait_for(lock, std::chrono::duration<double>(auto_seconds_), opened);
   else
     changed_.wait(lock, opened);

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/study_session.h"
@@ -35,8 +36,11 @@ struct LiveView {
 class SessionLink final : public ParticipantGate {
  public:
   // auto_seconds > 0: a simulated participant; the gates pass by themselves after that long,
-  // submitting the prefilled answers.
-  explicit SessionLink(double auto_seconds = 0.0) : auto_seconds_(auto_seconds) {}
+  // submitting the prefilled answers, except held_gate ("instructions" or "questionnaire"),
+  // which waits for participant_ready() or submit() as for a person. A screenshot of that screen
+  // holds it so, since frames may come slower than the wall clock runs out.
+  explicit SessionLink(double auto_seconds = 0.0, std::string held_gate = {})
+      : auto_seconds_(auto_seconds), held_gate_(std::move(held_gate)) {}
 
   // Sets the session's callbacks to report here; call before the runner starts.
   void attach(StudySession& session);
@@ -58,11 +62,12 @@ class SessionLink final : public ParticipantGate {
 
  private:
   using Clock = std::chrono::steady_clock;
-  // Waits for the person (or auto_seconds_); false if aborted.
+  // Waits for the person (or auto_seconds_, unless the gate is held); false if aborted.
   bool wait_gate(std::unique_lock<std::mutex>& lock);
   void set_stage_locked(const SessionProgress& progress);
 
   const double auto_seconds_;
+  const std::string held_gate_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   LiveView view_;

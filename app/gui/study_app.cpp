@@ -32,6 +32,14 @@ double simulated_gate_seconds(const StudyConfig& config) {
   return std::max(0.2, config.between_block_seconds);
 }
 
+// The gate a simulated participant leaves for the app to pass: the one being screenshotted.
+std::string held_gate(const StudyAppOptions& o) {
+  if (o.screenshot.empty()) return "";
+  return o.screenshot_screen == "instructions" || o.screenshot_screen == "questionnaire"
+             ? o.screenshot_screen
+             : "";
+}
+
 // A session being run: its source, its runner thread and what the render loop shares with it.
 struct RunningSession {
   std::string path, device;
@@ -128,7 +136,7 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   }
   r->log = std::make_unique<SessionLog>(r->path);
   r->link = std::make_unique<SessionLink>(
-      form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0);
+      form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0, held_gate(o));
   r->session = StudySession::create(r->path, setup, *r->source);
   spdlog::info("session {}: participant {}, task {}, device {}, order {}, seed {}", r->path,
                form.participant, form.task, form.device, setup.phase_order, setup.seed);
@@ -136,7 +144,7 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   return r;
 }
 
-std::unique_ptr<RunningSession> start_resume(const std::string& path) {
+std::unique_ptr<RunningSession> start_resume(const std::string& path, const StudyAppOptions& o) {
   auto r = std::make_unique<RunningSession>();
   r->path = path;
   const SessionRecord s = Recorder::open(path).session();
@@ -151,7 +159,7 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path) {
     if (!r->webcam->calibrated()) r->webcam->begin_calibration();
   }
   r->link = std::make_unique<SessionLink>(
-      r->feed ? 0.0 : simulated_gate_seconds(r->session->setup().config));
+      r->feed ? 0.0 : simulated_gate_seconds(r->session->setup().config), held_gate(o));
   if (!r->feed) r->session->set_paced(true);
   spdlog::info("resuming {} (participant {}, task {})", path, s.participant, s.task);
   start_runner(*r);
@@ -253,7 +261,7 @@ int run_study_app(const StudyAppOptions& o) {
 
   // Starts what the options ask for before the first frame (a bad recording is a usage error).
   if (!o.resume.empty())
-    running = start_resume(o.resume);
+    running = start_resume(o.resume, o);
   else if (o.start || form.device == "sim")
     running = start_new(form, o);
 
@@ -278,7 +286,7 @@ int run_study_app(const StudyAppOptions& o) {
       const SetupChoice choice = draw_setup(form, window.fonts(), seconds());
       try {
         if (choice.start) running = start_new(form, o);
-        if (!choice.resume_path.empty()) running = start_resume(choice.resume_path);
+        if (!choice.resume_path.empty()) running = start_resume(choice.resume_path, o);
         form.message.clear();
       } catch (const std::exception& e) {
         form.message =

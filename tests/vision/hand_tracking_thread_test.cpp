@@ -52,9 +52,9 @@ TEST(HandTrackingThread, TracksAVideoFileToItsEnd) {
 
   EXPECT_EQ(s.status, TrackingStatus::ended) << s.message;
   EXPECT_NE(s.message.find("ended after 30 frames"), std::string::npos) << s.message;
-  // Paced at 30 FPS: how many frames the tracker keeps up with depends on the machine (Release takes
-  // nearly all, TSan one in four; mimi bench hands measures it), so only the first and the last,
-  // which are never dropped, are required here, and the rates need only be sane.
+  // Paced at 30 FPS: how many frames the tracker keeps up with depends on the machine (Release
+  // takes nearly all, TSan one in four; mimi bench hands measures it), so only the first and the
+  // last, which are never dropped, are required here, and the rates need only be sane.
   EXPECT_GE(s.frames_tracked, 2);
   EXPECT_EQ(s.frames_tracked + s.frames_dropped, 30);
   EXPECT_EQ(s.frames_with_hand, s.frames_tracked);
