@@ -26,3 +26,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID
     COMPILE_OPTIONS "-mavx512f;-mfma;-Wno-maybe-uninitialized;-Wno-uninitialized")
   target_compile_definitions(estimator PRIVATE MIMI_X86_KERNELS=1)
 endif()
+
+# Sanitizer builds compile everything else at -O1, which halves their build time; the estimator
+# trains networks in many tests, so it keeps -O2 (a later -O wins).
+if(MIMI_SANITIZE)
+  target_compile_options(estimator PRIVATE -O2)
+endif()
