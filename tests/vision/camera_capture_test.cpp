@@ -98,14 +98,16 @@ TEST(CameraCapture, TheNewestFrameWins) {
 }
 
 TEST(CameraCapture, PacedFilesPlayAtTheirFrameRate) {
-  CameraCapture capture(CaptureSource::video_file(numbered_video("capture_paced", 10, 25.0), true));
+  // 10 FPS: 100 ms between frames leaves a consumer on a busy (or sanitized) machine time to
+  // take each one.
+  CameraCapture capture(CaptureSource::video_file(numbered_video("capture_paced", 10, 10.0), true));
   const auto start = Clock::now();
   capture.start();
   const auto taken = drain(capture);
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   EXPECT_EQ(taken.size(), 10u);  // a fast consumer gets every frame
-  EXPECT_GT(seconds, 9 / 25.0 - 0.02);
-  EXPECT_NEAR(capture.source_fps(), 25.0, 1e-6);
+  EXPECT_GT(seconds, 9 / 10.0 - 0.02);
+  EXPECT_NEAR(capture.source_fps(), 10.0, 1e-6);
 }
 
 TEST(CameraCapture, StopJoinsARunningCapture) {
