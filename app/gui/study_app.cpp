@@ -266,6 +266,7 @@ int run_study_app(const StudyAppOptions& o) {
     running = start_new(form, o);
 
   long screenshot_trigger = -1;  // the frame the screenshot's screen first showed
+  bool screenshot_taken = false, session_over = false;
   double ended_at = -1;
   int last_block_posted = -1;
   bool open = true;
@@ -370,21 +371,30 @@ int run_study_app(const StudyAppOptions& o) {
         case DashboardAction::kNone:
           break;
       }
+      session_over = view.ended;
       if (view.ended && ended_at < 0) ended_at = seconds();
       if (o.exit_when_done && ended_at >= 0 && seconds() - ended_at > 1.0) open = false;
     }
     if (!o.screenshot.empty()) {
-      if (screenshot_trigger < 0 && (o.screenshot_screen.empty() || o.screenshot_screen == screen))
-        screenshot_trigger = window.frame_count();
-      if (screenshot_trigger >= 0 &&
+      const bool on_screen = o.screenshot_screen.empty() || o.screenshot_screen == screen;
+      if (screenshot_trigger < 0 && on_screen) screenshot_trigger = window.frame_count();
+      // The picture is always of the named screen: one that slow frames let go by before
+      // after_frames is waited for when it shows again (a later block's task or pause).
+      if (screenshot_trigger >= 0 && on_screen &&
           window.frame_count() - screenshot_trigger + 1 >= o.after_frames) {
         window.request_screenshot(o.screenshot);
+        screenshot_taken = true;
         open = false;
+      } else if (!on_screen && session_over) {
+        open = false;  // the session has ended: the screen cannot show again
       }
     }
     window.end_frame();
   }
-  if (!o.screenshot.empty() && (screenshot_trigger < 0 || window.screenshot_failed()))
+  if (!o.screenshot.empty() && !screenshot_taken && !o.screenshot_screen.empty())
+    throw UsageError("no screenshot written to " + o.screenshot + ": the " + o.screenshot_screen +
+                     " screen did not show for " + std::to_string(o.after_frames) + " frames");
+  if (!o.screenshot.empty() && (!screenshot_taken || window.screenshot_failed()))
     throw std::runtime_error("no screenshot written to " + o.screenshot);
 
   nlohmann::json report = {{"frames", window.frames().summary()}};

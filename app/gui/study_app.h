@@ -26,7 +26,7 @@ struct StudyAppOptions {
   bool start = false;      // skip the setup screen (device sim implies it)
   std::string resume;      // resume this recording at once
   std::string screenshot;  // write a PNG of the window and exit...
-  int after_frames = 30;   // ...this many frames after the screen below first shows
+  int after_frames = 30;   // ...this many frames after the screen below first shows, on it
   // The screen: setup, calibration, instructions, task, between_blocks, questionnaire, thanks or
   // stopped; empty: any.
   std::string screenshot_screen;

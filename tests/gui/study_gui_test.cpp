@@ -249,6 +249,17 @@ TEST(StudyGui, EveryScreenShowsWhatItMust) {
       screenshot(display, sim + " --dashboard --screenshot-screen thanks --after-frames 3",
                  dir / "dashboard.png");
   EXPECT_GT(count_color(dash, 250, 140, 40, 20), 20);
+
+  // A screen this session never shows (no camera, so no calibration): once the session has
+  // ended, an error saying so, status 2, and no picture.
+  const auto never = dir / "calibration.png";
+  const auto r = run_mimi(
+      sim + " --screenshot-screen calibration --after-frames 3 --screenshot " + never.string(),
+      display.env());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("the calibration screen did not show for 3 frames"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(never));
 }
 
 TEST(StudyGui, ReplayViewerDrawsTheTaskWithCommandAndAction) {
