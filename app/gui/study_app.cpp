@@ -266,8 +266,8 @@ int run_study_app(const StudyAppOptions& o) {
     running = start_new(form, o);
 
   long screenshot_trigger = -1;  // the frame the screenshot's screen first showed
-  bool screenshot_taken = false, session_over = false;
-  double ended_at = -1;
+  bool screenshot_taken = false;
+  double ended_at = -1;  // when the session ended (app seconds); -1 while it runs
   int last_block_posted = -1;
   bool open = true;
   while (open) {
@@ -371,7 +371,6 @@ int run_study_app(const StudyAppOptions& o) {
         case DashboardAction::kNone:
           break;
       }
-      session_over = view.ended;
       if (view.ended && ended_at < 0) ended_at = seconds();
       if (o.exit_when_done && ended_at >= 0 && seconds() - ended_at > 1.0) open = false;
     }
@@ -385,17 +384,18 @@ int run_study_app(const StudyAppOptions& o) {
         window.request_screenshot(o.screenshot);
         screenshot_taken = true;
         open = false;
-      } else if (!on_screen && session_over) {
+      } else if (!on_screen && ended_at >= 0) {
         open = false;  // the session has ended: the screen cannot show again
       }
     }
     window.end_frame();
   }
-  if (!o.screenshot.empty() && !screenshot_taken && !o.screenshot_screen.empty())
-    throw UsageError("no screenshot written to " + o.screenshot + ": the " + o.screenshot_screen +
-                     " screen did not show for " + std::to_string(o.after_frames) + " frames");
-  if (!o.screenshot.empty() && (!screenshot_taken || window.screenshot_failed()))
+  if (!o.screenshot.empty() && (!screenshot_taken || window.screenshot_failed())) {
+    if (!screenshot_taken && !o.screenshot_screen.empty())
+      throw UsageError("no screenshot written to " + o.screenshot + ": the " + o.screenshot_screen +
+                       " screen did not show for " + std::to_string(o.after_frames) + " frames");
     throw std::runtime_error("no screenshot written to " + o.screenshot);
+  }
 
   nlohmann::json report = {{"frames", window.frames().summary()}};
   if (running) {
