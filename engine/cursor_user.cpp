@@ -98,6 +98,12 @@ void CursorUser::observe(const Eigen::Vector2d& before, const Eigen::Vector2d& a
   const double error = wrap_angle(angle_of(motion) - angle_of(expected_));
   recent_error_ += kErrorSmoothing * (unit(error) - recent_error_);
   offset_ = wrap_angle(offset_ + profile_.rate * error);
+  // Learnt past a quarter turn, the belief is nearer the other habit: the user now reads the
+  // mapping as that habit plus the rest (the belief stays), so fading pulls it to the nearer one.
+  if (std::abs(offset_) > kPi / 2) {
+    inverted_ = !inverted_;
+    offset_ = wrap_angle(offset_ - kPi);
+  }
   if (felt_mismatch() > 0.75 * kPi && rng_.uniform() < profile_.flip_chance) {
     inverted_ = !inverted_;
     offset_ = 0.0;

@@ -9,7 +9,10 @@
 // offset fades (retention < 1): people drift back to their habits. A mirror-inverted mapping is
 // easy to see through: while the recent error stays near pi, the user may flip the belief by pi
 // at once (flip_chance per step), and remembers the flip across episodes; a 90-degree mapping
-// gets no such shortcut. So b = phi + (inverted ? pi : 0) + offset.
+// gets no such shortcut. An offset learnt past a quarter turn is read against the other habit
+// (inverted toggles, the belief stays), so the fading pulls toward the nearer of the two: without
+// this, a user who had learnt far toward a 90-degree rotation could never find an inverted one
+// again. So b = phi + (inverted ? pi : 0) + offset, |offset| <= pi/2.
 // Frustration shows as noise: the angular noise and the chance of an exploratory random
 // command both grow with the mismatch the user feels (the running mean of the observed error).
 #pragma once

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <vector>
 
 #include "engine/interface.h"
 
@@ -11,17 +12,19 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// 10 practice episodes on the identity, then 10 on theta; the mean ground-truth reward of the
-// latter, over a few users.
-double block_reward(const std::string& profile, double phi, double theta) {
+// 10 practice episodes on the identity, then 10 on each of thetas in turn; the mean ground-truth
+// reward of the last 10, over a few users.
+double last_block_reward(const std::string& profile, double phi,
+                         const std::vector<double>& thetas) {
   double total = 0.0;
   int n = 0;
+  const int episodes = 10 * static_cast<int>(thetas.size() + 1);
   for (int s = 0; s < 6; ++s) {
     CursorUser user(cursor_user_profile(profile), phi, 100 + s);
     RotationInterface iface(0.0);
     CursorEnv env;
-    for (int e = 0; e < 20; ++e) {
-      if (e == 10) iface.set_params(Eigen::VectorXd::Constant(1, theta));
+    for (int e = 0; e < episodes; ++e) {
+      if (e % 10 == 0 && e > 0) iface.set_params(Eigen::VectorXd::Constant(1, thetas[e / 10 - 1]));
       env.reset(1000 * s + e);
       user.begin_episode();
       while (!env.done()) {
@@ -29,13 +32,16 @@ double block_reward(const std::string& profile, double phi, double theta) {
         env.step(iface.act(user.command(env, iface.theta())));
         user.observe(before, env.position());
       }
-      if (e >= 10) {
+      if (e >= episodes - 10) {
         total += cursor_episode_reward(env.step_distances(), 300);
         ++n;
       }
     }
   }
   return total / n;
+}
+double block_reward(const std::string& profile, double phi, double theta) {
+  return last_block_reward(profile, phi, {theta});
 }
 
 TEST(CursorUser, ProfilesByName) {
@@ -70,6 +76,15 @@ TEST(CursorUser, InversionIsEasierThanNinetyDegrees) {
   EXPECT_GT(inverted, quarter + 0.03);
   EXPECT_GT(quarter, worst + 0.03);
   EXPECT_GT(block_reward("adaptive", 0.0, 0.0), quarter + 0.05);
+}
+
+// A block at -137 degrees, where the user learns far toward the rotation without seeing it as an
+// inversion, must not spoil a near-inverted one after it (it once did: the learnt offset kept
+// fading back to the habit, 90 degrees away, and the inversion was never found again).
+TEST(CursorUser, AnInversionStaysEasyAfterALongDetour) {
+  const double after_detour = last_block_reward("adaptive", 0.0, {3.89, 3.05});
+  EXPECT_GT(after_detour, block_reward("adaptive", 0.0, kPi / 2));
+  EXPECT_GT(after_detour, block_reward("adaptive", 0.0, 3.05) - 0.04);
 }
 
 TEST(CursorUser, IntuitiveAngleShiftsWhatIsEffortless) {
