@@ -11,8 +11,9 @@
 // at once (flip_chance per step), and remembers the flip across episodes; a 90-degree mapping
 // gets no such shortcut. An offset learnt past a quarter turn is read against the other habit
 // (inverted toggles, the belief stays), so the fading pulls toward the nearer of the two: without
-// this, a user who had learnt far toward a 90-degree rotation could never find an inverted one
-// again. So b = phi + (inverted ? pi : 0) + offset, |offset| <= pi/2.
+// this, a user whose offset had grown past a quarter turn kept fading back to the far habit and
+// could never find an inverted mapping again. So b = phi + (inverted ? pi : 0) + offset,
+// |offset| <= pi/2.
 // Frustration shows as noise: the angular noise and the chance of an exploratory random
 // command both grow with the mismatch the user feels (the running mean of the observed error).
 #pragma once
