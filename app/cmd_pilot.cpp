@@ -51,7 +51,8 @@ Subcommand add_pilot_command(CLI::App& app) {
       ->check(CLI::IsMember({"center", "random"}));
   sub->add_option("--episodes", opts->episodes, "Number of episodes")
       ->check(CLI::Range(1, 1000000));
-  sub->add_option("--seed", opts->seed, "Seed of the first episode (then seed+1, ...)");
+  sub->add_option("--seed", opts->seed, "Seed of the first episode (then seed+1, ...)")
+      ->check(kNonNegativeInteger);
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");
   return {sub, [opts] {
             const auto start = std::chrono::steady_clock::now();

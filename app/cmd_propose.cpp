@@ -187,8 +187,8 @@ Subcommand add_propose_command(CLI::App& app) {
                   "Acquisition: random (one of ei/pi/lcb per proposal), ei, pi, lcb, hedge")
       ->check(CLI::IsMember({"random", "ei", "pi", "lcb", "hedge"}));
   sub->add_option("--n-initial", opts->n_initial, "Uniform random proposals before the GP is used")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--seed", opts->seed, "Random seed");
+      ->check(CLI::Range(0, 1000000));
+  sub->add_option("--seed", opts->seed, "Random seed")->check(kNonNegativeInteger);
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");
   return {sub, [opts] { return run_propose(*opts); }};
 }

@@ -48,7 +48,7 @@ Subcommand add_replay_command(CLI::App& app) {
       "replay", "Replay a recorded session in a window, or export it as a video");
   sub->add_option("recording", o->app.recording, "Recording (.sqlite)")->required();
   sub->add_option("--episode", o->app.episode, "Episode shown first (1-based, recording order)");
-  sub->add_option("--frame", o->app.frame, "Frame shown first")->check(CLI::NonNegativeNumber);
+  sub->add_option("--frame", o->app.frame, "Frame shown first")->check(CLI::Range(0, 100000000));
   sub->add_flag("--play", o->app.play, "Start playing");
   sub->add_option("--speed", o->app.speed, "Playback speed: 0.25, 0.5, 1, 2, 4 or 8");
   sub->add_option("--screenshot", o->app.screenshot, "Write a PNG of the window and exit");

@@ -21,7 +21,8 @@ Subcommand add_study_command(CLI::App& app) {
   sub->add_option("--data-dir", o->data_dir, "Folder of the recordings (default: data)");
   auto* p = sub->add_option("--participant", *participant, "Participant number (even: AB, odd: BA)")
                 ->check(CLI::Range(0, 1000000));
-  auto* s = sub->add_option("--seed", *seed, "Session seed (default: the participant number)");
+  auto* s = sub->add_option("--seed", *seed, "Session seed (default: the participant number)")
+                ->check(kNonNegativeInteger);
   sub->add_option("--device", o->device,
                   "Input: mouse (cursor), webcam or keyboard (lander), or sim")
       ->check(CLI::IsMember({"mouse", "keyboard", "webcam", "sim"}));

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +15,18 @@ struct Subcommand {
   CLI::App* cli = nullptr;
   std::function<int()> run;  // returns the process exit status
 };
+
+// Accepts a whole number from 0 to 2^64 - 1. CLI11 alone reads "-5" into an unsigned option as
+// 2^64 - 5, and its NonNegativeNumber names the largest double in its message.
+inline const CLI::Validator kNonNegativeInteger(
+    [](std::string& value) -> std::string {
+      std::uint64_t parsed = 0;
+      const char* end = value.data() + value.size();
+      const auto [ptr, ec] = std::from_chars(value.data(), end, parsed);
+      const bool whole = !value.empty() && value[0] != '-' && ec == std::errc() && ptr == end;
+      return whole ? "" : value + " is not a whole number from 0 to 2^64 - 1";
+    },
+    "");
 
 Subcommand add_pilot_command(CLI::App& app);
 Subcommand add_render_command(CLI::App& app);

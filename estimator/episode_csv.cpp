@@ -105,8 +105,9 @@ CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::str
                              const std::string& episode_column,
                              const std::vector<std::string>& label_columns) {
   std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw std::invalid_argument(path + ": no such file");
   if (!std::filesystem::is_regular_file(path, ec))
-    throw std::invalid_argument(path + ": no such file");
+    throw std::invalid_argument(path + ": not a regular file");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot be opened");
   std::string line;

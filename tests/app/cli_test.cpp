@@ -36,6 +36,20 @@ TEST(Cli, UnknownSubcommandOrFlagIsOneLineAndExit2) {
   EXPECT_NE(run_mimi("frobnicate").err.find("frobnicate"), std::string::npos);
 }
 
+TEST(Cli, ASeedIsAWholeNumberThatFits) {
+  for (const char* seed : {"-5", "1.5", "12abc", "18446744073709551616"}) {
+    const std::string args = std::string("pilot --task cursor --episodes 1 --seed ") + seed;
+    const auto r = run_mimi(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("--seed: " + std::string(seed) + " is not a whole number"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_EQ(run_mimi("pilot --task cursor --episodes 1 --seed 18446744073709551615").status, 0);
+  EXPECT_EQ(run_mimi("sim --task cursor --seed -1 --out unused.sqlite").status, 2);
+}
+
 TEST(Cli, PilotPrintsOneJsonObject) {
   const auto r = run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json");
   ASSERT_EQ(r.status, 0) << r.err;

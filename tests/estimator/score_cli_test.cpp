@@ -75,6 +75,7 @@ TEST(ScoreCli, BadInputExitsTwoWithOneLine) {
   const std::string good = write_csv("good.csv", cursor_csv());
   const std::string base = " --x cx,cy --s px,py --steps 10 --seeds 1 --json";
   expect_usage_error("score --input /nonexistent/data.csv" + base, "no such file");
+  expect_usage_error("score --input /tmp" + base, "/tmp: not a regular file");
   expect_usage_error("score --input " + good + " --x cx,cz --s px,py", "column 'cz' not found");
   expect_usage_error("score --input " + good + " --x cx,cy --s px,py --episode run",
                      "column 'run' not found");
