@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -91,10 +92,20 @@ TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {
                     killed = (dir / "killed.sqlite").string();
   ASSERT_EQ(run_mimi("sim --config " + config + " --seed 4 --out " + whole).status, 0);
 
+  // A kill can land after the session is committed as finished but before the process exits;
+  // resuming a finished recording is then (rightly) refused, so that ends the loop too.
+  auto finished = [&] {
+    if (!std::filesystem::exists(killed)) return false;
+    try {
+      return Recorder::open(killed).session().status == "finished";
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
   std::mt19937 rng(2024);
   std::uniform_int_distribution<int> delay_ms(20, 400);
   int kills = 0, status = -1;
-  for (int attempt = 0; attempt < 60 && status != 0; ++attempt) {
+  for (int attempt = 0; attempt < 60 && status != 0 && !finished(); ++attempt) {
     const pid_t pid = testing::spawn_mimi(
         {"sim", "--config", config, "--seed", "4", "--out", killed, "--resume"});
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
@@ -102,7 +113,7 @@ TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {
     status = testing::wait_for(pid);
   }
   // Whatever the kills left, one more resume finishes the session.
-  if (status != 0) {
+  if (status != 0 && !finished()) {
     const auto r = run_mimi("sim --config " + config + " --seed 4 --out " + killed + " --resume");
     ASSERT_EQ(r.status, 0) << r.err;
   }
