@@ -73,6 +73,27 @@ TEST(Cli, CursorPilotIsTheOracle) {
   EXPECT_EQ(j["success_rate"], 1.0);
 }
 
+// The reward puts weight 1 - p (about 0.92) on d_last, the distance the final step starts from, and
+// the 0.02 step lattice sets it: aiming 0.2 rad off ends from nearer than aiming straight.
+TEST(Cli, CursorPilotShowsHowTheRewardJudgesAnOffAim) {
+  auto fly = [](const std::string& aim) {
+    const auto r = run_mimi("pilot --task cursor --episodes 200 --json " + aim);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto straight = fly(""), off = fly("--aim-offset 0.2");
+  EXPECT_NEAR(straight["mean_last_distance"].get<double>(), 0.06, 1e-9);
+  EXPECT_LT(off["mean_last_distance"].get<double>(), 0.055);
+  EXPECT_GT(off["mean_return"].get<double>(), straight["mean_return"].get<double>() + 0.005);
+  EXPECT_EQ(off["aim_offset"], 0.2);
+  const auto noisy = fly("--aim-noise 0.15 --seed 4");
+  EXPECT_LT(noisy["mean_return"].get<double>(), straight["mean_return"].get<double>());
+  EXPECT_EQ(fly("--aim-noise 0.15 --seed 4")["mean_return"], noisy["mean_return"]);
+  const auto lander = run_mimi("pilot --task lander --episodes 1 --aim-noise 0.1");
+  EXPECT_EQ(lander.status, 2);
+  EXPECT_NE(lander.err.find("for --task cursor"), std::string::npos) << lander.err;
+}
+
 TEST(Cli, RenderWritesAPng) {
   const auto dir = testing::scratch_dir("render");
   const auto png = (dir / "frame.png").string();
