@@ -426,7 +426,7 @@ Subcommand add_eval_command(CLI::App& app) {
   sub->add_option(
          "--seed", o->columns.seed,
          "--csv: base of the estimator seeds (default 0; a recording's is its session seed)")
-      ->check(kNonNegativeInteger)
+      ->check(kUnsigned64)
       ->each([o](const std::string&) { o->seed_given = true; });
   sub->add_option("--delta", o->delta, "Time offset: a positive integer or 'end' (default 1)");
   sub->add_option("--delta-sweep", o->delta_sweep,

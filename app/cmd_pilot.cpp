@@ -1,5 +1,6 @@
 // mimi pilot: fly the scripted pilots (the physics parity check of the tasks).
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <numbers>
 
@@ -70,7 +71,7 @@ Subcommand add_pilot_command(CLI::App& app) {
   sub->add_option("--episodes", opts->episodes, "Number of episodes")
       ->check(CLI::Range(1, 1000000));
   sub->add_option("--seed", opts->seed, "Seed of the first episode (then seed+1, ...)")
-      ->check(kNonNegativeInteger);
+      ->check(kUnsigned64);
   auto* offset = sub->add_option("--aim-offset", opts->aim_offset,
                                  "Cursor: rad added to the pilot's aim (default 0)")
                      ->check(CLI::Range(-2.0 * std::numbers::pi, 2.0 * std::numbers::pi));

@@ -188,7 +188,7 @@ Subcommand add_propose_command(CLI::App& app) {
       ->check(CLI::IsMember({"random", "ei", "pi", "lcb", "hedge"}));
   sub->add_option("--n-initial", opts->n_initial, "Uniform random proposals before the GP is used")
       ->check(CLI::Range(0, 1000000));
-  sub->add_option("--seed", opts->seed, "Random seed")->check(kNonNegativeInteger);
+  sub->add_option("--seed", opts->seed, "Random seed")->check(kUnsigned64);
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");
   return {sub, [opts] { return run_propose(*opts); }};
 }

@@ -50,7 +50,7 @@ Subcommand add_render_command(CLI::App& app) {
       "Write the frame after N steps of the pilot (lander) or a straight-to-target cursor");
   sub->add_option("--task", opts->task, "cursor or lander")
       ->check(CLI::IsMember({"cursor", "lander"}));
-  sub->add_option("--seed", opts->seed, "Episode seed")->check(kNonNegativeInteger);
+  sub->add_option("--seed", opts->seed, "Episode seed")->check(kUnsigned64);
   sub->add_option("--steps", opts->steps, "Steps to take before the frame")
       ->check(CLI::Range(0, 100000));
   sub->add_option("--out", opts->out, "Output image (.png)")->required();

@@ -82,7 +82,7 @@ Subcommand add_score_command(CLI::App& app) {
   sub->add_option("--seeds", opts->seeds, "Estimator seeds averaged (default 10)")
       ->check(CLI::Range(1, 100000));
   sub->add_option("--seed", opts->seed, "First estimator seed (then seed+1, ...)")
-      ->check(kNonNegativeInteger);
+      ->check(kUnsigned64);
   sub->add_option("--threads", opts->threads, "Threads (default 0: all cores)")
       ->check(CLI::Range(0, 1024));
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");

@@ -119,7 +119,7 @@ Subcommand add_sim_command(CLI::App& app) {
       ->check(CLI::IsMember({"AB", "BA"}))
       ->excludes(participant);
   sub->add_option("--config", o->config, "Study config (JSON); default: the task's paper protocol");
-  sub->add_option("--seed", o->seed, "Session seed")->check(kNonNegativeInteger);
+  sub->add_option("--seed", o->seed, "Session seed")->check(kUnsigned64);
   sub->add_option("--threads", o->threads,
                   "Scoring threads for a new session, overriding the config's (0: all cores)")
       ->check(CLI::Range(0, 256));

@@ -22,7 +22,7 @@ Subcommand add_study_command(CLI::App& app) {
   auto* p = sub->add_option("--participant", *participant, "Participant number (even: AB, odd: BA)")
                 ->check(CLI::Range(0, 1000000));
   auto* s = sub->add_option("--seed", *seed, "Session seed (default: the participant number)")
-                ->check(kNonNegativeInteger);
+                ->check(kUnsigned64);
   sub->add_option("--device", o->device,
                   "Input: mouse (cursor), webcam or keyboard (lander), or sim")
       ->check(CLI::IsMember({"mouse", "keyboard", "webcam", "sim"}));

@@ -18,7 +18,7 @@ struct Subcommand {
 
 // Accepts a whole number from 0 to 2^64 - 1. CLI11 alone reads "-5" into an unsigned option as
 // 2^64 - 5, and its NonNegativeNumber names the largest double in its message.
-inline const CLI::Validator kNonNegativeInteger(
+inline const CLI::Validator kUnsigned64(
     [](std::string& value) -> std::string {
       std::uint64_t parsed = 0;
       const char* end = value.data() + value.size();
