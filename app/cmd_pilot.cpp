@@ -43,8 +43,8 @@ CursorPilotSummary fly_cursor_pilot(int episodes, std::uint64_t seed, double aim
     env.reset(seed + static_cast<std::uint64_t>(e));
     while (!env.done()) {
       const Eigen::Vector2d to_goal = env.goal() - env.position();
-      const double angle = std::atan2(to_goal.y(), to_goal.x()) + aim_offset +
-                           (aim_noise > 0.0 ? aim_noise * aim.normal() : 0.0);
+      const double angle =
+          std::atan2(to_goal.y(), to_goal.x()) + aim_offset + aim_noise * aim.normal();
       env.step({std::cos(angle), std::sin(angle)});
     }
     total += cursor_episode_reward(env.step_distances(), env.config().max_steps);

@@ -92,8 +92,8 @@ TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {
                     killed = (dir / "killed.sqlite").string();
   ASSERT_EQ(run_mimi("sim --config " + config + " --seed 4 --out " + whole).status, 0);
 
-  // A kill can land after the session is committed as finished but before the process exits;
-  // resuming a finished recording is then (rightly) refused, so that ends the loop too.
+  // The recording's status says when the session is done: a kill can land after it is committed
+  // as finished but before the process exits, and resuming a finished recording is refused.
   auto finished = [&] {
     if (!std::filesystem::exists(killed)) return false;
     try {
@@ -104,16 +104,16 @@ TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {
   };
   std::mt19937 rng(2024);
   std::uniform_int_distribution<int> delay_ms(20, 400);
-  int kills = 0, status = -1;
-  for (int attempt = 0; attempt < 60 && status != 0 && !finished(); ++attempt) {
+  int kills = 0;
+  for (int attempt = 0; attempt < 60 && !finished(); ++attempt) {
     const pid_t pid = testing::spawn_mimi(
         {"sim", "--config", config, "--seed", "4", "--out", killed, "--resume"});
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     if (::kill(pid, SIGKILL) == 0) ++kills;
-    status = testing::wait_for(pid);
+    testing::wait_for(pid);
   }
   // Whatever the kills left, one more resume finishes the session.
-  if (status != 0 && !finished()) {
+  if (!finished()) {
     const auto r = run_mimi("sim --config " + config + " --seed 4 --out " + killed + " --resume");
     ASSERT_EQ(r.status, 0) << r.err;
   }
