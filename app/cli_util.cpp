@@ -25,6 +25,12 @@ void print_report(const nlohmann::json& report, bool as_json) {
     print_plain(report, "");
 }
 
+void require_folder_of(const std::string& flag, const std::string& path) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    throw UsageError(flag + " " + path + ": no folder " + folder.string());
+}
+
 void write_file_atomically(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".part";
   {

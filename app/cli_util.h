@@ -16,6 +16,10 @@ struct UsageError : std::runtime_error {
 // Prints the report: exactly one JSON object on stdout with --json, else "key: value" lines.
 void print_report(const nlohmann::json& report, bool as_json);
 
+// Throws UsageError naming the flag when the folder that path would be written into is missing
+// (a typo must not make directories).
+void require_folder_of(const std::string& flag, const std::string& path);
+
 // Writes text to path through a temporary file and a rename, so no partial file is left behind.
 void write_file_atomically(const std::string& path, const std::string& bytes);
 

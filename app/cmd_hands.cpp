@@ -108,11 +108,7 @@ void append_number(std::string& row, double value, bool present = true) {
 
 int run_video(const HandsOptions& o) {
   require_file("--video", o.video);
-  if (!o.out.empty()) {
-    const auto folder = std::filesystem::path(o.out).parent_path();
-    if (!folder.empty() && !std::filesystem::is_directory(folder))
-      throw UsageError("--out " + o.out + ": no folder " + folder.string());
-  }
+  if (!o.out.empty()) require_folder_of("--out", o.out);
   cv::VideoCapture capture;
   if (!vision::open_video_file(capture, o.video))
     throw UsageError("--video " + o.video + ": cannot read a video from it");

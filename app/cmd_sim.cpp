@@ -48,55 +48,61 @@ void print_progress(const SessionProgress& p) {
   last_block = p.block;
 }
 
-int run_sim(const SimOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
-  std::unique_ptr<CommandSource> source;
-  std::unique_ptr<StudySession> session;
-  const bool exists = std::filesystem::exists(o.out);
-  if (o.resume && exists) {
-    Recorder probe = Recorder::open(o.out);
-    source = source_from(probe.session().source);
-  } else {
-    if (exists && !o.force)
-      throw UsageError("--out " + o.out +
-                       " exists; pass --resume to continue it or --force to replace it");
-    if (exists) remove_recording(o.out);
-  }
-  SessionLog log(o.out);
-  if (o.resume && exists) {
-    session = StudySession::resume(o.out, *source);
-    spdlog::info("resuming {} with the settings it was started with", o.out);
-  } else {
-    if (o.resume) spdlog::info("{} does not exist yet: starting it", o.out);
-    SessionSetup setup;
-    setup.config = o.config.empty() ? default_study_config(o.task.empty() ? "cursor" : o.task)
-                                    : load_study_config(o.config);
-    if (!o.task.empty() && setup.config.task != o.task)
-      throw UsageError("--task " + o.task + " disagrees with the task of " + o.config + " (" +
-                       setup.config.task + ")");
-    // Threads change how fast a block is scored, never its score, so sweeps may pick them.
-    if (o.threads >= 0) setup.config.threads = o.threads;
-    const std::string task = setup.config.task;
-    const std::string user = o.user.empty() ? (task == "cursor" ? "adaptive" : "pilot") : o.user;
-    setup.seed = o.seed;
-    setup.participant = o.participant;
-    setup.phase_order = o.order;
-    setup.between_block_pauses = o.pauses;
-    const std::uint64_t user_seed = o.seed * 1000003 + 17;
-    setup.source = sim_source_description(task, user, o.intuitive_angle, user_seed);
-    source = make_sim_source(task, user, o.intuitive_angle, user_seed);
-    session = StudySession::create(o.out, setup, *source);
-    spdlog::info("session {}: task {}, user {}, order {}, seed {}", o.out, task, user,
-                 session->setup().phase_order, o.seed);
-  }
-  session->on_progress = print_progress;
-  session->run();
-  nlohmann::json report = to_json(summarize(session->recorder()));
+// Runs the session to its end and prints the report.
+int finish_sim(const SimOptions& o, StudySession& session,
+               std::chrono::steady_clock::time_point start) {
+  session.on_progress = print_progress;
+  session.run();
+  nlohmann::json report = to_json(summarize(session.recorder()));
   report["seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report["recording"] = o.out;
   print_report(report, o.json);
   return 0;
+}
+
+int run_sim(const SimOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const bool exists = std::filesystem::exists(o.out);
+  if (o.resume && exists) {
+    const std::unique_ptr<CommandSource> source =
+        source_from(Recorder::open(o.out).session().source);
+    SessionLog log(o.out);
+    const std::unique_ptr<StudySession> session = StudySession::resume(o.out, *source);
+    spdlog::info("resuming {} with the settings it was started with", o.out);
+    return finish_sim(o, *session, start);
+  }
+  if (exists && !o.force)
+    throw UsageError("--out " + o.out +
+                     " exists; pass --resume to continue it or --force to replace it");
+  require_folder_of("--out", o.out);
+  // Everything a new session is made of is checked before its log file is opened, so that bad
+  // input leaves no file behind.
+  SessionSetup setup;
+  setup.config = o.config.empty() ? default_study_config(o.task.empty() ? "cursor" : o.task)
+                                  : load_study_config(o.config);
+  if (!o.task.empty() && setup.config.task != o.task)
+    throw UsageError("--task " + o.task + " disagrees with the task of " + o.config + " (" +
+                     setup.config.task + ")");
+  // Threads change how fast a block is scored, never its score, so sweeps may pick them.
+  if (o.threads >= 0) setup.config.threads = o.threads;
+  const std::string task = setup.config.task;
+  const std::string user = o.user.empty() ? (task == "cursor" ? "adaptive" : "pilot") : o.user;
+  setup.seed = o.seed;
+  setup.participant = o.participant;
+  setup.phase_order = o.order;
+  setup.between_block_pauses = o.pauses;
+  const std::uint64_t user_seed = o.seed * 1000003 + 17;
+  setup.source = sim_source_description(task, user, o.intuitive_angle, user_seed);
+  const std::unique_ptr<CommandSource> source =
+      make_sim_source(task, user, o.intuitive_angle, user_seed);
+  if (exists) remove_recording(o.out);
+  SessionLog log(o.out);
+  if (o.resume) spdlog::info("{} does not exist yet: starting it", o.out);
+  const std::unique_ptr<StudySession> session = StudySession::create(o.out, setup, *source);
+  spdlog::info("session {}: task {}, user {}, order {}, seed {}", o.out, task, user,
+               session->setup().phase_order, o.seed);
+  return finish_sim(o, *session, start);
 }
 }  // namespace
 

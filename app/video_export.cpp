@@ -43,9 +43,7 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
   VideoReport report;
   report.fps = 1000.0 / index.step_period_ms;
   const int header = 56;
-  const std::filesystem::path folder = target.parent_path().empty() ? "." : target.parent_path();
-  if (!std::filesystem::is_directory(folder))
-    throw UsageError("--export-video " + out + ": no folder " + folder.string());
+  require_folder_of("--export-video", out);
   // FFmpeg's MPEG-4 writer, asked for by name: OpenCV would otherwise try GStreamer first.
   cv::VideoWriter writer(partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
                          report.fps, cv::Size(width, height + header));

@@ -2,10 +2,19 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
 namespace mimi {
+
+namespace {
+std::string number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+}  // namespace
 
 Interface::Interface(ParamSpace space) : space_(std::move(space)) {
   space_.validate();
@@ -18,10 +27,14 @@ void Interface::set_params(const Eigen::VectorXd& params) {
                                 " parameters, got " + std::to_string(params.size()));
   if (!params.allFinite()) throw std::invalid_argument(name() + " interface: non-finite parameter");
   Eigen::VectorXd wrapped = params;
-  for (int i = 0; i < space_.size(); ++i)
-    if (space_.dims[i].periodic) wrapped[i] = space_.canonical(params)[i];
-  if (!space_.contains(wrapped))
-    throw std::invalid_argument(name() + " interface: a parameter is outside its bounds");
+  for (int i = 0; i < space_.size(); ++i) {
+    const ParamDim& dim = space_.dims[i];
+    if (dim.periodic) wrapped[i] = space_.canonical(params)[i];
+    if (!dim.periodic && (params[i] < dim.low || params[i] > dim.high))
+      throw std::invalid_argument(name() + " interface: " + dim.name + " = " + number(params[i]) +
+                                  " is outside [" + number(dim.low) + ", " + number(dim.high) +
+                                  "]");
+  }
   params_ = wrapped;
   on_params_changed();
 }

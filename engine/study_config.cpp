@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "engine/interface.h"
 #include "estimator/transition_dataset.h"
 #include "optimizer/bayes_optimizer.h"
 
@@ -128,10 +129,11 @@ StudyConfig parse_study_config(const nlohmann::json& json, const std::string& so
       throw std::invalid_argument(source + ": " + key + ": " + e.what());
     }
   }
-  const int dims = task == "cursor" ? 1 : 8;
-  if (config.practice_params.size() != dims)
-    throw std::invalid_argument(source + ": practice_params: the " + task + " interface takes " +
-                                std::to_string(dims) + " parameters");
+  try {
+    make_task_interface(task)->set_params(config.practice_params);  // the size and the bounds
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": practice_params: " + e.what());
+  }
   if (config.n_initial > config.phase_b_interfaces && config.phase_b_interfaces > 0)
     throw std::invalid_argument(source + ": n_initial: larger than phase_b_interfaces");
   return config;

@@ -75,6 +75,7 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
         Case{"sim --task lander --user adaptive" + out, "adaptive"},
         Case{"sim --participant 2 --order BA" + out, "order"},
         Case{"sim --resume --out " + (dir / "garbage.sqlite").string(), "garbage.sqlite"},
+        Case{"sim --out " + (dir / "no_such_folder" / "s.sqlite").string(), "no folder"},
         Case{"sim", "--out"}}) {
     const auto r = run_mimi(c.args);
     EXPECT_EQ(r.status, 2) << c.args;
@@ -83,6 +84,21 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
     EXPECT_TRUE(r.out.empty());
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "s.sqlite"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "s.log"));  // nor the log beside it
+  EXPECT_FALSE(std::filesystem::exists(dir / "no_such_folder"));
+}
+
+TEST(SimCli, ABadConfigWithForceKeepsTheRecordingItWouldReplace) {
+  const auto dir = testing::scratch_dir("sim_force_bad");
+  const std::string out = (dir / "s.sqlite").string();
+  ASSERT_EQ(run_mimi("sim --config " + write_short_config(dir) + " --out " + out).status, 0);
+  const std::string before = testing::recording_text(out);
+  std::ofstream(dir / "typo.json") << R"({"episodes_per_blok": 4})";
+  const auto r = run_mimi("sim --config " + (dir / "typo.json").string() + " --force --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_EQ(testing::recording_text(out), before);
+  EXPECT_TRUE(std::filesystem::exists(dir / "s.log"));
 }
 
 TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {

@@ -65,6 +65,9 @@ TEST(StudyConfig, ErrorsNameTheKey) {
   EXPECT_NE(error_of({{"delta", 0}}).find("delta"), std::string::npos);
   EXPECT_NE(error_of({{"task", "pong"}}).find("task"), std::string::npos);
   EXPECT_NE(error_of({{"practice_params", {1.0, 2.0}}}).find("practice_params"), std::string::npos);
+  EXPECT_NE(error_of({{"task", "lander"}, {"practice_params", {2, 0, 0, 0, 0, 0, 0, 0}}})
+                .find("practice_params: linear interface: w00 = 2 is outside [-1, 1]"),
+            std::string::npos);
   EXPECT_NE(error_of({{"between_block_seconds", -1}}).find("between_block_seconds"),
             std::string::npos);
   EXPECT_NE(error_of({{"n_initial", 40}}).find("n_initial"), std::string::npos);
