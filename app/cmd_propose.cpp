@@ -43,7 +43,7 @@ ParamSpace read_space(const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_text(path, "space"));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw UsageError(path + ": not valid JSON (" + e.what() + ")");
   }
   ParamSpace space;

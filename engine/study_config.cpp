@@ -145,7 +145,7 @@ StudyConfig load_study_config(const std::string& path) {
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw std::invalid_argument(path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   return parse_study_config(json, path);

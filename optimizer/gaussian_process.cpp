@@ -139,7 +139,15 @@ MaternKernel fit_hyperparameters(const Eigen::MatrixXd& X, const Eigen::VectorXd
 
 void normalization(const Eigen::VectorXd& y, double& offset, double& scale) {
   offset = y.size() ? y.mean() : 0.0;
-  const double sd = y.size() ? std::sqrt((y.array() - offset).square().mean()) : 0.0;
+  double sd = y.size() ? std::sqrt((y.array() - offset).square().mean()) : 0.0;
+  if (!std::isfinite(offset) || !std::isfinite(sd)) {
+    // Squaring (or summing) huge targets overflowed: compute on y / max|y| instead. Only then, so
+    // that the targets of a study keep the exact arithmetic their recordings were made with.
+    const double m = y.cwiseAbs().maxCoeff();
+    const auto z = y.array() / m;
+    offset = m * z.mean();
+    sd = m * std::sqrt((z - z.mean()).square().mean());
+  }
   scale = sd > 1e-12 * std::max(1.0, std::abs(offset)) ? sd : 1.0;
 }
 

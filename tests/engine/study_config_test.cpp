@@ -79,6 +79,8 @@ TEST(StudyConfig, ErrorsNameTheKey) {
 TEST(StudyConfig, FilesThatCannotBeRead) {
   const auto dir = testing::scratch_dir("study_config");
   EXPECT_THROW(load_study_config((dir / "missing.json").string()), std::invalid_argument);
+  std::ofstream(dir / "huge.json") << "{\"episodes_per_block\": 1e400}";
+  EXPECT_THROW(load_study_config((dir / "huge.json").string()), std::invalid_argument);
   std::ofstream(dir / "bad.json") << "{\"task\": ";
   try {
     load_study_config((dir / "bad.json").string());

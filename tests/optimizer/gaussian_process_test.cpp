@@ -88,6 +88,20 @@ TEST(GaussianProcess, ConstantTargetsKeepUnitScale) {
   EXPECT_EQ(scale, 1.0);
 }
 
+TEST(GaussianProcess, HugeTargetsNormaliseWithoutOverflow) {
+  double offset = 0, scale = 0;
+  Eigen::VectorXd y(4);
+  y << 1.7e308, -1.7e308, 1.7e308, -1.7e308;  // their squares and their sum overflow
+  normalization(y, offset, scale);
+  EXPECT_EQ(offset, 0.0);
+  EXPECT_NEAR(scale / 1.7e308, 1.0, 1e-12);
+  Eigen::MatrixXd X(1, 4);
+  X << 0.1, 0.4, 0.6, 0.9;
+  GaussianProcess gp;
+  gp.fit(X, y, kernel_1d(0.3, 1.0, 0.01), true);
+  EXPECT_TRUE(std::isfinite(gp.predict(Eigen::VectorXd::Constant(1, 0.5)).mean));
+}
+
 TEST(GaussianProcess, LogMarginalLikelihoodOfOnePoint) {
   Eigen::MatrixXd X(1, 1);
   X << 0.4;

@@ -120,6 +120,9 @@ TEST_F(ProposeCli, BadInputIsOneLineAndExitStatusTwo) {
   write("bad.json", "{\"dims\": [");
   expect_usage_error("--space " + path("bad.json") + " --history " + path("history.csv"),
                      "not valid JSON");
+  write("bad.json", R"({"dims": [{"name": "theta", "low": 0, "high": 1e400}]})");
+  expect_usage_error("--space " + path("bad.json") + " --history " + path("history.csv"),
+                     "not valid JSON");
   write("bad.json", R"({"dims": [{"name": "theta", "low": 0}]})");
   expect_usage_error("--space " + path("bad.json") + " --history " + path("history.csv"),
                      "dims[0]: missing field 'high'");
