@@ -1,5 +1,6 @@
 // mimi replay: a recorded session in the replay viewer, or rendered to a video without a display.
 #include <memory>
+#include <vector>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
@@ -47,22 +48,30 @@ Subcommand add_replay_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "replay", "Replay a recorded session in a window, or export it as a video");
   sub->add_option("recording", o->app.recording, "Recording (.sqlite)")->required();
-  sub->add_option("--episode", o->app.episode, "Episode shown first (1-based, recording order)");
-  sub->add_option("--frame", o->app.frame, "Frame shown first")->check(CLI::Range(0, 100000000));
-  sub->add_flag("--play", o->app.play, "Start playing");
-  sub->add_option("--speed", o->app.speed, "Playback speed: 0.25, 0.5, 1, 2, 4 or 8");
-  sub->add_option("--screenshot", o->app.screenshot, "Write a PNG of the window and exit");
-  sub->add_option("--after-frames", o->app.after_frames,
-                  "Frames before the screenshot (default 30)")
-      ->check(CLI::Range(1, 1000000));
-  sub->add_option("--export-video", o->video, "Render to this .mp4 without a display");
-  sub->add_option("--episodes", o->episodes,
-                  "With --export-video: episode numbers, e.g. 1,4,7-9 (default all)");
-  sub->add_option("--video-width", o->video_width, "Video width (default 960)")
-      ->check(CLI::Range(160, 4096));
-  sub->add_option("--video-height", o->video_height, "Video height (default 720)")
-      ->check(CLI::Range(120, 4096));
-  sub->add_flag("--json", o->json, "Print one JSON object on stdout (with --export-video)");
+  // The window's flags and the video's exclude each other: none is silently ignored.
+  const std::vector<CLI::Option*> window = {
+      sub->add_option("--episode", o->app.episode,
+                      "Episode shown first (1-based, recording order)"),
+      sub->add_option("--frame", o->app.frame, "Frame shown first")
+          ->check(CLI::Range(0, 100000000)),
+      sub->add_flag("--play", o->app.play, "Start playing"),
+      sub->add_option("--speed", o->app.speed, "Playback speed: 0.25, 0.5, 1, 2, 4 or 8"),
+      sub->add_option("--screenshot", o->app.screenshot, "Write a PNG of the window and exit"),
+      sub->add_option("--after-frames", o->app.after_frames,
+                      "Frames before the screenshot (default 30)")
+          ->check(CLI::Range(1, 1000000))};
+  CLI::Option* video =
+      sub->add_option("--export-video", o->video, "Render to this .mp4 without a display");
+  const std::vector<CLI::Option*> video_only = {
+      sub->add_option("--episodes", o->episodes,
+                      "With --export-video: episode numbers, e.g. 1,4,7-9 (default all)"),
+      sub->add_option("--video-width", o->video_width, "Video width (default 960)")
+          ->check(CLI::Range(160, 4096)),
+      sub->add_option("--video-height", o->video_height, "Video height (default 720)")
+          ->check(CLI::Range(120, 4096)),
+      sub->add_flag("--json", o->json, "Print one JSON object on stdout (with --export-video)")};
+  for (CLI::Option* flag : window) flag->excludes(video);
+  for (CLI::Option* flag : video_only) flag->needs(video);
   return {sub, [o] { return run_replay(*o); }};
 }
 

@@ -72,7 +72,12 @@ TEST(ReplayCli, BadVideoRequestsLeaveNoFile) {
   const std::string recording = short_recording(dir);
   for (const std::string& args : {" --export-video " + (dir / "v.avi").string(),
                                   " --export-video " + (dir / "v.mp4").string() + " --episodes 99",
-                                  " --export-video " + (dir / "missing" / "v.mp4").string()}) {
+                                  " --export-video " + (dir / "missing" / "v.mp4").string(),
+                                  // a window's flag would be ignored by the video: refused
+                                  " --export-video " + (dir / "v.mp4").string() + " --speed 2",
+                                  " --export-video " + (dir / "v.mp4").string() + " --episode 2",
+                                  // and a video's flag without a video
+                                  std::string(" --episodes 2"), std::string(" --json")}) {
     const auto r = run_mimi("replay " + recording + args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
