@@ -3,6 +3,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 #include "engine/questionnaire.h"
@@ -10,6 +11,23 @@
 namespace mimi {
 
 namespace {
+// The first line of SQLite's integrity report that names a problem, and how many more follow:
+// the error stays one line.
+std::string first_problem(const std::string& report) {
+  std::istringstream lines(report);
+  std::string line, first;
+  int more = 0;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line.starts_with("***")) continue;  // "*** in database main ***"
+    if (first.empty())
+      first = line;
+    else
+      ++more;
+  }
+  if (first.empty()) return report;
+  return more ? first + "; and " + std::to_string(more) + " more" : first;
+}
+
 constexpr const char* kSchema = R"sql(
 CREATE TABLE session(
   id INTEGER PRIMARY KEY CHECK (id = 1), task TEXT NOT NULL, config TEXT NOT NULL,
@@ -201,7 +219,8 @@ Recorder Recorder::open(const std::string& path) {
       Statement check(r.db_, "PRAGMA quick_check");
       check.step();
       if (check.text(0) != "ok")
-        throw std::invalid_argument("recording " + path + " is damaged: " + check.text(0));
+        throw std::invalid_argument("recording " + path + " is damaged (sqlite quick_check: " +
+                                    first_problem(check.text(0)) + ")");
     }
     if (v == 1)  // version 2 added the device reading of each step
       r.exec("BEGIN; ALTER TABLE steps ADD COLUMN device TEXT; PRAGMA user_version=2; COMMIT;");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "support/run_mimi.h"
@@ -177,6 +178,31 @@ TEST(Recorder, MissingDamagedAndNewerFilesAreClearErrors) {
   sqlite3_exec(db, "CREATE TABLE t(x)", nullptr, nullptr, nullptr);
   sqlite3_close(db);
   EXPECT_THROW(Recorder::open(other), std::invalid_argument);
+
+  // A recording whose pages were overwritten: SQLite lists many problems, the error keeps one line.
+  const std::string broken = (dir / "broken.sqlite").string();
+  Recorder::create(broken, session_record());
+  sqlite3_open(broken.c_str(), &db);
+  sqlite3_exec(db,
+               "PRAGMA journal_mode=DELETE; CREATE TABLE pad(x); WITH RECURSIVE n(i) AS (SELECT 1 "
+               "UNION ALL SELECT i + 1 FROM n WHERE i < 400) INSERT INTO pad SELECT "
+               "randomblob(300) FROM n; CREATE INDEX pad_x ON pad(x);",
+               nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  const auto size = std::filesystem::file_size(broken);
+  {
+    std::fstream file(broken, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(static_cast<std::streamoff>(size * 3 / 4));
+    for (int i = 0; i < 2000; ++i) file.put(static_cast<char>(0xde + i % 3));
+  }
+  try {
+    Recorder::open(broken);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("is damaged"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
 }
 
 TEST(Recorder, FailedEpisodeLeavesNothingBehind) {
