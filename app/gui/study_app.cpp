@@ -110,7 +110,12 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   setup.seed = form.seed >= 0 ? static_cast<std::uint64_t>(form.seed)
                               : static_cast<std::uint64_t>(form.participant);
   const std::string dir(form.data_dir.data(), strnlen(form.data_dir.data(), form.data_dir.size()));
-  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (!std::filesystem::is_directory(dir))
+    throw UsageError("data folder (--data-dir) " + dir + ": " +
+                     (std::filesystem::exists(dir) ? std::string("not a folder")
+                                                   : "cannot create the folder: " + ec.message()));
   r->path = (std::filesystem::path(dir) / ("p" + std::to_string(form.participant) + "_" +
                                            form.task + "_" + timestamp() + ".sqlite"))
                 .string();

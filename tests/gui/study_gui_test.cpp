@@ -457,5 +457,17 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
   EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
 }
 
+TEST(StudyGui, ADataFolderThatIsAFileIsOneLineAndStatusTwo) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_data_file");
+  std::ofstream(dir / "a_file") << "x";
+  const auto r =
+      run_mimi("study --drive sim --data-dir " + (dir / "a_file").string(), display.env());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("a_file: not a folder"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::read_text(dir / "a_file"), "x");
+}
+
 }  // namespace
 }  // namespace mimi
