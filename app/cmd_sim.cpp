@@ -96,6 +96,8 @@ int run_sim(const SimOptions& o) {
   setup.source = sim_source_description(task, user, o.intuitive_angle, user_seed);
   const std::unique_ptr<CommandSource> source =
       make_sim_source(task, user, o.intuitive_angle, user_seed);
+  if (exists && recording_in_use(o.out))
+    throw UsageError("--force: recording " + o.out + " is in use: another session is writing it");
   if (exists) remove_recording(o.out);
   SessionLog log(o.out);
   if (o.resume) spdlog::info("{} does not exist yet: starting it", o.out);

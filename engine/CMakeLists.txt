@@ -7,6 +7,7 @@ add_library(engine STATIC
   offline_eval.cpp
   recorder.cpp
   recording_export.cpp
+  recording_lock.cpp
   stats.cpp
   study_config.cpp
   study_session.cpp

@@ -69,8 +69,10 @@ std::vector<PlannedBlock> plan_blocks(const StudyConfig& config, const std::stri
   return plan;
 }
 
-StudySession::StudySession(Recorder recorder, SessionSetup setup, CommandSource& source)
-    : recorder_(std::move(recorder)),
+StudySession::StudySession(RecordingLock lock, Recorder recorder, SessionSetup setup,
+                           CommandSource& source)
+    : lock_(std::move(lock)),
+      recorder_(std::move(recorder)),
       setup_(std::move(setup)),
       source_(source),
       task_(make_task(setup_.config.task)),
@@ -93,13 +95,15 @@ std::unique_ptr<StudySession> StudySession::create(const std::string& path, Sess
   s.phase_order = setup.phase_order;
   s.source = setup.source;
   s.app_version = MIMI_ENGINE_VERSION;
+  RecordingLock lock(path);
   Recorder recorder = Recorder::create(path, s);
   recorder.add_event("start", "source " + source.name());
   return std::unique_ptr<StudySession>(
-      new StudySession(std::move(recorder), std::move(setup), source));
+      new StudySession(std::move(lock), std::move(recorder), std::move(setup), source));
 }
 
 std::unique_ptr<StudySession> StudySession::resume(const std::string& path, CommandSource& source) {
+  RecordingLock lock(path);
   Recorder recorder = Recorder::open(path);
   const SessionRecord s = recorder.session();
   if (s.status == "finished")
@@ -113,7 +117,7 @@ std::unique_ptr<StudySession> StudySession::resume(const std::string& path, Comm
   recorder.set_status("running");
   recorder.add_event("resume", "source " + source.name());
   return std::unique_ptr<StudySession>(
-      new StudySession(std::move(recorder), std::move(setup), source));
+      new StudySession(std::move(lock), std::move(recorder), std::move(setup), source));
 }
 
 BlockRecord StudySession::open_block(std::size_t k, const std::vector<BlockRecord>& done) {

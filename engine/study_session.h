@@ -23,6 +23,7 @@
 #include "engine/interface.h"
 #include "engine/questionnaire.h"
 #include "engine/recorder.h"
+#include "engine/recording_lock.h"
 #include "engine/study_config.h"
 #include "engine/task.h"
 
@@ -118,7 +119,7 @@ class StudySession {
   std::function<void(const BlockRecord&)> on_block;
 
  private:
-  StudySession(Recorder recorder, SessionSetup setup, CommandSource& source);
+  StudySession(RecordingLock lock, Recorder recorder, SessionSetup setup, CommandSource& source);
   BlockRecord open_block(std::size_t k, const std::vector<BlockRecord>& done);
   EpisodeRecord run_episode(const BlockRecord& block, int index);
   bool finish_phase(const std::string& phase);
@@ -128,6 +129,7 @@ class StudySession {
                             const std::vector<EpisodeRecord>& episodes);
   bool abort_session(std::size_t block, const std::string& where);
 
+  RecordingLock lock_;  // first: held until the recorder has closed
   Recorder recorder_;
   SessionSetup setup_;
   CommandSource& source_;

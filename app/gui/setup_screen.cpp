@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "engine/recorder.h"
+#include "engine/recording_lock.h"
 
 namespace mimi {
 
@@ -56,7 +57,8 @@ std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir) 
                           s.started_at,
                           s.source.value("device", s.source.value("profile", std::string("?"))),
                           s.participant,
-                          r.episode_count()};
+                          r.episode_count(),
+                          recording_in_use(entry.path().string())};
       out.push_back(std::move(u));
     } catch (const std::exception&) {
       // Not a recording, or a damaged one: not offered for resuming.
@@ -225,7 +227,10 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
       ImGui::TextUnformatted(u.started_at.c_str());
       ImGui::TableNextColumn();
       ImGui::PushID(u.path.c_str());
-      if (ImGui::SmallButton("Resume")) choice.resume_path = u.path;
+      if (u.in_use)
+        ImGui::TextColored(ImColor(gui_colors::kMuted), "in use");
+      else if (ImGui::SmallButton("Resume"))
+        choice.resume_path = u.path;
       ImGui::PopID();
     }
     ImGui::EndTable();

@@ -16,6 +16,7 @@ namespace mimi {
 struct UnfinishedSession {
   std::string path, task, order, status, started_at, source;
   int participant = 0, episodes = 0;
+  bool in_use = false;  // another session is writing it now: not offered for resuming
 };
 // The unfinished recordings of dir, newest first; files that are not recordings are skipped.
 std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir);

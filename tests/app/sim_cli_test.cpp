@@ -8,6 +8,7 @@
 #include <random>
 #include <thread>
 
+#include "engine/study_session.h"
 #include "support/recording_text.h"
 #include "support/run_mimi.h"
 
@@ -99,6 +100,28 @@ TEST(SimCli, ABadConfigWithForceKeepsTheRecordingItWouldReplace) {
   EXPECT_EQ(count_lines(r.err), 1) << r.err;
   EXPECT_EQ(testing::recording_text(out), before);
   EXPECT_TRUE(std::filesystem::exists(dir / "s.log"));
+}
+
+TEST(SimCli, ARecordingAnotherProcessWritesIsNeitherResumedNorReplaced) {
+  const auto dir = testing::scratch_dir("sim_in_use");
+  const std::string config = write_short_config(dir), out = (dir / "s.sqlite").string();
+  CursorSimSource user("adaptive", 0.0, 1);
+  SessionSetup setup;
+  setup.config = load_study_config(config);
+  setup.source = {{"kind", "sim"},
+                  {"task", "cursor"},
+                  {"profile", "adaptive"},
+                  {"intuitive_angle", 0.0},
+                  {"seed", 1}};
+  const auto writer = StudySession::create(out, setup, user);  // holds it, as a running sim would
+  const std::string before = testing::recording_text(out);
+  for (const std::string flag : {" --resume", " --force"}) {
+    const auto r = run_mimi("sim --config " + config + " --out " + out + flag);
+    EXPECT_EQ(r.status, 2) << flag;
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("is in use"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(testing::recording_text(out), before);
 }
 
 TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {

@@ -130,6 +130,26 @@ TEST(StudySession, FinishedRecordingCannotBeResumed) {
   EXPECT_THROW(StudySession::resume(path, user), std::invalid_argument);
 }
 
+TEST(StudySession, ARecordingHasOneWriterAtATime) {
+  const auto dir = testing::scratch_dir("session_one_writer");
+  const std::string path = (dir / "s.sqlite").string();
+  CursorSimSource user("adaptive", 0.0, 99), second("adaptive", 0.0, 99);
+  {
+    auto session = StudySession::create(path, short_setup(), user);
+    EXPECT_TRUE(recording_in_use(path));
+    try {
+      StudySession::resume(path, second);
+      FAIL() << "a second writer was let in";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("is in use"), std::string::npos) << e.what();
+    }
+    session->request_abort();
+    EXPECT_FALSE(session->run());
+  }
+  EXPECT_FALSE(recording_in_use(path));  // released with the session
+  EXPECT_TRUE(StudySession::resume(path, second)->run());
+}
+
 TEST(StudySession, LanderSessionRuns) {
   const auto dir = testing::scratch_dir("session_lander");
   const std::string path = (dir / "s.sqlite").string();
