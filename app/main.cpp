@@ -8,6 +8,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "engine/recorder.h"
 
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("mimi");
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       std::cerr << "mimi " << sub.cli->get_name() << ": error: " << e.what() << "\n";
       return 2;
+    } catch (const mimi::RecordingWriteError& e) {  // a full disk, say: not a bug
+      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << e.what() << "\n";
+      return 1;
     } catch (const std::exception& e) {
       std::cerr << "mimi " << sub.cli->get_name() << ": internal error: " << e.what() << "\n";
       return 1;

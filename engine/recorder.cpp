@@ -54,12 +54,30 @@ CREATE TABLE questionnaire(
 CREATE TABLE events(id INTEGER PRIMARY KEY, time TEXT NOT NULL, kind TEXT NOT NULL, detail TEXT);
 )sql";
 
+// SQLite's last error on db as an exception, naming the file: the environment's failures (a full
+// disk, an I/O error, a read-only or vanished file) are RecordingWriteErrors, anything else a bug.
+[[noreturn]] void throw_sqlite_error(sqlite3* db, const std::string& message) {
+  const char* file = sqlite3_db_filename(db, "main");
+  const std::string where = file && *file ? std::string(file) : std::string("the recording");
+  switch (sqlite3_errcode(db) & 0xff) {
+    case SQLITE_FULL:
+    case SQLITE_IOERR:
+    case SQLITE_READONLY:
+    case SQLITE_CANTOPEN:
+    case SQLITE_PERM:
+      throw RecordingWriteError("cannot write " + where + " (sqlite: " + message +
+                                "); what was committed before stays");
+    default:
+      throw std::runtime_error("sqlite: " + message + " in " + where);
+  }
+}
+
 // One prepared statement; binds by position from 1, steps, resets.
 class Statement {
  public:
   Statement(sqlite3* db, const char* sql) : db_(db) {
     if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK)
-      throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db));
+      throw_sqlite_error(db, sqlite3_errmsg(db));
   }
   ~Statement() { sqlite3_finalize(stmt_); }
   Statement(const Statement&) = delete;
@@ -78,7 +96,7 @@ class Statement {
   bool step() {
     const int rc = sqlite3_step(stmt_);
     if (rc == SQLITE_ROW) return true;
-    if (rc != SQLITE_DONE) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    if (rc != SQLITE_DONE) throw_sqlite_error(db_, sqlite3_errmsg(db_));
     return false;
   }
   void run() {
@@ -99,7 +117,7 @@ class Statement {
 
  private:
   Statement& check(int rc) {
-    if (rc != SQLITE_OK) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db_));
+    if (rc != SQLITE_OK) throw_sqlite_error(db_, sqlite3_errmsg(db_));
     return *this;
   }
   sqlite3* db_;
@@ -150,8 +168,12 @@ void Recorder::exec(const char* sql) const {
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
     const std::string why = error ? error : "unknown error";
     sqlite3_free(error);
-    throw std::runtime_error("sqlite: " + why + " in " + path_);
+    throw_sqlite_error(db_, why);
   }
+}
+
+void Recorder::rollback() noexcept {
+  if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
 Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
@@ -185,13 +207,18 @@ Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
           .bind(8, utc_now());
       insert.run();
       r.exec("COMMIT");
+      // Into the file itself before it is renamed: its WAL stays behind under the old name. A
+      // checkpoint that fails (a full disk) must not leave a file without its session row.
+      if (sqlite3_wal_checkpoint_v2(r.db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr) !=
+          SQLITE_OK)
+        throw_sqlite_error(r.db_, sqlite3_errmsg(r.db_));
     } catch (...) {
       sqlite3_close(r.db_);
       r.db_ = nullptr;
       remove_building();
       throw;
     }
-  }  // closing the last connection checkpoints the WAL into the file
+  }
   std::filesystem::rename(building, path);
   remove_building();
   Recorder r(open_db(path, SQLITE_OPEN_READWRITE), path);
@@ -339,8 +366,16 @@ void Recorder::add_episode(const EpisodeRecord& e) {
       st.run();
     }
     exec("COMMIT");
+  } catch (const RecordingWriteError&) {
+    const std::string why = sqlite3_errmsg(db_);  // before the rollback resets it
+    rollback();
+    throw RecordingWriteError("cannot write " + path_ + " (sqlite: " + why + "): episode " +
+                              std::to_string(e.index + 1) + " of block " +
+                              std::to_string(e.block_id) +
+                              " was not committed; every episode before it is kept, and the "
+                              "session resumes from there once the problem is fixed");
   } catch (...) {
-    exec("ROLLBACK");
+    rollback();
     throw;
   }
 }
@@ -367,7 +402,7 @@ void Recorder::add_questionnaire(const QuestionnaireRecord& a) {
     q.run();
     exec("COMMIT");
   } catch (...) {
-    exec("ROLLBACK");
+    rollback();
     throw;
   }
 }

@@ -24,12 +24,19 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace mimi {
 
 inline constexpr int kRecordingSchemaVersion = 2;
+
+// Writing the recording failed for a reason outside the program: a full disk, an I/O error, a
+// read-only file. What was committed before stays; the session can be resumed once it is fixed.
+struct RecordingWriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct SessionRecord {
   std::string task;
@@ -114,6 +121,8 @@ class Recorder {
 
  private:
   Recorder(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+  // Ends the open transaction, if SQLite has not already (it rolls back itself on a full disk).
+  void rollback() noexcept;
   void exec(const char* sql) const;
 
   sqlite3* db_ = nullptr;

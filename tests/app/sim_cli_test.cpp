@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -122,6 +123,52 @@ TEST(SimCli, ARecordingAnotherProcessWritesIsNeitherResumedNorReplaced) {
     EXPECT_NE(r.err.find("is in use"), std::string::npos) << r.err;
   }
   EXPECT_EQ(testing::recording_text(out), before);
+}
+
+// A small tmpfs at dir, unmounted when the test ends (mounting needs root).
+struct SmallDisk {
+  std::filesystem::path dir;
+  bool mounted = false;
+  SmallDisk(std::filesystem::path at, const std::string& size) : dir(std::move(at)) {
+    std::filesystem::create_directories(dir);
+    mounted =
+        std::system(("mount -t tmpfs -o size=" + size + " tmpfs " + dir.string() + " 2>/dev/null")
+                        .c_str()) == 0;
+  }
+  bool grow(const std::string& size) const {
+    return std::system(("mount -o remount,size=" + size + " " + dir.string()).c_str()) == 0;
+  }
+  ~SmallDisk() {
+    if (mounted) std::system(("umount " + dir.string()).c_str());
+  }
+};
+
+TEST(SimCli, AFullDiskStopsTheSessionInOneLineAndItResumesOnceThereIsRoom) {
+  // A run that died with the disk mounted must not stop this one from clearing its folder.
+  std::system(
+      ("umount " +
+       (std::filesystem::temp_directory_path() / "mimi_test_sim_disk_full" / "small").string() +
+       " 2>/dev/null")
+          .c_str());
+  const auto dir = testing::scratch_dir("sim_disk_full");
+  const std::string config = write_short_config(dir);
+  const std::string whole = (dir / "whole.sqlite").string();
+  ASSERT_EQ(run_mimi("sim --config " + config + " --seed 4 --out " + whole).status, 0);
+  const SmallDisk disk(dir / "small", "160k");  // room for the first block's episodes only
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a small tmpfs here (it needs root)";
+  const std::string out = (disk.dir / "s.sqlite").string();
+  auto r = run_mimi("sim --config " + config + " --seed 4 --out " + out);
+  EXPECT_EQ(r.status, 1);
+  // The log's lines come first; the error is the last line, and the only one.
+  const std::string last = r.err.substr(r.err.rfind('\n', r.err.size() - 2) + 1);
+  EXPECT_EQ(last.rfind("mimi sim: error: cannot write " + out, 0), 0u) << r.err;
+  EXPECT_NE(last.find("database or disk is full"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << r.err;
+  EXPECT_GT(Recorder::open(out).episode_count(), 0);
+  ASSERT_TRUE(disk.grow("20m"));
+  r = run_mimi("sim --resume --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(testing::recording_text(out), testing::recording_text(whole));
 }
 
 TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {
