@@ -207,8 +207,8 @@ Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
           .bind(8, utc_now());
       insert.run();
       r.exec("COMMIT");
-      // Into the file itself before it is renamed: its WAL stays behind under the old name. A
-      // checkpoint that fails (a full disk) must not leave a file without its session row.
+      // Checkpoint into the file itself before the rename (its WAL would stay under the old
+      // name), and fail here if that cannot be written rather than rename an empty file.
       if (sqlite3_wal_checkpoint_v2(r.db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr) !=
           SQLITE_OK)
         throw_sqlite_error(r.db_, sqlite3_errmsg(r.db_));
