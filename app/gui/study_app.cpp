@@ -403,23 +403,31 @@ int run_study_app(const StudyAppOptions& o) {
   }
 
   nlohmann::json report = {{"frames", window.frames().summary()}};
+  std::string stopped_by;  // what stopped the runner, if it threw
   if (running) {
     running->stop();
+    stopped_by = running->link->snapshot().error;
     // The runner has stopped: what it could not record any more goes in through a connection of
     // our own (the frame times since the last block, and those of the whole run).
     Recorder recorder = Recorder::open(running->path);
     const auto& all = window.frames().intervals_ms;
-    if (static_cast<int>(all.size()) > running->frames_posted)
-      recorder.add_event(
-          "frame_times",
-          FrameStats{{all.begin() + running->frames_posted, all.end()}}.summary().dump());
-    recorder.add_event("frame_times_session", window.frames().summary().dump());
+    try {
+      if (static_cast<int>(all.size()) > running->frames_posted)
+        recorder.add_event(
+            "frame_times",
+            FrameStats{{all.begin() + running->frames_posted, all.end()}}.summary().dump());
+      recorder.add_event("frame_times_session", window.frames().summary().dump());
+    } catch (const RecordingWriteError& e) {  // a full disk: the episodes are what matters
+      spdlog::warn("the frame times were not recorded: {}", e.what());
+    }
     report["recording"] = running->path;
     report["status"] = recorder.session().status;
     report["episodes"] = recorder.episode_count();
   }
   if (o.json) print_report(report, true);
-  return 0;
+  // A session that stopped on an error (logged when it happened) ends the app with status 1, for
+  // the scripts that run it.
+  return stopped_by.empty() ? 0 : 1;
 }
 
 }  // namespace mimi

@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,6 +11,7 @@
 #include "engine/study_session.h"
 #include "support/recording_text.h"
 #include "support/run_mimi.h"
+#include "support/small_disk.h"
 
 namespace mimi {
 namespace {
@@ -125,36 +125,12 @@ TEST(SimCli, ARecordingAnotherProcessWritesIsNeitherResumedNorReplaced) {
   EXPECT_EQ(testing::recording_text(out), before);
 }
 
-// A small tmpfs at dir, unmounted when the test ends (mounting needs root).
-struct SmallDisk {
-  std::filesystem::path dir;
-  bool mounted = false;
-  SmallDisk(std::filesystem::path at, const std::string& size) : dir(std::move(at)) {
-    std::filesystem::create_directories(dir);
-    mounted =
-        std::system(("mount -t tmpfs -o size=" + size + " tmpfs " + dir.string() + " 2>/dev/null")
-                        .c_str()) == 0;
-  }
-  bool grow(const std::string& size) const {
-    return std::system(("mount -o remount,size=" + size + " " + dir.string()).c_str()) == 0;
-  }
-  ~SmallDisk() {
-    if (mounted) std::system(("umount " + dir.string()).c_str());
-  }
-};
-
 TEST(SimCli, AFullDiskStopsTheSessionInOneLineAndItResumesOnceThereIsRoom) {
-  // A run that died with the disk mounted must not stop this one from clearing its folder.
-  std::system(
-      ("umount " +
-       (std::filesystem::temp_directory_path() / "mimi_test_sim_disk_full" / "small").string() +
-       " 2>/dev/null")
-          .c_str());
-  const auto dir = testing::scratch_dir("sim_disk_full");
+  const auto dir = testing::small_disk_scratch_dir("sim_disk_full");
   const std::string config = write_short_config(dir);
   const std::string whole = (dir / "whole.sqlite").string();
   ASSERT_EQ(run_mimi("sim --config " + config + " --seed 4 --out " + whole).status, 0);
-  const SmallDisk disk(dir / "small", "160k");  // room for the first block's episodes only
+  const testing::SmallDisk disk(dir / "small", "160k");  // room for the first block's episodes only
   if (!disk.mounted) GTEST_SKIP() << "cannot mount a small tmpfs here (it needs root)";
   const std::string out = (disk.dir / "s.sqlite").string();
   auto r = run_mimi("sim --config " + config + " --seed 4 --out " + out);

@@ -16,6 +16,7 @@
 #include "app/gui/setup_screen.h"
 #include "engine/recorder.h"
 #include "support/run_mimi.h"
+#include "support/small_disk.h"
 #include "support/virtual_display.h"
 #include "vision/vision_test_data.h"
 
@@ -455,6 +456,26 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no display"), std::string::npos) << r.err;
   EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
+}
+
+TEST(StudyGui, AFullDiskStopsTheSessionOnScreenAndTheAppEndsWithStatusOne) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = testing::small_disk_scratch_dir("gui_disk_full");
+  const std::string config = write_short_config(dir);
+  const testing::SmallDisk disk(dir / "small", "120k");  // room for the first episode only
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a small tmpfs here (it needs root)";
+  const auto r = run_mimi("study --drive sim --config " + config + " --data-dir " +
+                              disk.dir.string() + " --exit-when-done --json",
+                          display.env());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("the session stopped: cannot write"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("database or disk is full"), std::string::npos) << r.err;
+  const auto report = nlohmann::json::parse(r.out);  // the report still comes, on one line
+  EXPECT_EQ(report["status"], "running");            // stopped mid-way: resumable
+  EXPECT_GE(report["episodes"].get<int>(), 1);
+  EXPECT_EQ(Recorder::open(report["recording"].get<std::string>()).episode_count(),
+            report["episodes"].get<int>());
 }
 
 TEST(StudyGui, ADataFolderThatIsAFileIsOneLineAndStatusTwo) {
