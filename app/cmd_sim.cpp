@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <utility>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/session_files.h"
+#include "engine/recording_lock.h"
 #include "engine/study_session.h"
 
 namespace mimi {
@@ -96,12 +98,13 @@ int run_sim(const SimOptions& o) {
   setup.source = sim_source_description(task, user, o.intuitive_angle, user_seed);
   const std::unique_ptr<CommandSource> source =
       make_sim_source(task, user, o.intuitive_angle, user_seed);
-  if (exists && recording_in_use(o.out))
-    throw UsageError("--force: recording " + o.out + " is in use: another session is writing it");
+  // Claimed before an old recording is removed, so that no other session slips in between.
+  RecordingLock lock(o.out);
   if (exists) remove_recording(o.out);
   SessionLog log(o.out);
   if (o.resume) spdlog::info("{} does not exist yet: starting it", o.out);
-  const std::unique_ptr<StudySession> session = StudySession::create(o.out, setup, *source);
+  const std::unique_ptr<StudySession> session =
+      StudySession::create(std::move(lock), o.out, setup, *source);
   spdlog::info("session {}: task {}, user {}, order {}, seed {}", o.out, task, user,
                session->setup().phase_order, o.seed);
   return finish_sim(o, *session, start);

@@ -26,16 +26,14 @@ void Interface::set_params(const Eigen::VectorXd& params) {
     throw std::invalid_argument(name() + " interface takes " + std::to_string(space_.size()) +
                                 " parameters, got " + std::to_string(params.size()));
   if (!params.allFinite()) throw std::invalid_argument(name() + " interface: non-finite parameter");
-  Eigen::VectorXd wrapped = params;
   for (int i = 0; i < space_.size(); ++i) {
     const ParamDim& dim = space_.dims[i];
-    if (dim.periodic) wrapped[i] = space_.canonical(params)[i];
     if (!dim.periodic && (params[i] < dim.low || params[i] > dim.high))
       throw std::invalid_argument(name() + " interface: " + dim.name + " = " + number(params[i]) +
                                   " is outside [" + number(dim.low) + ", " + number(dim.high) +
                                   "]");
   }
-  params_ = wrapped;
+  params_ = space_.canonical(params);  // periodic dimensions wrapped into [low, high)
   on_params_changed();
 }
 

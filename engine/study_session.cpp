@@ -83,6 +83,11 @@ StudySession::StudySession(RecordingLock lock, Recorder recorder, SessionSetup s
 
 std::unique_ptr<StudySession> StudySession::create(const std::string& path, SessionSetup setup,
                                                    CommandSource& source) {
+  return create(RecordingLock(path), path, std::move(setup), source);
+}
+
+std::unique_ptr<StudySession> StudySession::create(RecordingLock lock, const std::string& path,
+                                                   SessionSetup setup, CommandSource& source) {
   if (setup.phase_order.empty()) setup.phase_order = phase_order(setup.config, setup.participant);
   if (setup.phase_order != "AB" && setup.phase_order != "BA")
     throw std::invalid_argument("phase order must be AB or BA, got '" + setup.phase_order + "'");
@@ -95,7 +100,6 @@ std::unique_ptr<StudySession> StudySession::create(const std::string& path, Sess
   s.phase_order = setup.phase_order;
   s.source = setup.source;
   s.app_version = MIMI_ENGINE_VERSION;
-  RecordingLock lock(path);
   Recorder recorder = Recorder::create(path, s);
   recorder.add_event("start", "source " + source.name());
   return std::unique_ptr<StudySession>(

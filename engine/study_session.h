@@ -91,6 +91,9 @@ class StudySession {
   // A new recording at path (which must not exist).
   static std::unique_ptr<StudySession> create(const std::string& path, SessionSetup setup,
                                               CommandSource& source);
+  // The same, with the lock on path already held (taken before an old recording was removed).
+  static std::unique_ptr<StudySession> create(RecordingLock lock, const std::string& path,
+                                              SessionSetup setup, CommandSource& source);
   // Continues the recording at path. Throws std::invalid_argument if it cannot be resumed.
   static std::unique_ptr<StudySession> resume(const std::string& path, CommandSource& source);
 
