@@ -190,6 +190,7 @@ struct Evaluation {
   std::vector<BlockScore> scores;  // at the main delta, one per block
   RankCorrelation rho;
   std::optional<InterfaceReference> interface_rho;  // recordings of one task
+  RankCorrelation reward_split_half;
   std::vector<ConditionSummary> conditions;
   std::vector<SweepRow> sweep;
 };
@@ -209,6 +210,7 @@ Evaluation evaluate(const std::vector<EvalBlock>& blocks, const Deltas& deltas,
   e.scores = scores_at(deltas.main);
   e.rho = rank_correlation(blocks, e.scores);
   e.interface_rho = interface_reference(blocks);
+  e.reward_split_half = reward_split_half(blocks);
   // Each block is predicted from the other files' blocks alone: with few files the regression
   // has too little to go on (two sessions gave -0.29 where ten gave 0.56).
   if (e.interface_rho && e.interface_rho->rho.per_file.size() < 5)
@@ -335,6 +337,10 @@ void print_plain(const std::vector<EvalBlock>& blocks, const Evaluation& e) {
               << e.interface_rho->bandwidth << "): what no score of the interface can beat much\n";
     print_rho(e.interface_rho->rho);
   }
+  std::cout << "\nspearman rho between a block's true reward on its even and its odd episodes "
+               "(r): a whole block's reward is about 2r/(1+r) reliable, and no score ranks blocks "
+               "by reward much better than the square root of that\n";
+  print_rho(e.reward_split_half);
   std::cout << "\nconditions (mean +- standard error over blocks)\n";
   rows = {{"condition", "blocks", "mi", "true_reward"}};
   for (const ConditionSummary& c : e.conditions)
@@ -363,6 +369,7 @@ nlohmann::json report_json(const EvalOptions& o, const std::vector<EvalBlock>& b
     report["interface_rho"] = spearman_json(e.interface_rho->rho);
     report["interface_rho"]["bandwidth"] = e.interface_rho->bandwidth;
   }
+  report["reward_split_half"] = spearman_json(e.reward_split_half);
   report["conditions"] = conditions_json(e.conditions);
   if (!e.sweep.empty()) {
     report["delta_sweep"] = nlohmann::json::array();

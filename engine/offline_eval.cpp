@@ -75,9 +75,8 @@ std::vector<EvalBlock> recording_blocks(const std::string& path) {
     block.task = session.task;
     block.params = b.params;
     block.episodes = to_episode_data(*task, episodes);
-    std::vector<double> rewards;
-    for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
-    block.true_reward = mean(rewards);  // as the study computed it, in the same order
+    for (const EpisodeRecord& e : episodes) block.episode_rewards.push_back(e.true_reward);
+    block.true_reward = mean(block.episode_rewards);  // as the study computed it, in its order
     block.first_seed = eval_first_seed(session.seed, block.label);
     out.push_back(std::move(block));
   }
@@ -92,7 +91,6 @@ std::vector<EvalBlock> csv_blocks(const std::string& path, const CsvEvalColumns&
   CsvEpisodes csv = read_episode_csv(path, columns.x, columns.s, columns.episode, labels);
 
   std::vector<EvalBlock> out;
-  std::vector<std::vector<double>> rewards;  // per block
   // A block is a (condition, block) pair: a participant column names one block per condition.
   std::map<std::pair<std::string, std::string>, std::size_t> index;  // -> position in out
   for (std::size_t i = 0; i < csv.episodes.size(); ++i) {
@@ -111,12 +109,11 @@ std::vector<EvalBlock> csv_blocks(const std::string& path, const CsvEvalColumns&
       block.condition = condition;
       block.first_seed = eval_first_seed(columns.seed, label);
       out.push_back(std::move(block));
-      rewards.emplace_back();
     }
     out[it->second].episodes.push_back(std::move(csv.episodes[i]));
-    rewards[it->second].push_back(*reward);
+    out[it->second].episode_rewards.push_back(*reward);
   }
-  for (std::size_t k = 0; k < out.size(); ++k) out[k].true_reward = mean(rewards[k]);
+  for (EvalBlock& b : out) b.true_reward = mean(b.episode_rewards);
   return out;
 }
 
@@ -162,9 +159,10 @@ BlockScore score_eval_block(const EvalBlock& block, Delta delta, const Estimator
 }
 
 namespace {
-// Spearman's rho between values[i] and blocks[i]'s true reward, over the blocks with a value.
-RankCorrelation rank_against_reward(const std::vector<EvalBlock>& blocks,
-                                    const std::vector<std::optional<double>>& values) {
+// Spearman's rho between values[i] and targets[i], over the blocks with a value.
+RankCorrelation rank_pairs(const std::vector<EvalBlock>& blocks,
+                           const std::vector<std::optional<double>>& values,
+                           const std::vector<double>& targets) {
   // Groups in the order they first appear, each with its (value, reward) pairs.
   struct Groups {
     std::vector<std::string> order;
@@ -187,15 +185,23 @@ RankCorrelation rank_against_reward(const std::vector<EvalBlock>& blocks,
   };
   Groups all, by_condition, by_file;  // all: one group
   for (std::size_t i = 0; i < blocks.size(); ++i) {
-    all.add("", values[i], blocks[i].true_reward);
-    by_condition.add(blocks[i].condition, values[i], blocks[i].true_reward);
-    by_file.add(blocks[i].file, values[i], blocks[i].true_reward);
+    all.add("", values[i], targets[i]);
+    by_condition.add(blocks[i].condition, values[i], targets[i]);
+    by_file.add(blocks[i].file, values[i], targets[i]);
   }
   RankCorrelation out;
   out.pooled = spearman(all.pairs[""].first, all.pairs[""].second);
   out.per_condition = by_condition.rho();
   out.per_file = by_file.rho();
   return out;
+}
+
+// Spearman's rho between values[i] and blocks[i]'s true reward, over the blocks with a value.
+RankCorrelation rank_against_reward(const std::vector<EvalBlock>& blocks,
+                                    const std::vector<std::optional<double>>& values) {
+  std::vector<double> rewards;
+  for (const EvalBlock& b : blocks) rewards.push_back(b.true_reward);
+  return rank_pairs(blocks, values, rewards);
 }
 }  // namespace
 
@@ -204,6 +210,24 @@ RankCorrelation rank_correlation(const std::vector<EvalBlock>& blocks,
   std::vector<std::optional<double>> mi;
   for (const BlockScore& s : scores) mi.push_back(s.mi);
   return rank_against_reward(blocks, mi);
+}
+
+RankCorrelation reward_split_half(const std::vector<EvalBlock>& blocks) {
+  std::vector<std::optional<double>> even;
+  std::vector<double> odd;
+  for (const EvalBlock& b : blocks) {
+    const Eigen::Map<const Eigen::VectorXd> r(b.episode_rewards.data(),
+                                              static_cast<long>(b.episode_rewards.size()));
+    const long n_odd = r.size() / 2, n_even = r.size() - n_odd;
+    if (n_odd == 0) {
+      even.emplace_back();
+      odd.push_back(0.0);
+      continue;
+    }
+    even.push_back(r(Eigen::seq(0, Eigen::last, 2)).sum() / static_cast<double>(n_even));
+    odd.push_back(r(Eigen::seq(1, Eigen::last, 2)).sum() / static_cast<double>(n_odd));
+  }
+  return rank_pairs(blocks, even, odd);
 }
 
 std::optional<InterfaceReference> interface_reference(const std::vector<EvalBlock>& blocks) {

@@ -32,7 +32,8 @@ struct EvalBlock {
   std::string task;        // recordings: the session's task; CSV: empty
   Eigen::VectorXd params;  // recordings: the interface's parameters; CSV: empty
   std::vector<EpisodeData> episodes;
-  double true_reward = 0.0;  // the mean of its episodes' ground-truth rewards
+  std::vector<double> episode_rewards;  // each episode's ground-truth reward, in order
+  double true_reward = 0.0;             // their mean
   std::uint64_t first_seed = 0;
 };
 
@@ -103,6 +104,14 @@ struct InterfaceReference {
   RankCorrelation rho;
 };
 std::optional<InterfaceReference> interface_reference(const std::vector<EvalBlock>& blocks);
+
+// How well the ground truth agrees with itself: Spearman's rho between each block's mean true
+// reward over its even-numbered episodes (0, 2, ...) and over its odd-numbered ones, over the
+// blocks with at least 2 episodes, grouped as rank_correlation groups them. By Spearman-Brown a
+// whole block's reward is about as reliable as 2 r / (1 + r), and no score ranks blocks by their
+// reward much better than the square root of that: the rest is noise of the reward itself (the
+// goals, where an episode's last step lands, the user's slips).
+RankCorrelation reward_split_half(const std::vector<EvalBlock>& blocks);
 
 // Means and standard errors over the blocks of one condition (pooled across files); the MI over
 // its scored blocks only. NaN where undefined (no scored block, fewer than 2 for an error).

@@ -31,7 +31,8 @@ TEST(EvalCli, ScoresEveryBlockOfPhasesAAndBBesideItsTrueReward) {
   const auto dir = testing::scratch_dir("eval_blocks");
   const std::string rec = testing::simulate_short_session(dir, "s", 4);
   const auto j = eval_json(rec + kFast);
-  for (const char* key : {"blocks", "spearman", "conditions", "delta", "seeds", "steps", "seconds"})
+  for (const char* key : {"blocks", "spearman", "reward_split_half", "conditions", "delta", "seeds",
+                          "steps", "seconds"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_FALSE(j.contains("delta_sweep"));
   EXPECT_EQ(j["seeds"], 2);
@@ -62,6 +63,15 @@ TEST(EvalCli, ScoresEveryBlockOfPhasesAAndBBesideItsTrueReward) {
   }
   EXPECT_DOUBLE_EQ(j["spearman"]["pooled"].get<double>(), spearman(mi, reward));
   EXPECT_EQ(j["spearman"]["per_file"][rec], j["spearman"]["pooled"]);
+  // The ground truth against itself: each block's episodes 0 and 2 against its episode 1.
+  std::vector<double> even, odd;
+  for (const BlockRecord& b : scored) {
+    const std::vector<EpisodeRecord> e = recorder.episodes(b.id, false);
+    ASSERT_EQ(e.size(), 3u);
+    even.push_back((e[0].true_reward + e[2].true_reward) / 2);
+    odd.push_back(e[1].true_reward);
+  }
+  EXPECT_DOUBLE_EQ(j["reward_split_half"]["pooled"].get<double>(), spearman(even, odd));
   EXPECT_EQ(j["conditions"]["random"]["blocks"], 2);
   EXPECT_EQ(j["conditions"]["mimi"]["blocks"], 3);
   EXPECT_NEAR(j["conditions"]["random"]["mi"].get<double>(), (mi[0] + mi[1]) / 2, 1e-12);
@@ -76,6 +86,7 @@ TEST(EvalCli, ScoresEveryBlockOfPhasesAAndBBesideItsTrueReward) {
   const auto plain = run_mimi("eval " + rec + " --seeds 1 --steps 10");
   ASSERT_EQ(plain.status, 0) << plain.err;
   EXPECT_NE(plain.out.find("spearman"), std::string::npos);
+  EXPECT_NE(plain.out.find("even and its odd episodes"), std::string::npos);
   EXPECT_NE(plain.out.find("random"), std::string::npos);
 }
 

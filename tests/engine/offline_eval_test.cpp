@@ -11,6 +11,7 @@
 #include <random>
 
 #include "engine/recorder.h"
+#include "engine/stats.h"
 #include "engine/study_config.h"
 #include "support/run_mimi.h"
 
@@ -94,6 +95,8 @@ TEST(OfflineEval, RecordingBlocksAreTheCompleteBlocksOfPhasesAAndB) {
     EXPECT_EQ(b.phase, phases[k]);
     EXPECT_EQ(b.condition, conditions[k]);
     EXPECT_NEAR(b.true_reward, rewards[k], 1e-12);
+    ASSERT_EQ(b.episode_rewards.size(), 2u);  // each episode's, in order
+    EXPECT_NEAR(b.episode_rewards[1] - b.episode_rewards[0], 0.01, 1e-12);
     EXPECT_EQ(b.first_seed, eval_first_seed(kSessionSeed, b.label));
     ASSERT_EQ(b.episodes.size(), 2u);
     EXPECT_EQ(b.episodes[0].commands.rows(), 40);
@@ -170,6 +173,10 @@ TEST(OfflineEval, CsvBlocksAreConditionsOrTheirBlocks) {
   EXPECT_EQ(blocks[0].episodes.size(), 3u);
   EXPECT_DOUBLE_EQ(blocks[0].true_reward, -4.0 / 3.0);
   EXPECT_DOUBLE_EQ(blocks[1].true_reward, -3.5);
+  EXPECT_EQ(blocks[0].episode_rewards.size(), 3u);
+  EXPECT_DOUBLE_EQ(
+      blocks[0].episode_rewards[0] + blocks[0].episode_rewards[1] + blocks[0].episode_rewards[2],
+      -4.0);
   EXPECT_EQ(blocks[1].first_seed, eval_first_seed(11, "gaze"));
 
   // A session column: each session's episodes of each condition are a block, whose seeds
@@ -281,6 +288,34 @@ TEST(OfflineEval, RankCorrelationPerFileAndPooledOverScoredBlocks) {
   EXPECT_EQ(c[1].condition, "B");
   EXPECT_NEAR(c[1].mi, 0.2, 1e-12);
   EXPECT_TRUE(std::isnan(rank_correlation({blocks[0]}, {scores[0]}).pooled));
+}
+
+EvalBlock with_episodes(const std::string& file, const std::string& condition,
+                        std::vector<double> rewards) {
+  EvalBlock b = labelled(file, condition, 0.0);
+  b.episode_rewards = std::move(rewards);
+  return b;
+}
+
+TEST(OfflineEval, RewardSplitHalfRanksEvenAgainstOddEpisodes) {
+  const std::vector<EvalBlock> blocks = {
+      with_episodes("f1", "A", {-1, -2, -1, -2}), with_episodes("f1", "A", {-3, -4}),
+      with_episodes("f1", "B", {-5, -0.5, -5}),   with_episodes("f2", "B", {-1}),
+      with_episodes("f2", "B", {-2, -3}),         with_episodes("f2", "B", {-3, -1})};
+  const RankCorrelation r = reward_split_half(blocks);
+  // Even-episode means -1 -3 -5 (ranks 3 2 1) against odd ones -2 -4 -0.5 (ranks 2 1 3).
+  ASSERT_EQ(r.per_file.size(), 2u);
+  EXPECT_NEAR(r.per_file[0].second, -0.5, 1e-12);
+  EXPECT_NEAR(r.per_file[1].second, -1.0, 1e-12);  // the one-episode block left out
+  EXPECT_DOUBLE_EQ(r.pooled, spearman({-1, -3, -5, -2, -3}, {-2, -4, -0.5, -3, -1}));
+  ASSERT_EQ(r.per_condition.size(), 2u);
+  EXPECT_NEAR(r.per_condition[0].second, 1.0, 1e-12);
+  // A block's halves that agree exactly, across blocks, agree perfectly.
+  EXPECT_DOUBLE_EQ(
+      reward_split_half({with_episodes("f", "A", {-1, -1}), with_episodes("f", "A", {-2, -2, -2}),
+                         with_episodes("f", "A", {-3, -3})})
+          .pooled,
+      1.0);
 }
 
 // Cursor blocks at rotations around the circle, in two files, with a reward set by reward_of.
