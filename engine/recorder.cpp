@@ -54,6 +54,11 @@ CREATE TABLE questionnaire(
 CREATE TABLE events(id INTEGER PRIMARY KEY, time TEXT NOT NULL, kind TEXT NOT NULL, detail TEXT);
 )sql";
 
+// The first words of every RecordingWriteError.
+std::string cannot_write(const std::string& file, const std::string& why) {
+  return "cannot write " + file + " (sqlite: " + why + ")";
+}
+
 // SQLite's last error on db as an exception, naming the file: the environment's failures (a full
 // disk, an I/O error, a read-only or vanished file) are RecordingWriteErrors, anything else a bug.
 [[noreturn]] void throw_sqlite_error(sqlite3* db, const std::string& message) {
@@ -65,8 +70,7 @@ CREATE TABLE events(id INTEGER PRIMARY KEY, time TEXT NOT NULL, kind TEXT NOT NU
     case SQLITE_READONLY:
     case SQLITE_CANTOPEN:
     case SQLITE_PERM:
-      throw RecordingWriteError("cannot write " + where + " (sqlite: " + message +
-                                "); what was committed before stays");
+      throw RecordingWriteError(cannot_write(where, message) + "; what was committed before stays");
     default:
       throw std::runtime_error("sqlite: " + message + " in " + where);
   }
@@ -369,7 +373,7 @@ void Recorder::add_episode(const EpisodeRecord& e) {
   } catch (const RecordingWriteError&) {
     const std::string why = sqlite3_errmsg(db_);  // before the rollback resets it
     rollback();
-    throw RecordingWriteError("cannot write " + path_ + " (sqlite: " + why + "): episode " +
+    throw RecordingWriteError(cannot_write(path_, why) + ": episode " +
                               std::to_string(e.index + 1) + " of block " +
                               std::to_string(e.block_id) +
                               " was not committed; every episode before it is kept, and the "

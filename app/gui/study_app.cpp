@@ -403,10 +403,10 @@ int run_study_app(const StudyAppOptions& o) {
   }
 
   nlohmann::json report = {{"frames", window.frames().summary()}};
-  std::string stopped_by;  // what stopped the runner, if it threw
+  bool stopped_on_error = false;  // the runner threw (and the error was logged then)
   if (running) {
     running->stop();
-    stopped_by = running->link->snapshot().error;
+    stopped_on_error = !running->link->snapshot().error.empty();
     // The runner has stopped: what it could not record any more goes in through a connection of
     // our own (the frame times since the last block, and those of the whole run).
     Recorder recorder = Recorder::open(running->path);
@@ -425,9 +425,7 @@ int run_study_app(const StudyAppOptions& o) {
     report["episodes"] = recorder.episode_count();
   }
   if (o.json) print_report(report, true);
-  // A session that stopped on an error (logged when it happened) ends the app with status 1, for
-  // the scripts that run it.
-  return stopped_by.empty() ? 0 : 1;
+  return stopped_on_error ? 1 : 0;  // for the scripts that run the app
 }
 
 }  // namespace mimi
