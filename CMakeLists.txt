@@ -8,6 +8,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+# Unity builds: CMake compiles each target's sources in batches of 8, so the heavy headers (Eigen,
+# nlohmann-json, CLI11, spdlog, GoogleTest) are compiled once a batch, not once a file. A clean
+# build takes less than half the time, which keeps CI in its budget. Configure with
+# -DCMAKE_UNITY_BUILD=OFF to rebuild one file at a time while editing.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
 
 # MIMI_SANITIZE: "" (off), "address" (ASan+UBSan) or "thread" (TSan).
 set(MIMI_SANITIZE "" CACHE STRING "Sanitizer build: address or thread")

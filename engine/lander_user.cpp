@@ -10,7 +10,7 @@
 namespace mimi {
 
 namespace {
-constexpr double kErrorSmoothing = 0.05;
+constexpr double kResidualSmoothing = 0.05;
 }  // namespace
 
 LanderUserProfile lander_user_profile(const std::string& name) {
@@ -55,7 +55,7 @@ Eigen::Vector4d LanderUser::command(const LunarLander& env, const Matrix24& weig
 void LanderUser::observe(const Eigen::Vector4d& c, const Eigen::Vector2d& action) {
   if (profile_.knows_interface) return;
   const Eigen::Vector2d residual = action - model_ * c;
-  recent_error_ += kErrorSmoothing * (residual.norm() - recent_error_);
+  recent_error_ += kResidualSmoothing * (residual.norm() - recent_error_);
   model_ += profile_.rate * residual * c.transpose();
 }
 

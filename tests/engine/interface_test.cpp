@@ -7,8 +7,6 @@
 namespace mimi {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 Eigen::VectorXd vec(std::initializer_list<double> values) {
   Eigen::VectorXd v(static_cast<int>(values.size()));
   int i = 0;
@@ -17,11 +15,11 @@ Eigen::VectorXd vec(std::initializer_list<double> values) {
 }
 
 TEST(RotationInterface, RotatesTheCommand) {
-  RotationInterface rotation(kPi / 2);
+  RotationInterface rotation(std::numbers::pi / 2);
   const Eigen::VectorXd a = rotation.act(vec({1.0, 0.0}));
   EXPECT_NEAR(a[0], 0.0, 1e-12);
   EXPECT_NEAR(a[1], 1.0, 1e-12);
-  rotation.set_params(vec({kPi}));
+  rotation.set_params(vec({std::numbers::pi}));
   EXPECT_NEAR(rotation.act(vec({0.3, -0.4}))[0], -0.3, 1e-12);
   EXPECT_NEAR(RotationInterface(0.0).act(vec({0.3, -0.4}))[1], -0.4, 1e-12);
 }
@@ -33,16 +31,16 @@ TEST(RotationInterface, HasOnePeriodicAngle) {
   EXPECT_EQ(theta.name, "theta");
   EXPECT_TRUE(theta.periodic);
   EXPECT_DOUBLE_EQ(theta.low, 0.0);
-  EXPECT_DOUBLE_EQ(theta.high, 2 * kPi);
+  EXPECT_DOUBLE_EQ(theta.high, 2 * std::numbers::pi);
 }
 
 TEST(RotationInterface, WrapsAnglesIntoZeroTwoPi) {
   RotationInterface rotation;
-  rotation.set_params(vec({2 * kPi + 0.1}));
+  rotation.set_params(vec({2 * std::numbers::pi + 0.1}));
   EXPECT_NEAR(rotation.theta(), 0.1, 1e-12);
   rotation.set_params(vec({-0.1}));
-  EXPECT_NEAR(rotation.theta(), 2 * kPi - 0.1, 1e-12);
-  rotation.set_params(vec({2 * kPi}));
+  EXPECT_NEAR(rotation.theta(), 2 * std::numbers::pi - 0.1, 1e-12);
+  rotation.set_params(vec({2 * std::numbers::pi}));
   EXPECT_EQ(rotation.theta(), 0.0);
 }
 
