@@ -216,16 +216,9 @@ RankCorrelation reward_split_half(const std::vector<EvalBlock>& blocks) {
   std::vector<std::optional<double>> even;
   std::vector<double> odd;
   for (const EvalBlock& b : blocks) {
-    const Eigen::Map<const Eigen::VectorXd> r(b.episode_rewards.data(),
-                                              static_cast<long>(b.episode_rewards.size()));
-    const long n_odd = r.size() / 2, n_even = r.size() - n_odd;
-    if (n_odd == 0) {
-      even.emplace_back();
-      odd.push_back(0.0);
-      continue;
-    }
-    even.push_back(r(Eigen::seq(0, Eigen::last, 2)).sum() / static_cast<double>(n_even));
-    odd.push_back(r(Eigen::seq(1, Eigen::last, 2)).sum() / static_cast<double>(n_odd));
+    const auto halves = even_odd_means(b.episode_rewards);
+    even.push_back(halves ? std::optional(halves->first) : std::nullopt);
+    odd.push_back(halves ? halves->second : 0.0);
   }
   return rank_pairs(blocks, even, odd);
 }

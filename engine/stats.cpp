@@ -1,5 +1,6 @@
 #include "engine/stats.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -64,6 +65,14 @@ double percentile(std::vector<double> values, double q) {
 double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size() || a.size() < 2) return kNaN;
   return pearson(ranks(a), ranks(b));
+}
+
+std::optional<std::pair<double, double>> even_odd_means(const std::vector<double>& values) {
+  const Eigen::Map<const Eigen::VectorXd> v(values.data(), static_cast<long>(values.size()));
+  const long n_odd = v.size() / 2, n_even = v.size() - n_odd;
+  if (n_odd == 0) return std::nullopt;
+  return std::pair{v(Eigen::seq(0, Eigen::last, 2)).sum() / static_cast<double>(n_even),
+                   v(Eigen::seq(1, Eigen::last, 2)).sum() / static_cast<double>(n_odd)};
 }
 
 }  // namespace mimi

@@ -1,6 +1,8 @@
 // Small statistics for study summaries.
 #pragma once
 
+#include <optional>
+#include <utility>
 #include <vector>
 
 namespace mimi {
@@ -13,5 +15,8 @@ double percentile(std::vector<double> values, double q);
 // Spearman's rank correlation, ties given their average rank; NaN for fewer than 2 pairs, a
 // constant side, or unequal sizes.
 double spearman(const std::vector<double>& a, const std::vector<double>& b);
+// The means of values[0], values[2], ... and of values[1], values[3], ...: the two halves a
+// split-half reliability compares. nullopt for fewer than 2 values.
+std::optional<std::pair<double, double>> even_odd_means(const std::vector<double>& values);
 
 }  // namespace mimi

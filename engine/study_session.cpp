@@ -410,7 +410,7 @@ SessionSummary summarize(const Recorder& recorder) {
                  : s.source.dump();
   out.order = s.phase_order;
   out.finished = s.status == "finished";
-  std::vector<double> mis, trues, a_rewards, b_rewards, a_mi, b_mi, waits;
+  std::vector<double> mis, trues, a_rewards, b_rewards, a_mi, b_mi, waits, even, odd;
   double best_mi = -INFINITY;
   for (const BlockRecord& b : recorder.blocks()) {
     const auto episodes = recorder.episodes(b.id, false);
@@ -421,7 +421,13 @@ SessionSummary summarize(const Recorder& recorder) {
     trues.push_back(*b.true_reward);
     waits.push_back(b.wait_seconds);
     auto& rewards = b.phase == "A" ? a_rewards : b_rewards;
-    for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
+    std::vector<double> block_rewards;
+    for (const EpisodeRecord& e : episodes) block_rewards.push_back(e.true_reward);
+    rewards.insert(rewards.end(), block_rewards.begin(), block_rewards.end());
+    if (const auto halves = even_odd_means(block_rewards)) {
+      even.push_back(halves->first);
+      odd.push_back(halves->second);
+    }
     (b.phase == "A" ? a_mi : b_mi).push_back(*b.mi);
     if (b.phase == "B") {
       out.final_params = to_std(b.params);
@@ -439,6 +445,7 @@ SessionSummary summarize(const Recorder& recorder) {
   out.b_last50_true_reward =
       mean(std::vector<double>(b_rewards.end() - static_cast<long>(last), b_rewards.end()));
   out.spearman_mi_true = spearman(mis, trues);
+  out.reward_split_half = spearman(even, odd);
   out.wait_p95_seconds = percentile(waits, 0.95);
   return out;
 }
@@ -463,6 +470,7 @@ nlohmann::json to_json(const SessionSummary& s) {
               {"mi", number(s.b_mi)},
               {"last50_true_reward", number(s.b_last50_true_reward)}}}}},
           {"spearman_mi_true", number(s.spearman_mi_true)},
+          {"reward_split_half", number(s.reward_split_half)},
           {"wait_p95_seconds", number(s.wait_p95_seconds)}};
 }
 

@@ -156,6 +156,9 @@ struct SessionSummary {
   std::vector<double> final_params, best_params;  // the last phase-B interface; the best-MI one
   double a_true_reward = 0, a_mi = 0, b_true_reward = 0, b_mi = 0, b_last50_true_reward = 0;
   double spearman_mi_true = 0;  // over the scored blocks of A and B
+  // The ceiling beside it: rho between those blocks' mean true reward over their even and over
+  // their odd episodes (see reward_split_half in offline_eval.h).
+  double reward_split_half = 0;
   double wait_p95_seconds = 0;  // 95th percentile of the blocks' waits beyond the pause screen
   bool finished = false;
 };

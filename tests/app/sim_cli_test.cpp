@@ -36,7 +36,7 @@ TEST(SimCli, ShortSessionPrintsTheSummary) {
   EXPECT_EQ(count_lines(r.out), 1);
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"task", "user", "order", "blocks", "episodes", "seconds", "final_params",
-                          "best_params", "phases", "spearman_mi_true"})
+                          "best_params", "phases", "spearman_mi_true", "reward_split_half"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["blocks"], 6);
   EXPECT_EQ(j["episodes"], 20);

@@ -32,6 +32,15 @@ TEST(Stats, PercentileInterpolates) {
   EXPECT_TRUE(std::isnan(percentile({}, 0.5)));
 }
 
+TEST(Stats, EvenOddMeansSplitAlternately) {
+  const auto halves = even_odd_means({1, 10, 3, 20, 5});
+  ASSERT_TRUE(halves.has_value());
+  EXPECT_DOUBLE_EQ(halves->first, 3.0);    // (1 + 3 + 5) / 3
+  EXPECT_DOUBLE_EQ(halves->second, 15.0);  // (10 + 20) / 2
+  EXPECT_FALSE(even_odd_means({7}).has_value());
+  EXPECT_FALSE(even_odd_means({}).has_value());
+}
+
 TEST(Stats, SpearmanUndefinedCases) {
   EXPECT_TRUE(std::isnan(spearman({1}, {1})));
   EXPECT_TRUE(std::isnan(spearman({1, 2}, {1, 2, 3})));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "engine/offline_eval.h"
 #include "support/recording_text.h"
 #include "support/run_mimi.h"
 
@@ -83,6 +84,9 @@ TEST(StudySession, CompleteSessionIsRecorded) {
   EXPECT_EQ(s.episodes, 2 + 6 * 3);
   EXPECT_EQ(s.final_params, std::vector<double>{blocks[6].params[0]});
   EXPECT_TRUE(s.finished);
+  // The same split-half figure as mimi eval's, over the same blocks.
+  EXPECT_TRUE(std::isfinite(s.reward_split_half));
+  EXPECT_DOUBLE_EQ(s.reward_split_half, reward_split_half(recording_blocks(path)).pooled);
 }
 
 TEST(StudySession, OddParticipantStartsWithPhaseB) {
