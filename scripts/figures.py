@@ -9,7 +9,9 @@ Writes, as PNG and PDF, into DIR:
                        and the oracle, mean and standard error across recordings
   mi_vs_episodes       the MI score of MIMI's interfaces by episode against random interfaces'
   mi_vs_reward         every block's MI score against its true reward, Spearman's rho in the title
-                       (and, with --eval, the rho the interfaces alone explain: interface_rho)
+                       beside the ceiling the reward's own noise sets (mimi eval's
+                       reward_split_half: its even against its odd episodes) and, with --eval, the
+                       rho the interfaces alone explain (interface_rho); both rhos also go to stderr
   final_theta          (cursor) polar histogram of the last MIMI interface's rotation across
                        recordings, with the simulated users' intuitive angles
   final_params         (lander) the last MIMI interface's 2x4 matrix, averaged across recordings
@@ -302,15 +304,32 @@ def draw_mi_vs_episodes(plt, np, recordings, out_dir):
     plt.close(fig)
 
 
+def spearman(stats, a, b):
+    """Spearman's rho, NaN where undefined (and where scipy would warn): fewer than 3 pairs, or a
+    constant side (the lander's success rate is often 0 everywhere in short sessions)."""
+    defined = len(a) > 2 and len(set(a)) > 1 and len(set(b)) > 1
+    return stats.spearmanr(a, b).correlation if defined else math.nan
+
+
+def reward_split_half(stats, blocks):
+    """mimi eval's reward_split_half: rho between the blocks' mean reward over their even-numbered
+    and over their odd-numbered episodes, how well the ground truth agrees with itself."""
+    rewards = [b["episode_rewards"] for b in blocks if len(b["episode_rewards"]) > 1]
+    return spearman(stats, [sum(r[0::2]) / len(r[0::2]) for r in rewards],
+                    [sum(r[1::2]) / len(r[1::2]) for r in rewards])
+
+
+def rho_text(rho):
+    return "undefined" if math.isnan(rho) else f"{rho:.2f}"
+
+
 def draw_mi_vs_reward(plt, np, stats, recordings, oracle, interface_rho, out_dir):
     fig, ax = plt.subplots(figsize=(6.2, 4.8))
-    points = {"A": ([], []), "B": ([], [])}
-    for rec in recordings:
-        for phase in ("A", "B"):
-            for b in phase_blocks(rec, phase):
-                if b["mi"] is not None:
-                    points[phase][0].append(b["mi"])
-                    points[phase][1].append(block_reward(b))
+    blocks = {phase: [b for rec in recordings for b in phase_blocks(rec, phase)]
+              for phase in ("A", "B")}
+    scored = {phase: [b for b in blocks[phase] if b["mi"] is not None] for phase in blocks}
+    points = {phase: ([b["mi"] for b in bs], [block_reward(b) for b in bs])
+              for phase, bs in scored.items()}
     ax.scatter(*points["A"], s=28, color=RANDOM_COLOR, alpha=0.8, edgecolor="white", lw=0.5,
                label="random interfaces (phase A)")
     ax.scatter(*points["B"], s=28, color=MIMI_COLOR, alpha=0.75, edgecolor="white", lw=0.5,
@@ -319,11 +338,8 @@ def draw_mi_vs_reward(plt, np, stats, recordings, oracle, interface_rho, out_dir
         ax.axhline(oracle, color=ORACLE_COLOR, lw=1.5, ls=":", label=f"oracle ({oracle:g})")
     mi = points["A"][0] + points["B"][0]
     reward = points["A"][1] + points["B"][1]
-    # Undefined (and scipy warns) for fewer than 3 blocks or a constant side (the lander's
-    # success rate is often 0 everywhere in short sessions).
-    defined = len(mi) > 2 and len(set(mi)) > 1 and len(set(reward)) > 1
-    rho = stats.spearmanr(mi, reward).correlation if defined else math.nan
-    rho_text = "undefined" if math.isnan(rho) else f"{rho:.2f}"
+    rho = spearman(stats, mi, reward)
+    halves = reward_split_half(stats, blocks["A"] + blocks["B"])
     if not mi:
         note(ax, "no scored block of phase A or B")
     ax.set_xlabel("MI score of the block (nats)")
@@ -331,11 +347,14 @@ def draw_mi_vs_reward(plt, np, stats, recordings, oracle, interface_rho, out_dir
     reward_axis(ax, recordings[0]["task"])
     # mimi eval's interface_rho: the rho a score knowing each interface's expected reward reaches.
     reference = "" if interface_rho is None else f"; interface alone \u03c1 = {interface_rho:.2f}"
-    ax.set_title(f"MI vs ground truth: Spearman \u03c1 = {rho_text}{reference}\n"
-                 f"({len(mi)} blocks, {sessions_label(len(recordings))})")
+    ax.set_title(f"MI vs ground truth: Spearman \u03c1 = {rho_text(rho)}{reference}\n"
+                 f"({len(mi)} blocks, {sessions_label(len(recordings))}; the reward's own halves "
+                 f"\u03c1 = {rho_text(halves)})")
     ax.legend(loc="best")
     save(fig, out_dir, "mi_vs_reward")
     plt.close(fig)
+    print(f"figures: mi_vs_reward: rho {rho:.4f} over {len(mi)} blocks; the reward's own halves "
+          f"agree at rho {halves:.4f}", file=sys.stderr)
 
 
 def draw_final_theta(plt, np, recordings, out_dir):

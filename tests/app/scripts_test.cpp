@@ -60,6 +60,19 @@ TEST(FiguresScript, DrawsEveryFigureFromSimulatedSessions) {
                            out.string() + " --eval " + (dir / "eval.json").string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;  // every block had an eval score
+  // The two rhos of mi_vs_reward's title are mimi eval's pooled spearman and reward_split_half.
+  const auto report = nlohmann::json::parse(eval.out);
+  const auto printed = [&](const std::string& before) {
+    const auto at = r.err.find(before);
+    return at == std::string::npos ? -2.0 : std::stod(r.err.substr(at + before.size()));
+  };
+  ASSERT_TRUE(report["spearman"]["pooled"].is_number()) << eval.out;
+  ASSERT_TRUE(report["reward_split_half"]["pooled"].is_number()) << eval.out;
+  EXPECT_NEAR(printed("mi_vs_reward: rho "), report["spearman"]["pooled"].get<double>(), 1e-4)
+      << r.err;
+  EXPECT_NEAR(printed("halves agree at rho "), report["reward_split_half"]["pooled"].get<double>(),
+              1e-4)
+      << r.err;
   for (const char* name :
        {"reward_vs_episodes", "mi_vs_episodes", "mi_vs_reward", "final_theta", "trajectories"}) {
     for (const char* ext : {".png", ".pdf"}) {
