@@ -26,6 +26,22 @@ SessionLog::~SessionLog() {
   spdlog::set_default_logger(previous_);
 }
 
+std::string low_space_warning(const std::string& dir, const std::string& task, bool camera_video) {
+  const double session_mb = task == "lander" ? 20.0 : 7.0;  // measured on the paper's studies
+  const double needed_mb = camera_video ? 4000.0 : 3 * session_mb;
+  std::error_code ec;
+  std::filesystem::path at = std::filesystem::absolute(dir, ec);
+  while (!ec && !std::filesystem::exists(at, ec) && at.has_relative_path())
+    at = at.parent_path();  // the folder is made when the session starts
+  const std::filesystem::space_info space = std::filesystem::space(at, ec);
+  if (ec) return "";
+  const double free_mb = static_cast<double>(space.available) / 1e6;
+  if (free_mb >= needed_mb) return "";
+  return fmt::format("only {:.1f} MB free for {}: a {} session records about {:.0f} MB{}", free_mb,
+                     dir, task, session_mb,
+                     camera_video ? ", and kept camera video about 1 MB a second" : "");
+}
+
 void remove_recording(const std::string& recording) {
   for (const std::string& p :
        {recording, recording + "-wal", recording + "-shm", log_path_for(recording)})

@@ -27,6 +27,13 @@ class SessionLog {
   std::shared_ptr<spdlog::logger> previous_;
 };
 
+// Before a session records into dir (which may not exist yet): a warning when its disk has room
+// for fewer than three recordings of a `task` session (a cursor session writes about 7 MB, a
+// lander session about 20 MB) or, with camera video kept, less than 4 GB (MJPG at 640 x 480 takes
+// about 1 MB a second); "" when there is room or the free space cannot be read. A full disk stops
+// a session without losing what it recorded, but a lab would rather know before it starts.
+std::string low_space_warning(const std::string& dir, const std::string& task, bool camera_video);
+
 // Removes a recording with its WAL, shared-memory and log files (for --force).
 void remove_recording(const std::string& recording);
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iterator>
 
+#include "app/session_files.h"
 #include "engine/recorder.h"
 #include "engine/recording_lock.h"
 
@@ -86,6 +87,8 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   SetupChoice choice;
   if (now - form.scanned_at > 2.0) {  // the folder may change under us (another session ended)
     form.unfinished = find_unfinished_sessions(text_of(form.data_dir));
+    form.space_warning = low_space_warning(text_of(form.data_dir), form.task,
+                                           form.device == "webcam" && form.save_camera_video);
     form.scanned_at = now;
   }
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
@@ -194,6 +197,10 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   if (!problem.empty()) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", problem.c_str());
   if (!form.message.empty())
     ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", form.message.c_str());
+  // A warning, not a problem: the session may still fit, and a full disk loses nothing recorded.
+  if (!form.space_warning.empty())
+    ImGui::TextColored(ImColor(gui_colors::kWarn), "Disk nearly full: %s.",
+                       form.space_warning.c_str());
   if (problem.empty() && form.message.empty())
     ImGui::TextColored(ImColor(gui_colors::kGood), "Ready: %d practice episodes, then phases %s.",
                        config.practice_episodes, form_order(form, config).c_str());

@@ -35,7 +35,8 @@ struct SetupForm {
   int seed = -1;        // -1: the participant number
   std::string message;  // the last validation error
   std::vector<UnfinishedSession> unfinished;
-  double scanned_at = -1e9;  // when unfinished was last refreshed (seconds)
+  std::string space_warning;  // the data folder's disk is nearly full (low_space_warning)
+  double scanned_at = -1e9;   // when unfinished and space_warning were last refreshed (seconds)
 };
 
 // The input devices of a task, its default first (the simulated user is always one).

@@ -135,6 +135,8 @@ TEST(SimCli, AFullDiskStopsTheSessionInOneLineAndItResumesOnceThereIsRoom) {
   const std::string out = (disk.dir / "s.sqlite").string();
   auto r = run_mimi("sim --config " + config + " --seed 4 --out " + out);
   EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("MB free for " + disk.dir.string()), std::string::npos)
+      << r.err;  // said when the session started
   // The log's lines come first; the error is the last line, and the only one.
   const std::string last = r.err.substr(r.err.rfind('\n', r.err.size() - 2) + 1);
   EXPECT_EQ(last.rfind("mimi sim: error: cannot write " + out, 0), 0u) << r.err;
