@@ -63,13 +63,6 @@ int finish_sim(const SimOptions& o, StudySession& session,
   return 0;
 }
 
-// Logged once the session's log is open, so that the warning is in the log too.
-void warn_if_disk_is_nearly_full(const std::string& recording, const std::string& task) {
-  const std::string folder = std::filesystem::absolute(recording).parent_path().string();
-  if (const std::string w = low_space_warning(folder, task, false); !w.empty())
-    spdlog::warn("{}", w);
-}
-
 int run_sim(const SimOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const bool exists = std::filesystem::exists(o.out);
@@ -78,7 +71,7 @@ int run_sim(const SimOptions& o) {
         source_from(Recorder::open(o.out).session().source);
     SessionLog log(o.out);
     const std::unique_ptr<StudySession> session = StudySession::resume(o.out, *source);
-    warn_if_disk_is_nearly_full(o.out, session->setup().config.task);
+    warn_if_disk_is_nearly_full(o.out, session->setup().config.task, false);
     spdlog::info("resuming {} with the settings it was started with", o.out);
     return finish_sim(o, *session, start);
   }
@@ -111,7 +104,7 @@ int run_sim(const SimOptions& o) {
   if (exists) remove_recording(o.out);
   SessionLog log(o.out);
   if (o.resume) spdlog::info("{} does not exist yet: starting it", o.out);
-  warn_if_disk_is_nearly_full(o.out, task);
+  warn_if_disk_is_nearly_full(o.out, task, false);
   const std::unique_ptr<StudySession> session =
       StudySession::create(std::move(lock), o.out, setup, *source);
   spdlog::info("session {}: task {}, user {}, order {}, seed {}", o.out, task, user,

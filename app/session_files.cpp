@@ -42,6 +42,13 @@ std::string low_space_warning(const std::string& dir, const std::string& task, b
                      camera_video ? ", and kept camera video about 1 MB a second" : "");
 }
 
+void warn_if_disk_is_nearly_full(const std::string& recording, const std::string& task,
+                                 bool camera_video) {
+  const std::string folder = std::filesystem::absolute(recording).parent_path().string();
+  if (const std::string w = low_space_warning(folder, task, camera_video); !w.empty())
+    spdlog::warn("{}", w);
+}
+
 void remove_recording(const std::string& recording) {
   for (const std::string& p :
        {recording, recording + "-wal", recording + "-shm", log_path_for(recording)})

@@ -33,6 +33,10 @@ class SessionLog {
 // about 1 MB a second); "" when there is room or the free space cannot be read. A full disk stops
 // a session without losing what it recorded, but a lab would rather know before it starts.
 std::string low_space_warning(const std::string& dir, const std::string& task, bool camera_video);
+// Logs low_space_warning for the folder of a recording a session starts or resumes; called once
+// its SessionLog is open, so that the warning is in the log too.
+void warn_if_disk_is_nearly_full(const std::string& recording, const std::string& task,
+                                 bool camera_video);
 
 // Removes a recording with its WAL, shared-memory and log files (for --force).
 void remove_recording(const std::string& recording);

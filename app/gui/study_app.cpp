@@ -140,10 +140,8 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
     r->webcam->begin_calibration();
   }
   r->log = std::make_unique<SessionLog>(r->path);
-  if (const std::string w =
-          low_space_warning(dir, form.task, form.device == "webcam" && form.save_camera_video);
-      !w.empty())
-    spdlog::warn("{}", w);
+  warn_if_disk_is_nearly_full(r->path, form.task,
+                              form.device == "webcam" && form.save_camera_video);
   r->link = std::make_unique<SessionLink>(
       form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0, held_gate(o));
   r->session = StudySession::create(r->path, setup, *r->source);
@@ -162,11 +160,8 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
   r->device = r->feed ? r->feed->name() : "sim";
   r->log = std::make_unique<SessionLog>(path);
   r->session = StudySession::resume(path, *r->source);
-  const bool video = r->device == "webcam" && WebcamSettings::from_json(s.source).save_video;
-  if (const std::string w =
-          low_space_warning(std::filesystem::absolute(path).parent_path().string(), s.task, video);
-      !w.empty())
-    spdlog::warn("{}", w);
+  warn_if_disk_is_nearly_full(
+      path, s.task, r->device == "webcam" && WebcamSettings::from_json(s.source).save_video);
   if (r->device == "webcam") {
     // The calibrated range came back with the source's state; without one, calibrate again.
     r->webcam = std::make_unique<WebcamInput>(WebcamSettings::from_json(s.source), *r->feed, path);
