@@ -3,6 +3,7 @@
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "app/cli_util.h"
@@ -26,9 +27,19 @@ SessionLog::~SessionLog() {
   spdlog::set_default_logger(previous_);
 }
 
+namespace {
+// Measured on recordings of the paper's protocols: a cursor session (360 episodes) takes about
+// 7 MB, a lander session (235 episodes) about 20 MB.
+double session_mb(const std::string& task) {
+  return task == "lander" ? 20.0 : 7.0;
+}
+double episode_mb(const std::string& task) {
+  return task == "lander" ? 20.0 / 235 : 7.0 / 360;
+}
+}  // namespace
+
 std::string low_space_warning(const std::string& dir, const std::string& task, bool camera_video) {
-  const double session_mb = task == "lander" ? 20.0 : 7.0;  // measured on the paper's studies
-  const double needed_mb = camera_video ? 4000.0 : 3 * session_mb;
+  const double needed_mb = camera_video ? 4000.0 : 3 * session_mb(task);
   std::error_code ec;
   std::filesystem::path at = std::filesystem::absolute(dir, ec);
   while (!ec && !std::filesystem::exists(at, ec) && at.has_relative_path())
@@ -38,7 +49,7 @@ std::string low_space_warning(const std::string& dir, const std::string& task, b
   const double free_mb = static_cast<double>(space.available) / 1e6;
   if (free_mb >= needed_mb) return "";
   return fmt::format("only {:.1f} MB free for {}: a {} session records about {:.0f} MB{}", free_mb,
-                     dir, task, session_mb,
+                     dir, task, session_mb(task),
                      camera_video ? ", and kept camera video about 1 MB a second" : "");
 }
 
@@ -47,6 +58,33 @@ void warn_if_disk_is_nearly_full(const std::string& recording, const std::string
   const std::string folder = std::filesystem::absolute(recording).parent_path().string();
   if (const std::string w = low_space_warning(folder, task, camera_video); !w.empty())
     spdlog::warn("{}", w);
+}
+
+SessionDiskUse session_disk_use(const std::string& recording, const std::string& task,
+                                int episodes_done, int episodes_total) {
+  SessionDiskUse use;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path path = fs::absolute(recording, ec);
+  if (ec) return use;
+  const std::string name = path.filename().string();  // FILE.sqlite, -wal, -shm, .camera-N.avi
+  double video_mb = 0;
+  for (fs::directory_iterator it(path.parent_path(), ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code file_ec;  // a file may go between listing and reading (SQLite's -shm)
+    const double mb = static_cast<double>(it->file_size(file_ec)) / 1e6;
+    const std::string file = it->path().filename().string();
+    if (file_ec || file.rfind(name, 0) != 0) continue;
+    use.written_mb += mb;
+    if (file.find(".camera-") != std::string::npos) video_mb += mb;
+  }
+  // The recording's own files grow unevenly (the WAL fills to its limit early, then is reused),
+  // so their share comes from measured sessions; camera video grows steadily.
+  const int left = std::max(0, episodes_total - episodes_done);
+  use.remaining_mb = episode_mb(task) * left;
+  if (episodes_done > 0) use.remaining_mb += video_mb / episodes_done * left;
+  const fs::space_info space = fs::space(path.parent_path(), ec);
+  if (!ec) use.free_mb = static_cast<double>(space.available) / 1e6;
+  return use;
 }
 
 void remove_recording(const std::string& recording) {

@@ -38,6 +38,20 @@ std::string low_space_warning(const std::string& dir, const std::string& task, b
 void warn_if_disk_is_nearly_full(const std::string& recording, const std::string& task,
                                  bool camera_video);
 
+// The disk under a running session, for the experimenter's dashboard.
+struct SessionDiskUse {
+  double free_mb = -1;      // -1: the free space cannot be read
+  double written_mb = 0;    // the recording, its WAL and its camera videos so far
+  double remaining_mb = 0;  // what the rest of the session should write
+  // Free space for fewer than twice what is left to write: a full disk stops the session (what
+  // it recorded stays), so the experimenter should make room now.
+  bool low() const { return free_mb >= 0 && free_mb < 2 * remaining_mb; }
+};
+// The rest of the session is estimated from the task's measured size per episode, and camera
+// video from its rate so far.
+SessionDiskUse session_disk_use(const std::string& recording, const std::string& task,
+                                int episodes_done, int episodes_total);
+
 // Removes a recording with its WAL, shared-memory and log files (for --force).
 void remove_recording(const std::string& recording);
 

@@ -18,7 +18,45 @@ std::string params_text(const Eigen::VectorXd& p) {
   }
   return out;
 }
+
+std::string size_text(double mb) {
+  return mb < 1000 ? fmt::format("{:.1f} MB", mb) : fmt::format("{:.1f} GB", mb / 1000);
+}
+
+void draw_disk_use(const SessionDiskUse& u) {
+  if (u.free_mb < 0) {
+    ImGui::TextColored(ImColor(gui_colors::kWarn), "Disk: free space unknown");
+    return;
+  }
+  std::string text =
+      size_text(u.free_mb) + " free; the session has written " + size_text(u.written_mb);
+  if (u.remaining_mb >= 0) text += ", about " + size_text(u.remaining_mb) + " to come";
+  if (!u.low()) {
+    ImGui::TextWrapped("Disk: %s", text.c_str());
+    return;
+  }
+  ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
+  ImGui::TextWrapped(
+      "Disk nearly full: %s. Make room now: a full disk stops the session (what "
+      "it recorded stays).",
+      text.c_str());
+  ImGui::PopStyleColor();
+}
 }  // namespace
+
+void refresh_disk_use(Dashboard& d, const std::string& recording, const std::string& task,
+                      const LiveView& view, double now) {
+  if (now - d.disk_read_at < 2.0) return;
+  d.disk =
+      session_disk_use(recording, task, view.progress.episodes_done, view.progress.episodes_total);
+  d.disk_read_at = now;
+  if (d.disk.low() && !d.disk_low_logged && !view.ended)
+    spdlog::warn(
+        "disk nearly full: {:.1f} MB free, and the rest of the session should write "
+        "about {:.1f} MB",
+        d.disk.free_mb, d.disk.remaining_mb);
+  d.disk_low_logged = d.disk.low();
+}
 
 void update_posterior_curve(Dashboard& d) {
   d.gp_theta.clear(), d.gp_mean.clear(), d.gp_lo.clear(), d.gp_hi.clear(), d.obs_theta.clear(),
@@ -83,6 +121,7 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
               waits.empty() ? 0.0 : 1000 * percentile(waits, 0.95));
   ImGui::Text("Display: %.0f FPS, frame p99 %.1f ms, max %.1f ms", frames.fps(),
               frames.percentile_ms(0.99), frames.max_ms());
+  draw_disk_use(d.disk);
 
   if (view.ended) {
     ImGui::TextColored(ImColor(gui_colors::kGood),

@@ -1,7 +1,7 @@
 // The experimenter's dashboard: an ImGui window over the participant view, toggled by F2 and
 // hidden unless asked for. It shows the blocks' MI and ground-truth reward, for the cursor the
-// GP posterior over theta, the current interface, progress, waits and frame times, and holds
-// pause, resume and abort (with a confirmation).
+// GP posterior over theta, the current interface, progress, waits, frame times and the disk's free
+// space, and holds pause, resume and abort (with a confirmation).
 #pragma once
 
 #include <string>
@@ -9,6 +9,7 @@
 
 #include "app/gui/gui_window.h"
 #include "app/gui/session_link.h"
+#include "app/session_files.h"
 
 namespace mimi {
 
@@ -18,10 +19,18 @@ struct Dashboard {
   std::vector<BlockRecord> blocks;
   // The GP posterior over theta (cursor), recomputed when the blocks change.
   std::vector<double> gp_theta, gp_mean, gp_lo, gp_hi, obs_theta, obs_mi;
+  // The recording's disk (refresh_disk_use).
+  SessionDiskUse disk;
+  double disk_read_at = -1e9;
+  bool disk_low_logged = false;
 };
 
 enum class DashboardAction { kNone, kPause, kResume, kAbort };
 
+// Reads the recording's disk every 2 s (now in seconds), whether the window shows or not: the
+// moment it runs low is logged, since the experimenter may not be looking.
+void refresh_disk_use(Dashboard& dash, const std::string& recording, const std::string& task,
+                      const LiveView& view, double now);
 // Refreshes the cached blocks from the link and draws the window.
 DashboardAction draw_dashboard(Dashboard& dash, const SessionLink& link, const LiveView& view,
                                const FrameStats& frames, const std::string& recording, bool paused);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "support/small_disk.h"
 
 namespace mimi {
@@ -21,6 +23,41 @@ TEST(SessionFiles, LowSpaceWarningSaysWhatIsFreeAndWhatASessionNeeds) {
   EXPECT_NE(cursor.find("a cursor session records about 7 MB"), std::string::npos) << cursor;
   EXPECT_NE(low_space_warning(disk.dir.string(), "lander", true).find("camera video"),
             std::string::npos);
+}
+
+void write_bytes(const std::filesystem::path& p, std::size_t n) {
+  std::ofstream(p, std::ios::binary) << std::string(n, 'x');
+}
+
+TEST(SessionFiles, DiskUseCountsTheSessionsFilesAndWhatIsLeft) {
+  const auto dir = testing::small_disk_scratch_dir("disk_use");
+  write_bytes(dir / "p1.sqlite", 300000);
+  write_bytes(dir / "p1.sqlite-wal", 100000);
+  write_bytes(dir / "p1.sqlite.camera-1.avi", 200000);
+  write_bytes(dir / "p1.log", 50000);      // not the recording's
+  write_bytes(dir / "p2.sqlite", 900000);  // another session
+  const std::string recording = (dir / "p1.sqlite").string();
+  SessionDiskUse u = session_disk_use(recording, "cursor", 90, 360);
+  EXPECT_DOUBLE_EQ(u.written_mb, 0.6);
+  // A quarter of a cursor session (7 MB) is done; the video so far (0.2 MB) grows with it.
+  EXPECT_NEAR(u.remaining_mb, 7.0 * 270 / 360 + 0.2 * 3, 1e-9);
+  EXPECT_GT(u.free_mb, 2 * u.remaining_mb);
+  EXPECT_FALSE(u.low());
+  EXPECT_NEAR(session_disk_use(recording, "lander", 0, 235).remaining_mb, 20.0, 1e-9);
+  EXPECT_EQ(session_disk_use(recording, "cursor", 360, 360).remaining_mb, 0);
+  u = session_disk_use((dir / "gone" / "p1.sqlite").string(), "cursor", 5, 360);
+  EXPECT_EQ(u.free_mb, -1);
+  EXPECT_EQ(u.written_mb, 0);
+  EXPECT_FALSE(u.low());
+
+  const testing::SmallDisk disk(dir / "small", "4m");
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a small tmpfs here (it needs root)";
+  write_bytes(disk.dir / "p1.sqlite", 1000000);
+  const std::string small = (disk.dir / "p1.sqlite").string();
+  u = session_disk_use(small, "cursor", 180, 360);  // 3 MB free for 3.5 MB to come
+  EXPECT_NEAR(u.free_mb, 3.2, 0.1);
+  EXPECT_TRUE(u.low());
+  EXPECT_FALSE(session_disk_use(small, "cursor", 300, 360).low());  // for 1.2 MB
 }
 
 }  // namespace

@@ -470,6 +470,7 @@ TEST(StudyGui, AFullDiskStopsTheSessionOnScreenAndTheAppEndsWithStatusOne) {
                           display.env());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("MB free for " + disk.dir.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("disk nearly full: "), std::string::npos) << r.err;  // dashboard
   EXPECT_NE(r.err.find("the session stopped: cannot write"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("database or disk is full"), std::string::npos) << r.err;
   const auto report = nlohmann::json::parse(r.out);  // the report still comes, on one line
