@@ -75,4 +75,9 @@ std::optional<std::pair<double, double>> even_odd_means(const std::vector<double
                    v(Eigen::seq(1, Eigen::last, 2)).sum() / static_cast<double>(n_odd)};
 }
 
+std::optional<double> seconds_to_go(double elapsed, int episodes_run, int episodes_left) {
+  if (episodes_run < 3) return std::nullopt;  // the first episodes say little of the pace
+  return elapsed / episodes_run * std::max(0, episodes_left);
+}
+
 }  // namespace mimi

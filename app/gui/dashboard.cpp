@@ -19,6 +19,12 @@ std::string params_text(const Eigen::VectorXd& p) {
   return out;
 }
 
+std::string clock_text(double seconds) {
+  const long s = std::lround(seconds);
+  return s < 3600 ? fmt::format("{}:{:02}", s / 60, s % 60)
+                  : fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60);
+}
+
 std::string size_text(double mb) {
   return mb < 1000 ? fmt::format("{:.1f} MB", mb) : fmt::format("{:.1f} GB", mb / 1000);
 }
@@ -44,8 +50,12 @@ void draw_disk_use(const SessionDiskUse& u) {
 }
 }  // namespace
 
-void refresh_disk_use(Dashboard& d, const std::string& recording, const std::string& task,
-                      const LiveView& view, double now) {
+void watch_session(Dashboard& d, const std::string& recording, const std::string& task,
+                   const LiveView& view, double now) {
+  if (d.run_started_at < 0 && view.started) {
+    d.run_started_at = now;
+    d.episodes_before_run = view.progress.episodes_done;
+  }
   if (now - d.disk_read_at < 2.0) return;
   d.disk =
       session_disk_use(recording, task, view.progress.episodes_done, view.progress.episodes_total);
@@ -86,8 +96,8 @@ void update_posterior_curve(Dashboard& d) {
 }
 
 DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const LiveView& view,
-                               const FrameStats& frames, const std::string& recording,
-                               bool paused) {
+                               const FrameStats& frames, const std::string& recording, bool paused,
+                               double now) {
   if (link.blocks_if_newer(d.blocks_version, d.blocks)) update_posterior_curve(d);
   if (!d.visible) return DashboardAction::kNone;
   DashboardAction action = DashboardAction::kNone;
@@ -109,6 +119,13 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
       ImVec2(-1, 0),
       (std::to_string(p.episodes_done) + " / " + std::to_string(p.episodes_total) + " episodes")
           .c_str());
+  if (d.run_started_at >= 0) {
+    const double elapsed = now - d.run_started_at;
+    const std::optional<double> to_go = seconds_to_go(
+        elapsed, p.episodes_done - d.episodes_before_run, p.episodes_total - p.episodes_done);
+    ImGui::Text("Time: %s so far%s", clock_text(elapsed).c_str(),
+                view.ended || !to_go ? "" : (", about " + clock_text(*to_go) + " to go").c_str());
+  }
   if (!d.blocks.empty()) {
     const BlockRecord& b = d.blocks.back();
     ImGui::Text("Interface: [%s]  (%s)", params_text(b.params).c_str(), b.acquisition.c_str());

@@ -19,7 +19,10 @@ struct Dashboard {
   std::vector<BlockRecord> blocks;
   // The GP posterior over theta (cursor), recomputed when the blocks change.
   std::vector<double> gp_theta, gp_mean, gp_lo, gp_hi, obs_theta, obs_mi;
-  // The recording's disk (refresh_disk_use).
+  // What watch_session follows: the session's pace since this run of it began (a resumed
+  // session's earlier episodes ran at another time) and the recording's disk.
+  double run_started_at = -1;
+  int episodes_before_run = 0;
   SessionDiskUse disk;
   double disk_read_at = -1e9;
   bool disk_low_logged = false;
@@ -27,13 +30,15 @@ struct Dashboard {
 
 enum class DashboardAction { kNone, kPause, kResume, kAbort };
 
-// Reads the recording's disk every 2 s (now in seconds), whether the window shows or not: the
-// moment it runs low is logged, since the experimenter may not be looking.
-void refresh_disk_use(Dashboard& dash, const std::string& recording, const std::string& task,
-                      const LiveView& view, double now);
+// Follows the running session every frame (now in seconds), whether the window shows or not:
+// its pace, and every 2 s the recording's disk; the moment the disk runs low is logged, since the
+// experimenter may not be looking.
+void watch_session(Dashboard& dash, const std::string& recording, const std::string& task,
+                   const LiveView& view, double now);
 // Refreshes the cached blocks from the link and draws the window.
 DashboardAction draw_dashboard(Dashboard& dash, const SessionLink& link, const LiveView& view,
-                               const FrameStats& frames, const std::string& recording, bool paused);
+                               const FrameStats& frames, const std::string& recording, bool paused,
+                               double now);
 
 // The GP posterior of the latest phase-B optimizer over a 1-D space, told the newest score:
 // fills the gp_* and obs_* curves (cleared when there is no phase-B block yet or the space is not

@@ -366,9 +366,9 @@ int run_study_app(const StudyAppOptions& o) {
         last_block_posted = view.progress.block;
       }
       if (webcam && dash.visible) draw_camera_panel(*webcam, *running->session);
-      refresh_disk_use(dash, running->path, running->session->setup().config.task, view, seconds());
+      watch_session(dash, running->path, running->session->setup().config.task, view, seconds());
       switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
-                             running->paused)) {
+                             running->paused, seconds())) {
         case DashboardAction::kPause:
         case DashboardAction::kResume:
           running->paused = !running->paused;

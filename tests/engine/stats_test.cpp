@@ -41,6 +41,12 @@ TEST(Stats, EvenOddMeansSplitAlternately) {
   EXPECT_FALSE(even_odd_means({}).has_value());
 }
 
+TEST(Stats, SecondsToGoFollowTheSessionsPace) {
+  EXPECT_FALSE(seconds_to_go(30, 2, 100).has_value());  // too early to say
+  EXPECT_DOUBLE_EQ(*seconds_to_go(60, 4, 10), 150.0);   // 15 s an episode
+  EXPECT_DOUBLE_EQ(*seconds_to_go(60, 4, 0), 0.0);
+}
+
 TEST(Stats, SpearmanUndefinedCases) {
   EXPECT_TRUE(std::isnan(spearman({1}, {1})));
   EXPECT_TRUE(std::isnan(spearman({1, 2}, {1, 2, 3})));
