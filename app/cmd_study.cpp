@@ -24,8 +24,8 @@ Subcommand add_study_command(CLI::App& app) {
   auto* s = sub->add_option("--seed", *seed, "Session seed (default: the participant number)")
                 ->check(kUnsigned64);
   sub->add_option("--device", o->device,
-                  "Input: mouse (cursor), webcam or keyboard (lander), or sim")
-      ->check(CLI::IsMember({"mouse", "keyboard", "webcam", "sim"}));
+                  "Input: mouse (cursor), webcam or keyboard (lander), udp (either), or sim")
+      ->check(CLI::IsMember({"mouse", "keyboard", "webcam", "udp", "sim"}));
   sub->add_option("--drive", o->device,
                   "sim: a simulated participant drives the whole flow (same as --device sim)")
       ->check(CLI::IsMember({"sim"}));
@@ -38,6 +38,10 @@ Subcommand add_study_command(CLI::App& app) {
                 "Webcam: keep the camera's frames beside the recording (RECORDING.camera-N.avi)");
   sub->add_flag("--full-models", o->full_models,
                 "Webcam: MediaPipe's full hand models instead of the lite ones");
+  sub->add_option("--udp-host", o->udp_host,
+                  "Udp: the address to listen on (default 127.0.0.1; 0.0.0.0 takes the network)");
+  sub->add_option("--udp-port", o->udp_port, "Udp: the port to listen on (default 9870)")
+      ->check(CLI::Range(1, 65535));
   sub->add_option("--user", o->user, "Simulated user profile with --drive sim (see mimi sim)");
   sub->add_option("--user-intuitive-angle", o->intuitive_angle,
                   "Cursor: the simulated user's intuitive rotation");

@@ -138,6 +138,11 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
               waits.empty() ? 0.0 : 1000 * percentile(waits, 0.95));
   ImGui::Text("Display: %.0f FPS, frame p99 %.1f ms, max %.1f ms", frames.fps(),
               frames.percentile_ms(0.99), frames.max_ms());
+  if (!d.input_status.empty()) {
+    if (d.input_warning) ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
+    ImGui::TextWrapped("%s", d.input_status.c_str());
+    if (d.input_warning) ImGui::PopStyleColor();
+  }
   draw_disk_use(d.disk);
 
   if (view.ended) {

@@ -26,6 +26,9 @@ struct Dashboard {
   SessionDiskUse disk;
   double disk_read_at = -1e9;
   bool disk_low_logged = false;
+  // A line on the input device, when it has one to say (the udp stream), in amber if warning.
+  std::string input_status;
+  bool input_warning = false;
 };
 
 enum class DashboardAction { kNone, kPause, kResume, kAbort };

@@ -55,6 +55,13 @@ std::string device_instructions(const std::string& task, const std::string& devi
     return "Hold the keys A/D, S/W, J/L and K/I (four pairs) to control the lander. Which key does "
            "what is "
            "not fixed: it changes from block to block, and the system learns from how you play.";
+  if (device == "udp")
+    return std::string(task == "lander" ? "Control the lander"
+                                        : "Steer the white dot to the green target") +
+           " with your device. How your commands move it changes from block to block, and the "
+           "system "
+           "learns from how you " +
+           (task == "lander" ? "play." : "move.");
   if (task == "lander")
     return "Control the lander with your hand. How your hand moves the lander changes from block "
            "to block, "

@@ -19,6 +19,7 @@ std::string device_label(const std::string& device) {
   if (device == "mouse") return "Mouse (direction from the window centre)";
   if (device == "keyboard") return "Keyboard (A/D, S/W, J/L, K/I)";
   if (device == "webcam") return "Webcam (hand gestures: thumb-to-fingertip distances)";
+  if (device == "udp") return "Network stream (UDP: commands sent by another program)";
   return "Simulated user (no person needed)";
 }
 
@@ -37,8 +38,8 @@ void label(const char* text) {
 }  // namespace
 
 std::vector<std::string> devices_for(const std::string& task) {
-  if (task == "lander") return {"webcam", "keyboard", "sim"};
-  return {"mouse", "sim"};
+  if (task == "lander") return {"webcam", "keyboard", "udp", "sim"};
+  return {"mouse", "udp", "sim"};
 }
 
 std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir) {
@@ -105,7 +106,11 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
                      "Set up the session, then press Start. F2 shows the experimenter "
                      "dashboard, F11 toggles fullscreen.");
   ImGui::Dummy(ImVec2(0, 8));
-  ImGui::BeginChild("##fields", ImVec2(width, form.device == "webcam" ? 410 : 330), true);
+  ImGui::BeginChild("##fields",
+                    ImVec2(width, form.device == "webcam" ? 410
+                                  : form.device == "udp"  ? 370
+                                                          : 330),
+                    true);
   ImGui::PushItemWidth(-1);
   label("Participant ID");
   ImGui::InputInt("##participant", &form.participant);
@@ -150,6 +155,20 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     ImGui::SameLine();
     ImGui::Checkbox("keep camera video", &form.save_camera_video);
   }
+  if (form.device == "udp") {
+    label("Listen on");
+    ImGui::SetNextItemWidth(200);
+    ImGui::InputText("##udp_host", form.udp_host.data(), form.udp_host.size());
+    ImGui::SameLine();
+    ImGui::TextUnformatted("port");
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(160);
+    ImGui::InputInt("##udp_port", &form.udp_port);
+    ImGui::SameLine();
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s",
+                       form.task == "cursor" ? "a datagram a command: \"0.3 -0.8\""
+                                             : "a datagram a command: \"0.3 -0.8 0 1\"");
+  }
   // The order: filled in from the participant number, can be overridden.
   std::string config_error;
   StudyConfig config;
@@ -193,6 +212,8 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   if (problem.empty() && form.seed < -1) problem = "The seed must be -1 or a non-negative number.";
   if (problem.empty() && form.device == "webcam" && text_of(form.camera).empty())
     problem = "Name the camera: an index such as 0, or a video file.";
+  if (problem.empty() && form.device == "udp" && (form.udp_port < 1 || form.udp_port > 65535))
+    problem = "The UDP port must be between 1 and 65535.";
   ImGui::Dummy(ImVec2(0, 6));
   if (!problem.empty()) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", problem.c_str());
   if (!form.message.empty())

@@ -24,11 +24,13 @@ std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir);
 struct SetupForm {
   int participant = 0;
   std::string task = "cursor";
-  std::string device = "mouse";       // mouse | keyboard | webcam | sim
+  std::string device = "mouse";       // mouse | keyboard | webcam | udp | sim
   std::array<char, 512> camera{'0'};  // webcam: a camera index, or a video file
   int camera_size = 0;                // webcam: an index into kCameraSizes
   bool full_models = false;        // webcam: MediaPipe's full hand models instead of the lite ones
   bool save_camera_video = false;  // webcam: keep the camera's frames beside the recording
+  std::array<char, 64> udp_host{'1', '2', '7', '.', '0', '.', '0', '.', '1'};  // udp: listen here
+  int udp_port = 9870;
   std::string order = "participant";    // participant | AB | BA
   std::array<char, 512> config_path{};  // empty: the task's default protocol
   std::array<char, 512> data_dir{};

@@ -20,6 +20,7 @@
 #include "app/gui/webcam_input.h"
 #include "app/session_files.h"
 #include "engine/study_session.h"
+#include "engine/udp_command_stream.h"
 
 namespace mimi {
 
@@ -48,6 +49,9 @@ struct RunningSession {
   LatestCommandSource* feed =
       nullptr;  // the device the render loop feeds; null for a simulated user
   std::unique_ptr<WebcamInput> webcam;  // with the webcam device; feeds `feed` from its own threads
+  std::unique_ptr<UdpCommandStream> udp;  // with the udp device; feeds `feed` from its thread
+  bool stream_lost = false;               // udp: silent during an episode (watch_stream)
+  bool stream_ignored_reported = false;
   std::unique_ptr<SessionLink> link;
   std::unique_ptr<StudySession> session;
   std::thread runner;
@@ -56,7 +60,8 @@ struct RunningSession {
 
   ~RunningSession() { stop(); }
   void stop() {
-    webcam.reset();  // the tracker's threads write into feed: they stop first
+    webcam.reset();  // the tracker's and the stream's threads write into feed: they stop first
+    udp.reset();
     if (!runner.joinable()) return;
     session->request_abort();
     link->abort();
@@ -100,6 +105,22 @@ WebcamSettings webcam_settings(const SetupForm& form) {
   return w;
 }
 
+UdpStreamSettings udp_settings(const SetupForm& form) {
+  UdpStreamSettings s;
+  s.host = std::string(form.udp_host.data(), strnlen(form.udp_host.data(), form.udp_host.size()));
+  s.port = form.udp_port;
+  return s;
+}
+
+// Listens for the stream's commands; before the recording is made, so that an address in use
+// leaves nothing behind.
+std::unique_ptr<UdpCommandStream> open_stream(const UdpStreamSettings& s, int dim,
+                                              LatestCommandSource& feed) {
+  auto stream = std::make_unique<UdpCommandStream>(s, dim, feed);
+  spdlog::info("listening for commands ({} numbers a datagram) on UDP {}", dim, stream->address());
+  return stream;
+}
+
 std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppOptions& o) {
   auto r = std::make_unique<RunningSession>();
   SessionSetup setup;
@@ -131,9 +152,12 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   } else {
     setup.source = device_source_description(form.device, form.task == "cursor" ? 2 : 4);
     if (form.device == "webcam") setup.source.update(webcam_settings(form).to_json());
+    if (form.device == "udp") setup.source.update(udp_settings(form).to_json());
   }
   r->source = source_from(setup.source);
   r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
+  if (form.device == "udp")
+    r->udp = open_stream(udp_settings(form), setup.source["dim"].get<int>(), *r->feed);
   if (form.device == "webcam") {
     r->webcam = std::make_unique<WebcamInput>(webcam_settings(form), *r->feed,
                                               r->path);  // models and camera, or throws
@@ -158,6 +182,9 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
   r->source = source_from(s.source);
   r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
   r->device = r->feed ? r->feed->name() : "sim";
+  if (r->device == "udp")
+    r->udp = open_stream(UdpStreamSettings::from_json(s.source), s.source.at("dim").get<int>(),
+                         *r->feed);
   r->log = std::make_unique<SessionLog>(path);
   r->session = StudySession::resume(path, *r->source);
   warn_if_disk_is_nearly_full(
@@ -173,6 +200,37 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
   spdlog::info("resuming {} (participant {}, task {})", path, s.participant, s.task);
   start_runner(*r);
   return r;
+}
+
+// Follows the udp stream each frame: records the first datagram it could not read, and when it
+// falls silent during an episode (no command for over a second, or none yet) and comes back; and
+// says so on the dashboard.
+void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
+  const UdpStreamStatus s = r.udp->status();
+  if (s.ignored > 0 && !r.stream_ignored_reported) {
+    spdlog::warn("UDP {}: {} (such datagrams are ignored)", r.udp->address(), s.last_problem);
+    r.session->post_event("stream_ignored", nlohmann::json({{"problem", s.last_problem}}).dump());
+    r.stream_ignored_reported = true;
+  }
+  const bool silent = s.seconds_since_last < 0 || s.seconds_since_last > 1.0;
+  const bool in_episode =
+      view.started && !view.ended && !r.paused && view.progress.stage == SessionStage::kEpisode;
+  if (silent && in_episode && !r.stream_lost) {
+    spdlog::warn("UDP {}: {}", r.udp->address(),
+                 s.received ? "no command for over a second" : "no command yet");
+    r.session->post_event("stream_lost", nlohmann::json({{"received", s.received}}).dump());
+    r.stream_lost = true;
+  } else if (r.stream_lost && !silent) {
+    spdlog::info("UDP {}: commands again", r.udp->address());
+    r.session->post_event("stream_found", nlohmann::json({{"received", s.received}}).dump());
+    r.stream_lost = false;
+  }
+  dash.input_warning = r.stream_lost;
+  dash.input_status = fmt::format(
+      "Commands: UDP {}, {} received{}", r.udp->address(), s.received,
+      s.received ? fmt::format(", the last {:.0f} ms ago", 1000 * s.seconds_since_last) : "");
+  if (s.ignored)
+    dash.input_status += fmt::format("; {} ignored, the last: {}", s.ignored, s.last_problem);
 }
 
 // The mouse command of DESIGN.md: the unit vector from the window centre to the pointer, y up.
@@ -255,6 +313,8 @@ int run_study_app(const StudyAppOptions& o) {
       form.camera_size = i;
   form.full_models = o.full_models;
   form.save_camera_video = o.save_camera_video;
+  std::snprintf(form.udp_host.data(), form.udp_host.size(), "%s", o.udp_host.c_str());
+  form.udp_port = o.udp_port;
   if (o.after_frames < 1) throw UsageError("--after-frames must be at least 1");
 
   GuiWindow window("MIMI Studio", o.width, o.height);
@@ -309,6 +369,8 @@ int run_study_app(const StudyAppOptions& o) {
       if (webcam) {
         webcam->poll(*running->session);
         running->paused = running->session->paused();  // a failed camera pauses the session
+      } else if (running->udp) {
+        watch_stream(*running, view, dash);
       } else if (running->feed) {
         running->feed->set(running->device == "keyboard" ? keyboard_command()
                                                          : mouse_command(window));

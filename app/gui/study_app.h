@@ -16,12 +16,14 @@ struct StudyAppOptions {
   std::string data_dir = "data";
   std::optional<int> participant;
   std::optional<std::uint64_t> seed;  // default: the participant number
-  std::string device;        // mouse | keyboard | webcam | sim; empty: the task's first device
+  std::string device;  // mouse | keyboard | webcam | udp | sim; empty: the task's first device
   std::string camera = "0";  // webcam: a camera index or a video file
   std::string camera_size = "640x480";
-  bool full_models = false;        // webcam: MediaPipe's full hand models
-  bool save_camera_video = false;  // webcam: keep the camera's frames beside the recording
-  std::string user;                // the simulated user's profile with device sim
+  bool full_models = false;            // webcam: MediaPipe's full hand models
+  bool save_camera_video = false;      // webcam: keep the camera's frames beside the recording
+  std::string udp_host = "127.0.0.1";  // udp: the address to listen on for commands...
+  int udp_port = 9870;                 // ...and its port
+  std::string user;                    // the simulated user's profile with device sim
   double intuitive_angle = 0.0;
   bool start = false;      // skip the setup screen (device sim implies it)
   std::string resume;      // resume this recording at once

@@ -1,9 +1,14 @@
 // The desktop app end to end, under a private Xvfb: a session driven by a simulated participant,
 // a screenshot of every screen checked for what it must show, and the real X pointer steering
 // the cursor through a rotated interface.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -312,6 +317,112 @@ TEST(StudyGui, RealPointerSteersTheCursorThroughTheRotation) {
   EXPECT_EQ(r.session().status, "aborted");
 }
 
+// A free UDP port on the loopback (bound and let go: the app takes it a moment later).
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+  socklen_t len = sizeof addr;
+  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), len);
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  ::close(fd);
+  return ntohs(addr.sin_port);
+}
+
+// Sends text to 127.0.0.1:port.
+void send_udp(int port, const std::string& text) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(port));
+  inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+  ::sendto(fd, text.data(), text.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  ::close(fd);
+}
+
+TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_udp");
+  const std::string config =
+      write_short_config(dir, R"(, "practice_episodes": 1, "practice_params": [1.5707963267948966],
+    "step_period_ms": 4)");
+  const auto data = dir / "data";
+  const int port = free_udp_port();
+  BackgroundStudy app(display, dir,
+                      "--start --device udp --udp-port " + std::to_string(port) + " --config " +
+                          config + " --data-dir " + data.string());
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 640 400")) << app.output();
+  // Another program streams "right" every 2 ms, after one datagram that is not a command.
+  std::atomic<bool> stop{false};
+  std::thread sender([&] {
+    send_udp(port, "left\n");
+    while (!stop) {
+      send_udp(port, "1 0");
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(app.xdotool("key space"), 0);
+  const std::string recording = wait_for_committed_episode(data);
+  stop = true;
+  sender.join();
+  EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
+  ASSERT_FALSE(recording.empty()) << app.output();
+  const Recorder r = Recorder::open(recording);
+  EXPECT_EQ(r.session().source["device"], "udp");
+  EXPECT_EQ(r.session().source["udp_port"], port);
+  const EpisodeRecord e = r.episodes(r.blocks()[0].id, true).at(0);
+  ASSERT_GT(e.steps.size(), 20u);
+  long last_datagram = 0;
+  for (const StepRecord& s : e.steps) {
+    EXPECT_NEAR(s.command[0], 1.0, 1e-12);
+    EXPECT_NEAR(s.command[1], 0.0, 1e-12);
+    EXPECT_NEAR(s.action[1], 1.0, 1e-9);  // rotated a quarter turn: straight up
+    const long datagram = s.device.at("datagram").get<long>();
+    EXPECT_GE(datagram, last_datagram);  // the newest command each step, never an older one
+    last_datagram = datagram;
+  }
+  EXPECT_GT(last_datagram, 1);
+  EXPECT_GT(e.final_state[1], 0.95);
+  const auto events = r.events();
+  EXPECT_NE(std::find(events.begin(), events.end(),
+                      std::pair<std::string, std::string>(
+                          "stream_ignored", R"({"problem":"'left' is not 2 numbers"})")),
+            events.end());
+  EXPECT_NE(app.output().find("listening for commands (2 numbers a datagram) on UDP 127.0.0.1:" +
+                              std::to_string(port)),
+            std::string::npos)
+      << app.output();
+}
+
+TEST(StudyGui, AUdpPortInUseIsOneLineAndStatusTwoAndRecordsNothing) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_udp_busy");
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);  // another program has the port
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+  socklen_t len = sizeof addr;
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), len), 0);
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  const std::string port = std::to_string(ntohs(addr.sin_port));
+  const auto r = run_mimi("study --start --device udp --udp-port " + port + " --data-dir " +
+                              (dir / "data").string() + " --config " + write_short_config(dir),
+                          display.env());
+  ::close(fd);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(
+      r.err.find("cannot listen for commands on 127.0.0.1:" + port + ": Address already in use"),
+      std::string::npos)
+      << r.err;
+  std::error_code ec;
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "data", ec)) << "a recording was left behind";
+}
+
 TEST(StudyGui, WebcamHandDrivesTheLanderAndIsRecorded) {
   SKIP_WITHOUT_HAND_DATA();
   VirtualDisplay display;
@@ -445,7 +556,8 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
        {std::string("study --config ") + (dir / "missing.json").string(),
         std::string("study --device keyboard"),
         std::string("study --resume ") + (dir / "missing.sqlite").string(),
-        std::string("study --after-frames 0"),
+        std::string("study --after-frames 0"), std::string("study --device udp --udp-port 0"),
+        std::string("study --task lander --device udp --udp-port 70000"),
         std::string("replay ") + (dir / "missing.sqlite").string()}) {
     const auto r = run_mimi(args, "DISPLAY= ");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;

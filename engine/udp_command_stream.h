@@ -1,0 +1,69 @@
+// Commands streamed by another program over UDP: a BCI decoder, an eye tracker, a lab's own
+// script. Each datagram carries one command: its numbers as text, separated by spaces or commas
+// ("0.31 -0.82"), or a JSON array ("[0.31, -0.82]"). The newest command holds until the next one
+// comes, as the mouse's does between two steps; each step records which datagram it used
+// ({"datagram": N}, numbered from 1), so an analysis can tell a fresh command from a held one.
+// A datagram that is not a command of the task's size is ignored and counted, never applied.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "engine/command_source.h"
+
+namespace mimi {
+
+struct UdpStreamSettings {
+  std::string host = "127.0.0.1";  // the address to listen on; 0.0.0.0 takes the lab's network
+  int port = 9870;                 // 0: any free port (tests)
+
+  // {"udp_host", "udp_port"}: stored in the session's source description, for resuming.
+  nlohmann::json to_json() const;
+  static UdpStreamSettings from_json(const nlohmann::json& source);
+};
+
+// The numbers of one datagram, or nullopt when it is not dim finite numbers.
+std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, int dim);
+
+struct UdpStreamStatus {
+  long received = 0;               // datagrams applied as commands
+  long ignored = 0;                // datagrams that were not a command
+  std::string last_problem;        // why the latest ignored one was, with its text (shortened)
+  double seconds_since_last = -1;  // since the latest applied command; -1 before the first
+};
+
+class UdpCommandStream {
+ public:
+  // Listens on settings' address and feeds every command of size dim into feed from its own
+  // thread. Throws std::runtime_error naming the address when it cannot listen there.
+  UdpCommandStream(const UdpStreamSettings& settings, int dim, LatestCommandSource& feed);
+  ~UdpCommandStream();  // stops the thread
+  UdpCommandStream(const UdpCommandStream&) = delete;
+  UdpCommandStream& operator=(const UdpCommandStream&) = delete;
+
+  int port() const { return port_; }  // the port listened on (what port 0 became)
+  std::string address() const;        // "127.0.0.1:9870"
+  UdpStreamStatus status() const;
+
+ private:
+  void receive_loop();
+
+  using Clock = std::chrono::steady_clock;
+  std::string host_;
+  int port_ = 0;
+  int dim_;
+  int socket_ = -1;
+  LatestCommandSource& feed_;
+  std::atomic<bool> stop_{false};
+  mutable std::mutex mutex_;
+  UdpStreamStatus status_;
+  Clock::time_point last_at_;
+  std::thread thread_;
+};
+
+}  // namespace mimi

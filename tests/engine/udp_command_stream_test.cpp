@@ -1,0 +1,117 @@
+#include "engine/udp_command_stream.h"
+
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "engine/interface.h"
+#include "engine/task.h"
+
+namespace mimi {
+namespace {
+
+TEST(UdpCommandDatagram, ParsesTextAndJsonCommandsOfTheTasksSize) {
+  EXPECT_EQ(*parse_command_datagram("0.5 -0.25", 2), Eigen::Vector2d(0.5, -0.25));
+  EXPECT_EQ(*parse_command_datagram(" 1,2 , 3\t4\n", 4), Eigen::Vector4d(1, 2, 3, 4));
+  EXPECT_EQ(*parse_command_datagram("[0.5, -2e-1]", 2), Eigen::Vector2d(0.5, -0.2));
+  EXPECT_EQ(*parse_command_datagram("1e3 -0", 2), Eigen::Vector2d(1000, 0));
+  for (const char* bad : {"", "0.5", "0.5 0.5 0.5", "0.5 x", "0.5x 1", "nan 1", "1 inf",
+                          "[1, \"2\"]", "[1, 2", "{\"x\": 1}", "1 2 # comment"})
+    EXPECT_FALSE(parse_command_datagram(bad, 2).has_value()) << bad;
+  EXPECT_FALSE(parse_command_datagram(std::string("1 \0 2", 5), 2).has_value());
+}
+
+struct Sender {
+  int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in to{};
+  explicit Sender(int port) {
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(port));
+    inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+  }
+  ~Sender() { ::close(fd); }
+  void send(const std::string& text) const {
+    ::sendto(fd, text.data(), text.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  }
+};
+
+// Waits (at most 5 s) until the stream has taken `received` commands and ignored `ignored`.
+bool wait_for(const UdpCommandStream& s, long received, long ignored) {
+  for (int i = 0; i < 500; ++i) {
+    const UdpStreamStatus st = s.status();
+    if (st.received == received && st.ignored == ignored) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+TEST(UdpCommandStream, FeedsTheNewestCommandAndCountsWhatItIgnores) {
+  LatestCommandSource feed("udp", 2);
+  UdpStreamSettings settings;
+  settings.port = 0;
+  UdpCommandStream stream(settings, 2, feed);
+  ASSERT_GT(stream.port(), 0);
+  EXPECT_EQ(stream.address(), "127.0.0.1:" + std::to_string(stream.port()));
+  EXPECT_EQ(stream.status().seconds_since_last, -1);
+
+  const Sender sender(stream.port());
+  const std::unique_ptr<Task> cursor = make_task("cursor");
+  const Task& task = *cursor;
+  const RotationInterface iface;
+  sender.send("0.6 0.8");
+  ASSERT_TRUE(wait_for(stream, 1, 0));
+  EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(0.6, 0.8));
+  EXPECT_EQ(feed.device_reading(), nlohmann::json({{"datagram", 1}}));
+  EXPECT_GE(stream.status().seconds_since_last, 0);
+
+  sender.send("0.6 0.8 1.0");  // the lander's size, not the cursor's
+  sender.send(std::string(5000, '1'));
+  sender.send("[-1, 0]");
+  ASSERT_TRUE(wait_for(stream, 2, 2));
+  EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(-1, 0));
+  EXPECT_EQ(feed.device_reading(), nlohmann::json({{"datagram", 2}}));
+  EXPECT_NE(stream.status().last_problem.find("over 4096 bytes is not a command"),
+            std::string::npos);
+  sender.send("left\n");
+  ASSERT_TRUE(wait_for(stream, 2, 3));
+  EXPECT_EQ(stream.status().last_problem, "'left' is not 2 numbers");
+  EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(-1, 0));  // the last command holds
+}
+
+TEST(UdpCommandStream, AnAddressItCannotListenOnIsOneClearError) {
+  LatestCommandSource feed("udp", 2);
+  UdpStreamSettings settings;
+  settings.port = 0;
+  const UdpCommandStream first(settings, 2, feed);
+  settings.port = first.port();
+  try {
+    const UdpCommandStream second(settings, 2, feed);  // another session has the port
+    FAIL() << "a second stream listened on the same port";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cannot listen for commands on " + first.address() + ": Address already in use");
+  }
+  settings.host = "lab-pc";
+  EXPECT_THROW(UdpCommandStream(settings, 2, feed), std::runtime_error);
+  settings.host = "127.0.0.1";
+  settings.port = 70000;
+  EXPECT_THROW(UdpCommandStream(settings, 2, feed), std::runtime_error);
+}
+
+TEST(UdpCommandStream, SettingsRoundTripThroughTheSourceDescription) {
+  UdpStreamSettings s;
+  s.host = "0.0.0.0";
+  s.port = 12345;
+  const UdpStreamSettings back = UdpStreamSettings::from_json(s.to_json());
+  EXPECT_EQ(back.host, "0.0.0.0");
+  EXPECT_EQ(back.port, 12345);
+  EXPECT_EQ(UdpStreamSettings::from_json(nlohmann::json::object()).port, 9870);
+}
+
+}  // namespace
+}  // namespace mimi
