@@ -127,7 +127,9 @@ void UdpCommandStream::receive_loop() {
     }
     ++status_.received;
     last_at_ = Clock::now();
-    feed_.set(*command, {{"datagram", status_.received}});
+    const double unix_now =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    feed_.set(*command, {{"datagram", status_.received}, {"received_at", unix_now}});
   }
 }
 

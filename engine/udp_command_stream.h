@@ -1,8 +1,9 @@
 // Commands streamed by another program over UDP: a BCI decoder, an eye tracker, a lab's own
 // script. Each datagram carries one command: its numbers as text, separated by spaces or commas
 // ("0.31 -0.82"), or a JSON array ("[0.31, -0.82]"). The newest command holds until the next one
-// comes, as the mouse's does between two steps; each step records which datagram it used
-// ({"datagram": N}, numbered from 1), so an analysis can tell a fresh command from a held one.
+// comes, as the mouse's does between two steps; each step records which datagram it used and when
+// that came ({"datagram": N, "received_at": Unix seconds}, N from 1), so an analysis can tell a
+// fresh command from a held one and measure the command's age (the step's wall_time minus it).
 // A datagram that is not a command of the task's size is ignored and counted, never applied.
 #pragma once
 

@@ -66,7 +66,10 @@ TEST(UdpCommandStream, FeedsTheNewestCommandAndCountsWhatItIgnores) {
   sender.send("0.6 0.8");
   ASSERT_TRUE(wait_for(stream, 1, 0));
   EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(0.6, 0.8));
-  EXPECT_EQ(feed.device_reading(), nlohmann::json({{"datagram", 1}}));
+  EXPECT_EQ(feed.device_reading()["datagram"], 1);
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  EXPECT_NEAR(feed.device_reading()["received_at"].get<double>(), now, 5.0);
   EXPECT_GE(stream.status().seconds_since_last, 0);
 
   sender.send("0.6 0.8 1.0");  // the lander's size, not the cursor's
@@ -74,7 +77,7 @@ TEST(UdpCommandStream, FeedsTheNewestCommandAndCountsWhatItIgnores) {
   sender.send("[-1, 0]");
   ASSERT_TRUE(wait_for(stream, 2, 2));
   EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(-1, 0));
-  EXPECT_EQ(feed.device_reading(), nlohmann::json({{"datagram", 2}}));
+  EXPECT_EQ(feed.device_reading()["datagram"], 2);
   EXPECT_NE(stream.status().last_problem.find("over 4096 bytes is not a command"),
             std::string::npos);
   sender.send("left\n");

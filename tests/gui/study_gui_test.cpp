@@ -384,6 +384,9 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
     const long datagram = s.device.at("datagram").get<long>();
     EXPECT_GE(datagram, last_datagram);  // the newest command each step, never an older one
     last_datagram = datagram;
+    const double age = s.wall_time - s.device.at("received_at").get<double>();
+    EXPECT_GT(age, -0.01);  // one clock; the step reads just after its wall_time
+    EXPECT_LT(age, 1.0);    // sent every 2 ms
   }
   EXPECT_GT(last_datagram, 1);
   EXPECT_GT(e.final_state[1], 0.95);
