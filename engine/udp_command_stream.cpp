@@ -111,8 +111,14 @@ void UdpCommandStream::receive_loop() {
   pollfd fd{socket_, POLLIN, 0};
   while (!stop_) {
     if (::poll(&fd, 1, 50) <= 0) continue;  // wakes up to see stop_ (and after EINTR)
-    const ssize_t n = ::recv(socket_, buffer.data(), buffer.size(), MSG_TRUNC);
+    sockaddr_in from{};
+    socklen_t from_len = sizeof from;
+    const ssize_t n = ::recvfrom(socket_, buffer.data(), buffer.size(), MSG_TRUNC,
+                                 reinterpret_cast<sockaddr*>(&from), &from_len);
     if (n < 0) continue;
+    char ip[INET_ADDRSTRLEN] = "?";
+    inet_ntop(AF_INET, &from.sin_addr, ip, sizeof ip);
+    const std::string sender = std::string(ip) + ":" + std::to_string(ntohs(from.sin_port));
     const bool too_long = static_cast<std::size_t>(n) > buffer.size();
     const std::string text(buffer.data(), std::min(buffer.size(), static_cast<std::size_t>(n)));
     const std::optional<Eigen::VectorXd> command =
@@ -125,8 +131,21 @@ void UdpCommandStream::receive_loop() {
                    : fmt::format("'{}' is not {} numbers", shown(text), dim_);
       continue;
     }
+    const Clock::time_point now = Clock::now();
+    if (sender != status_.sender) {
+      // A sender may change its port (a restart, or a socket per datagram as a shell's
+      // /dev/udp), but one that comes back after another within a second means two programs
+      // stream at once and their commands interleave.
+      if (sender == previous_sender_ && now - previous_at_ < std::chrono::seconds(1)) {
+        ++status_.interleaved;
+        status_.interleaving = previous_sender_ + " and " + status_.sender;
+      }
+      previous_sender_ = status_.sender;
+      previous_at_ = last_at_;
+      status_.sender = sender;
+    }
     ++status_.received;
-    last_at_ = Clock::now();
+    last_at_ = now;
     const double unix_now =
         std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     feed_.set(*command, {{"datagram", status_.received}, {"received_at", unix_now}});

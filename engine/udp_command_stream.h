@@ -5,6 +5,8 @@
 // that came ({"datagram": N, "received_at": Unix seconds}, N from 1), so an analysis can tell a
 // fresh command from a held one and measure the command's age (the step's wall_time minus it).
 // A datagram that is not a command of the task's size is ignored and counted, never applied.
+// Two programs streaming at once (a decoder left running) are told apart by their ports and
+// reported, since their commands interleave.
 #pragma once
 
 #include <atomic>
@@ -35,6 +37,9 @@ struct UdpStreamStatus {
   long received = 0;               // datagrams applied as commands
   long ignored = 0;                // datagrams that were not a command
   std::string last_problem;        // why the latest ignored one was, with its text (shortened)
+  std::string sender;              // "ip:port" of the latest command's sender
+  long interleaved = 0;            // commands from a sender that came back after another
+  std::string interleaving;        // the two senders of the latest such, "ip:port and ip:port"
   double seconds_since_last = -1;  // since the latest applied command; -1 before the first
 };
 
@@ -64,6 +69,8 @@ class UdpCommandStream {
   mutable std::mutex mutex_;
   UdpStreamStatus status_;
   Clock::time_point last_at_;
+  std::string previous_sender_;  // the sender before the latest one, and its last command's time
+  Clock::time_point previous_at_;
   std::thread thread_;
 };
 

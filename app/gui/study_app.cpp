@@ -51,7 +51,7 @@ struct RunningSession {
   std::unique_ptr<WebcamInput> webcam;  // with the webcam device; feeds `feed` from its own threads
   std::unique_ptr<UdpCommandStream> udp;  // with the udp device; feeds `feed` from its thread
   bool stream_lost = false;               // udp: silent during an episode (watch_stream)
-  bool stream_ignored_reported = false;
+  bool stream_ignored_reported = false, stream_interleaving_reported = false;
   std::unique_ptr<SessionLink> link;
   std::unique_ptr<StudySession> session;
   std::thread runner;
@@ -202,15 +202,22 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
   return r;
 }
 
-// Follows the udp stream each frame: records the first datagram it could not read, and when it
-// falls silent during an episode (no command for over a second, or none yet) and comes back; and
-// says so on the dashboard.
+// Follows the udp stream each frame: records the first datagram it could not read, the first sign
+// of two programs streaming at once, and when it falls silent during an episode (no command for
+// over a second, or none yet) and comes back; and says so on the dashboard.
 void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
   const UdpStreamStatus s = r.udp->status();
   if (s.ignored > 0 && !r.stream_ignored_reported) {
     spdlog::warn("UDP {}: {} (such datagrams are ignored)", r.udp->address(), s.last_problem);
     r.session->post_event("stream_ignored", nlohmann::json({{"problem", s.last_problem}}).dump());
     r.stream_ignored_reported = true;
+  }
+  if (s.interleaved > 0 && !r.stream_interleaving_reported) {
+    spdlog::warn("UDP {}: two programs are sending commands at once ({}): stop one",
+                 r.udp->address(), s.interleaving);
+    r.session->post_event("stream_interleaved",
+                          nlohmann::json({{"senders", s.interleaving}}).dump());
+    r.stream_interleaving_reported = true;
   }
   const bool silent = s.seconds_since_last < 0 || s.seconds_since_last > 1.0;
   const bool in_episode =
@@ -225,12 +232,15 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
     r.session->post_event("stream_found", nlohmann::json({{"received", s.received}}).dump());
     r.stream_lost = false;
   }
-  dash.input_warning = r.stream_lost;
-  dash.input_status = fmt::format(
-      "Commands: UDP {}, {} received{}", r.udp->address(), s.received,
-      s.received ? fmt::format(", the last {:.0f} ms ago", 1000 * s.seconds_since_last) : "");
+  dash.input_warning = r.stream_lost || s.interleaved > 0;
+  dash.input_status = fmt::format("Commands: UDP {}, {} received{}", r.udp->address(), s.received,
+                                  s.received ? fmt::format(" (the last from {}, {:.0f} ms ago)",
+                                                           s.sender, 1000 * s.seconds_since_last)
+                                             : "");
   if (s.ignored)
     dash.input_status += fmt::format("; {} ignored, the last: {}", s.ignored, s.last_problem);
+  if (s.interleaved)
+    dash.input_status += fmt::format("; two programs are sending at once ({})", s.interleaving);
 }
 
 // The mouse command of DESIGN.md: the unit vector from the window centre to the pointer, y up.

@@ -38,6 +38,12 @@ struct Sender {
   void send(const std::string& text) const {
     ::sendto(fd, text.data(), text.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
   }
+  std::string address() const {  // "127.0.0.1:port", once it has sent
+    sockaddr_in self{};
+    socklen_t len = sizeof self;
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&self), &len);
+    return "127.0.0.1:" + std::to_string(ntohs(self.sin_port));
+  }
 };
 
 // Waits (at most 5 s) until the stream has taken `received` commands and ignored `ignored`.
@@ -84,6 +90,31 @@ TEST(UdpCommandStream, FeedsTheNewestCommandAndCountsWhatItIgnores) {
   ASSERT_TRUE(wait_for(stream, 2, 3));
   EXPECT_EQ(stream.status().last_problem, "'left' is not 2 numbers");
   EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(-1, 0));  // the last command holds
+}
+
+TEST(UdpCommandStream, TwoSendersAtOnceAreReportedAndANewPortAloneIsNot) {
+  LatestCommandSource feed("udp", 2);
+  UdpStreamSettings settings;
+  settings.port = 0;
+  UdpCommandStream stream(settings, 2, feed);
+  {
+    const Sender once(stream.port());  // a socket per datagram, as a shell's /dev/udp
+    once.send("1 0");
+    ASSERT_TRUE(wait_for(stream, 1, 0));
+  }
+  const Sender first(stream.port()), second(stream.port());
+  first.send("1 0");
+  ASSERT_TRUE(wait_for(stream, 2, 0));
+  EXPECT_EQ(stream.status().sender, first.address());
+  EXPECT_EQ(stream.status().interleaved, 0);
+  second.send("0 1");  // a restarted decoder, so far
+  ASSERT_TRUE(wait_for(stream, 3, 0));
+  EXPECT_EQ(stream.status().interleaved, 0);
+  first.send("1 0");  // the first comes back: two programs stream at once
+  ASSERT_TRUE(wait_for(stream, 4, 0));
+  EXPECT_EQ(stream.status().interleaved, 1);
+  EXPECT_EQ(stream.status().interleaving, first.address() + " and " + second.address());
+  EXPECT_EQ(feed.command(*make_task("cursor"), RotationInterface()), Eigen::Vector2d(1, 0));
 }
 
 TEST(UdpCommandStream, AnAddressItCannotListenOnIsOneClearError) {

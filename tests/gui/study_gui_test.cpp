@@ -355,6 +355,8 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
                       "--start --device udp --udp-port " + std::to_string(port) + " --config " +
                           config + " --data-dir " + data.string());
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 640 400")) << app.output();
+  for (int i = 0; i < 100 && app.output().find("listening for commands") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   // Another program streams "right" every 2 ms, after one datagram that is not a command.
   std::atomic<bool> stop{false};
   std::thread sender([&] {
@@ -369,6 +371,21 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   const std::string recording = wait_for_committed_episode(data);
   stop = true;
   sender.join();
+  // Then two programs stream at once, each from its own socket: their commands interleave.
+  {
+    const int a = ::socket(AF_INET, SOCK_DGRAM, 0), b = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(port));
+    inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+    for (int i = 0; i < 20; ++i) {
+      ::sendto(i % 2 ? a : b, "1 0", 3, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ::close(a);
+    ::close(b);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
   ASSERT_FALSE(recording.empty()) << app.output();
   const Recorder r = Recorder::open(recording);
@@ -395,6 +412,14 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
                       std::pair<std::string, std::string>(
                           "stream_ignored", R"({"problem":"'left' is not 2 numbers"})")),
             events.end());
+  // A socket per datagram (the sender above) is not two programs; the two at the end are.
+  const auto interleaved = std::find_if(
+      events.begin(), events.end(), [](const auto& e) { return e.first == "stream_interleaved"; });
+  ASSERT_NE(interleaved, events.end());
+  EXPECT_EQ(std::count_if(events.begin(), events.end(),
+                          [](const auto& e) { return e.first == "stream_interleaved"; }),
+            1);
+  EXPECT_NE(app.output().find("two programs are sending commands at once"), std::string::npos);
   EXPECT_NE(app.output().find("listening for commands (2 numbers a datagram) on UDP 127.0.0.1:" +
                               std::to_string(port)),
             std::string::npos)
