@@ -101,8 +101,9 @@ std::string UdpCommandStream::address() const {
 UdpStreamStatus UdpCommandStream::status() const {
   std::lock_guard lock(mutex_);
   UdpStreamStatus s = status_;
-  if (s.received > 0)
-    s.seconds_since_last = std::chrono::duration<double>(Clock::now() - last_at_).count();
+  const Clock::time_point now = Clock::now();
+  if (s.received > 0) s.seconds_since_last = std::chrono::duration<double>(now - last_at_).count();
+  if (now - window_start_ > std::chrono::seconds(2)) s.per_second = 0;  // the stream went quiet
   return s;
 }
 
@@ -146,6 +147,13 @@ void UdpCommandStream::receive_loop() {
     }
     ++status_.received;
     last_at_ = now;
+    if (status_.received == 1) window_start_ = now, window_count_ = 1;
+    if (const double window = std::chrono::duration<double>(now - window_start_).count();
+        window >= 1.0) {
+      status_.per_second = (status_.received - window_count_) / window;
+      window_start_ = now;
+      window_count_ = status_.received;
+    }
     const double unix_now =
         std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     feed_.set(*command, {{"datagram", status_.received}, {"received_at", unix_now}});

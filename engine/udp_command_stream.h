@@ -41,6 +41,7 @@ struct UdpStreamStatus {
   long interleaved = 0;            // commands from a sender that came back after another
   std::string interleaving;        // the two senders of the latest such, "ip:port and ip:port"
   double seconds_since_last = -1;  // since the latest applied command; -1 before the first
+  double per_second = 0;           // commands a second, over the last whole second or two
 };
 
 class UdpCommandStream {
@@ -71,6 +72,8 @@ class UdpCommandStream {
   Clock::time_point last_at_;
   std::string previous_sender_;  // the sender before the latest one, and its last command's time
   Clock::time_point previous_at_;
+  Clock::time_point window_start_;  // of the count behind per_second
+  long window_count_ = 0;
   std::thread thread_;
 };
 

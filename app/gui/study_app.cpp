@@ -233,10 +233,11 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
     r.stream_lost = false;
   }
   dash.input_warning = r.stream_lost || s.interleaved > 0;
-  dash.input_status = fmt::format("Commands: UDP {}, {} received{}", r.udp->address(), s.received,
-                                  s.received ? fmt::format(" (the last from {}, {:.0f} ms ago)",
-                                                           s.sender, 1000 * s.seconds_since_last)
-                                             : "");
+  dash.input_status =
+      fmt::format("Commands: UDP {}, {} received{}", r.udp->address(), s.received,
+                  s.received ? fmt::format(", {:.0f} a second (the last from {}, {:.0f} ms ago)",
+                                           s.per_second, s.sender, 1000 * s.seconds_since_last)
+                             : "");
   if (s.ignored)
     dash.input_status += fmt::format("; {} ignored, the last: {}", s.ignored, s.last_problem);
   if (s.interleaved)

@@ -117,6 +117,22 @@ TEST(UdpCommandStream, TwoSendersAtOnceAreReportedAndANewPortAloneIsNot) {
   EXPECT_EQ(feed.command(*make_task("cursor"), RotationInterface()), Eigen::Vector2d(1, 0));
 }
 
+TEST(UdpCommandStream, CountsCommandsASecond) {
+  LatestCommandSource feed("udp", 2);
+  UdpStreamSettings settings;
+  settings.port = 0;
+  UdpCommandStream stream(settings, 2, feed);
+  const Sender sender(stream.port());
+  for (int i = 0; i < 30; ++i) {  // 25 a second for 1.2 s
+    sender.send("1 0");
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  }
+  ASSERT_TRUE(wait_for(stream, 30, 0));
+  // Receive times, not send times: a slow machine bunches or spreads them, hence the wide bounds.
+  EXPECT_GT(stream.status().per_second, 5);
+  EXPECT_LT(stream.status().per_second, 50);
+}
+
 TEST(UdpCommandStream, AnAddressItCannotListenOnIsOneClearError) {
   LatestCommandSource feed("udp", 2);
   UdpStreamSettings settings;
