@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include "app/cli_util.h"
 
@@ -34,7 +35,14 @@ double session_mb(const std::string& task) {
   return task == "lander" ? 20.0 : 7.0;
 }
 double episode_mb(const std::string& task) {
-  return task == "lander" ? 20.0 / 235 : 7.0 / 360;
+  return session_mb(task) / (task == "lander" ? 235 : 360);
+}
+// The space a program may still write at path, in MB; nullopt when it cannot be read.
+std::optional<double> free_mb_at(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::space_info space = std::filesystem::space(path, ec);
+  if (ec) return std::nullopt;
+  return static_cast<double>(space.available) / 1e6;
 }
 }  // namespace
 
@@ -44,11 +52,9 @@ std::string low_space_warning(const std::string& dir, const std::string& task, b
   std::filesystem::path at = std::filesystem::absolute(dir, ec);
   while (!ec && !std::filesystem::exists(at, ec) && at.has_relative_path())
     at = at.parent_path();  // the folder is made when the session starts
-  const std::filesystem::space_info space = std::filesystem::space(at, ec);
-  if (ec) return "";
-  const double free_mb = static_cast<double>(space.available) / 1e6;
-  if (free_mb >= needed_mb) return "";
-  return fmt::format("only {:.1f} MB free for {}: a {} session records about {:.0f} MB{}", free_mb,
+  const std::optional<double> free_mb = ec ? std::nullopt : free_mb_at(at);
+  if (!free_mb || *free_mb >= needed_mb) return "";
+  return fmt::format("only {:.1f} MB free for {}: a {} session records about {:.0f} MB{}", *free_mb,
                      dir, task, session_mb(task),
                      camera_video ? ", and kept camera video about 1 MB a second" : "");
 }
@@ -82,8 +88,7 @@ SessionDiskUse session_disk_use(const std::string& recording, const std::string&
   const int left = std::max(0, episodes_total - episodes_done);
   use.remaining_mb = episode_mb(task) * left;
   if (episodes_done > 0) use.remaining_mb += video_mb / episodes_done * left;
-  const fs::space_info space = fs::space(path.parent_path(), ec);
-  if (!ec) use.free_mb = static_cast<double>(space.available) / 1e6;
+  use.free_mb = free_mb_at(path.parent_path()).value_or(-1);
   return use;
 }
 

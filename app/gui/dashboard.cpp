@@ -34,9 +34,9 @@ void draw_disk_use(const SessionDiskUse& u) {
     ImGui::TextColored(ImColor(gui_colors::kWarn), "Disk: free space unknown");
     return;
   }
-  std::string text =
-      size_text(u.free_mb) + " free; the session has written " + size_text(u.written_mb);
-  if (u.remaining_mb >= 0) text += ", about " + size_text(u.remaining_mb) + " to come";
+  const std::string text = size_text(u.free_mb) + " free; the session has written " +
+                           size_text(u.written_mb) + ", about " + size_text(u.remaining_mb) +
+                           " to come";
   if (!u.low()) {
     ImGui::TextWrapped("Disk: %s", text.c_str());
     return;

@@ -1,16 +1,13 @@
 #include "engine/udp_command_stream.h"
 
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <thread>
 
 #include "engine/interface.h"
 #include "engine/task.h"
+#include "support/loopback_udp.h"
 
 namespace mimi {
 namespace {
@@ -26,25 +23,7 @@ TEST(UdpCommandDatagram, ParsesTextAndJsonCommandsOfTheTasksSize) {
   EXPECT_FALSE(parse_command_datagram(std::string("1 \0 2", 5), 2).has_value());
 }
 
-struct Sender {
-  int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in to{};
-  explicit Sender(int port) {
-    to.sin_family = AF_INET;
-    to.sin_port = htons(static_cast<std::uint16_t>(port));
-    inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
-  }
-  ~Sender() { ::close(fd); }
-  void send(const std::string& text) const {
-    ::sendto(fd, text.data(), text.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
-  }
-  std::string address() const {  // "127.0.0.1:port", once it has sent
-    sockaddr_in self{};
-    socklen_t len = sizeof self;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&self), &len);
-    return "127.0.0.1:" + std::to_string(ntohs(self.sin_port));
-  }
-};
+using testing::LoopbackUdpSocket;
 
 // Waits (at most 5 s) until the stream has taken `received` commands and ignored `ignored`.
 bool wait_for(const UdpCommandStream& s, long received, long ignored) {
@@ -65,7 +44,7 @@ TEST(UdpCommandStream, FeedsTheNewestCommandAndCountsWhatItIgnores) {
   EXPECT_EQ(stream.address(), "127.0.0.1:" + std::to_string(stream.port()));
   EXPECT_EQ(stream.status().seconds_since_last, -1);
 
-  const Sender sender(stream.port());
+  const LoopbackUdpSocket sender(stream.port());
   const std::unique_ptr<Task> cursor = make_task("cursor");
   const Task& task = *cursor;
   const RotationInterface iface;
@@ -98,11 +77,11 @@ TEST(UdpCommandStream, TwoSendersAtOnceAreReportedAndANewPortAloneIsNot) {
   settings.port = 0;
   UdpCommandStream stream(settings, 2, feed);
   {
-    const Sender once(stream.port());  // a socket per datagram, as a shell's /dev/udp
+    const LoopbackUdpSocket once(stream.port());  // a socket per datagram, as a shell's /dev/udp
     once.send("1 0");
     ASSERT_TRUE(wait_for(stream, 1, 0));
   }
-  const Sender first(stream.port()), second(stream.port());
+  const LoopbackUdpSocket first(stream.port()), second(stream.port());
   first.send("1 0");
   ASSERT_TRUE(wait_for(stream, 2, 0));
   EXPECT_EQ(stream.status().sender, first.address());
@@ -122,7 +101,7 @@ TEST(UdpCommandStream, CountsCommandsASecond) {
   UdpStreamSettings settings;
   settings.port = 0;
   UdpCommandStream stream(settings, 2, feed);
-  const Sender sender(stream.port());
+  const LoopbackUdpSocket sender(stream.port());
   for (int i = 0; i < 30; ++i) {  // 25 a second for 1.2 s
     sender.send("1 0");
     std::this_thread::sleep_for(std::chrono::milliseconds(40));

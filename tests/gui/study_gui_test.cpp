@@ -1,11 +1,7 @@
 // The desktop app end to end, under a private Xvfb: a session driven by a simulated participant,
 // a screenshot of every screen checked for what it must show, and the real X pointer steering
 // the cursor through a rotated interface.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -20,6 +16,7 @@
 
 #include "app/gui/setup_screen.h"
 #include "engine/recorder.h"
+#include "support/loopback_udp.h"
 #include "support/run_mimi.h"
 #include "support/small_disk.h"
 #include "support/virtual_display.h"
@@ -28,6 +25,7 @@
 namespace mimi {
 namespace {
 
+using testing::LoopbackUdpSocket;
 using testing::run_mimi;
 using testing::scratch_dir;
 using testing::VirtualDisplay;
@@ -47,6 +45,14 @@ std::string write_short_config(const std::filesystem::path& dir, const std::stri
     "estimator_seeds": 1, "step_period_ms": 5, "between_block_seconds": 0.5)"
                       << extra << "}";
   return path.string();
+}
+
+// The short protocol with one practice episode through a quarter turn (right moves up), at 4 ms
+// steps.
+std::string write_quarter_turn_practice_config(const std::filesystem::path& dir) {
+  return write_short_config(dir,
+                            R"(, "practice_episodes": 1, "practice_params": [1.5707963267948966],
+    "step_period_ms": 4)");
 }
 
 // `mimi study ARGS` in the background on the display, for tests that act on its window as a
@@ -290,9 +296,7 @@ TEST(StudyGui, RealPointerSteersTheCursorThroughTheRotation) {
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_pointer");
   // Practice through a quarter turn: the pointer right of centre must move the cursor up.
-  const std::string config =
-      write_short_config(dir, R"(, "practice_episodes": 1, "practice_params": [1.5707963267948966],
-    "step_period_ms": 4)");
+  const std::string config = write_quarter_turn_practice_config(dir);
   const auto data = dir / "data";
   BackgroundStudy app(display, dir,
                       "--start --device mouse --config " + config + " --data-dir " + data.string());
@@ -317,40 +321,14 @@ TEST(StudyGui, RealPointerSteersTheCursorThroughTheRotation) {
   EXPECT_EQ(r.session().status, "aborted");
 }
 
-// A free UDP port on the loopback (bound and let go: the app takes it a moment later).
-int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
-  socklen_t len = sizeof addr;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), len);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
-// Sends text to 127.0.0.1:port.
-void send_udp(int port, const std::string& text) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(static_cast<std::uint16_t>(port));
-  inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
-  ::sendto(fd, text.data(), text.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
-  ::close(fd);
-}
-
 TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_udp");
-  const std::string config =
-      write_short_config(dir, R"(, "practice_episodes": 1, "practice_params": [1.5707963267948966],
-    "step_period_ms": 4)");
+  const std::string config = write_quarter_turn_practice_config(dir);
   const auto data = dir / "data";
-  const int port = free_udp_port();
+  const int port = LoopbackUdpSocket().port();  // free a moment ago: the app takes it
   BackgroundStudy app(display, dir,
                       "--start --device udp --udp-port " + std::to_string(port) + " --config " +
                           config + " --data-dir " + data.string());
@@ -360,9 +338,9 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   // Another program streams "right" every 2 ms, after one datagram that is not a command.
   std::atomic<bool> stop{false};
   std::thread sender([&] {
-    send_udp(port, "left\n");
+    LoopbackUdpSocket(port).send("left\n");
     while (!stop) {
-      send_udp(port, "1 0");
+      LoopbackUdpSocket(port).send("1 0");  // a socket per datagram, as a shell's /dev/udp
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   });
@@ -373,17 +351,11 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   sender.join();
   // Then two programs stream at once, each from its own socket: their commands interleave.
   {
-    const int a = ::socket(AF_INET, SOCK_DGRAM, 0), b = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in to{};
-    to.sin_family = AF_INET;
-    to.sin_port = htons(static_cast<std::uint16_t>(port));
-    inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+    const LoopbackUdpSocket a(port), b(port);
     for (int i = 0; i < 20; ++i) {
-      ::sendto(i % 2 ? a : b, "1 0", 3, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+      (i % 2 ? a : b).send("1 0");
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    ::close(a);
-    ::close(b);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
@@ -413,9 +385,6 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
                           "stream_ignored", R"({"problem":"'left' is not 2 numbers"})")),
             events.end());
   // A socket per datagram (the sender above) is not two programs; the two at the end are.
-  const auto interleaved = std::find_if(
-      events.begin(), events.end(), [](const auto& e) { return e.first == "stream_interleaved"; });
-  ASSERT_NE(interleaved, events.end());
   EXPECT_EQ(std::count_if(events.begin(), events.end(),
                           [](const auto& e) { return e.first == "stream_interleaved"; }),
             1);
@@ -430,18 +399,12 @@ TEST(StudyGui, AUdpPortInUseIsOneLineAndStatusTwoAndRecordsNothing) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
   const auto dir = scratch_dir("gui_udp_busy");
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);  // another program has the port
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
-  socklen_t len = sizeof addr;
-  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), len), 0);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  const std::string port = std::to_string(ntohs(addr.sin_port));
+  const LoopbackUdpSocket busy;  // another program has the port
+  ASSERT_GT(busy.port(), 0);
+  const std::string port = std::to_string(busy.port());
   const auto r = run_mimi("study --start --device udp --udp-port " + port + " --data-dir " +
                               (dir / "data").string() + " --config " + write_short_config(dir),
                           display.env());
-  ::close(fd);
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(
       r.err.find("cannot listen for commands on 127.0.0.1:" + port + ": Address already in use"),
