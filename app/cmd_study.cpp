@@ -4,6 +4,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/gui/study_app.h"
+#include "engine/udp_command_stream.h"
 
 namespace mimi {
 
@@ -42,6 +43,15 @@ Subcommand add_study_command(CLI::App& app) {
                   "Udp: the address to listen on (default 127.0.0.1; 0.0.0.0 takes the network)");
   sub->add_option("--udp-port", o->udp_port, "Udp: the port to listen on (default 9870)")
       ->check(CLI::Range(1, 65535));
+  sub->add_option("--udp-from", o->udp_from,
+                  "Udp: take commands from this sender alone (10.0.0.5, or 10.0.0.5:5005)")
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            return parse_udp_sender(s) ? std::string()
+                                       : "not an IPv4 address, or address:port (such as "
+                                         "10.0.0.5 or 10.0.0.5:5005)";
+          },
+          "SENDER"));
   sub->add_option("--user", o->user, "Simulated user profile with --drive sim (see mimi sim)");
   sub->add_option("--user-intuitive-angle", o->intuitive_angle,
                   "Cursor: the simulated user's intuitive rotation");

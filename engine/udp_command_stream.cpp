@@ -16,14 +16,30 @@
 namespace mimi {
 
 nlohmann::json UdpStreamSettings::to_json() const {
-  return {{"udp_host", host}, {"udp_port", port}};
+  return {{"udp_host", host}, {"udp_port", port}, {"udp_from", from}};
 }
 
 UdpStreamSettings UdpStreamSettings::from_json(const nlohmann::json& source) {
   UdpStreamSettings s;
   s.host = source.value("udp_host", s.host);
   s.port = source.value("udp_port", s.port);
+  s.from = source.value("udp_from", s.from);
   return s;
+}
+
+std::optional<UdpSender> parse_udp_sender(const std::string& text) {
+  const std::size_t colon = text.find(':');
+  const std::string ip = text.substr(0, colon);
+  UdpSender sender;
+  if (inet_pton(AF_INET, ip.c_str(), &sender.ip) != 1 || sender.ip == INADDR_ANY)
+    return std::nullopt;
+  if (colon == std::string::npos) return sender;
+  const std::string port = text.substr(colon + 1);
+  char* end = nullptr;
+  const long p = std::strtol(port.c_str(), &end, 10);
+  if (port.empty() || *end != '\0' || p < 1 || p > 65535) return std::nullopt;
+  sender.port = static_cast<int>(p);
+  return sender;
 }
 
 std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, int dim) {
@@ -69,6 +85,14 @@ UdpCommandStream::UdpCommandStream(const UdpStreamSettings& settings, int dim,
                                    LatestCommandSource& feed)
     : host_(settings.host), dim_(dim), feed_(feed) {
   const std::string where = settings.host + ":" + std::to_string(settings.port);
+  if (!settings.from.empty()) {
+    only_from_ = parse_udp_sender(settings.from);
+    if (!only_from_)
+      throw std::runtime_error("cannot take commands from '" + settings.from +
+                               "' alone: not an IPv4 address, or address and port (such as "
+                               "10.0.0.5 or 10.0.0.5:5005)");
+    only_from_text_ = settings.from;
+  }
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(static_cast<std::uint16_t>(settings.port));
@@ -120,16 +144,24 @@ void UdpCommandStream::receive_loop() {
     char ip[INET_ADDRSTRLEN] = "?";
     inet_ntop(AF_INET, &from.sin_addr, ip, sizeof ip);
     const std::string sender = std::string(ip) + ":" + std::to_string(ntohs(from.sin_port));
+    const bool foreign =
+        only_from_ && (from.sin_addr.s_addr != only_from_->ip ||
+                       (only_from_->port && ntohs(from.sin_port) != only_from_->port));
     const bool too_long = static_cast<std::size_t>(n) > buffer.size();
     const std::string text(buffer.data(), std::min(buffer.size(), static_cast<std::size_t>(n)));
     const std::optional<Eigen::VectorXd> command =
-        too_long ? std::nullopt : parse_command_datagram(text, dim_);
+        too_long || foreign ? std::nullopt : parse_command_datagram(text, dim_);
     std::lock_guard lock(mutex_);
+    if (foreign) {
+      ++status_.foreign;
+      status_.foreign_sender = sender;
+      continue;
+    }
     if (!command) {
-      ++status_.ignored;
       status_.last_problem =
           too_long ? fmt::format("a datagram over {} bytes is not a command", buffer.size())
                    : fmt::format("'{}' is not {} numbers", shown(text), dim_);
+      if (++status_.ignored == 1) status_.first_problem = status_.last_problem;
       continue;
     }
     const Clock::time_point now = Clock::now();

@@ -6,8 +6,11 @@
 // fresh command from a held one and measure the command's age (the step's wall_time minus it).
 // A datagram that is not a command of the task's size is ignored and counted, never applied.
 // Two programs streaming at once (a decoder left running) are told apart by their ports and
-// reported, since their commands interleave.
+// reported, since their commands interleave. On a shared network, `from` names the one sender to
+// take commands from; datagrams from anyone else are ignored and counted apart.
 #pragma once
+
+#include <netinet/in.h>
 
 #include <atomic>
 #include <chrono>
@@ -24,11 +27,21 @@ namespace mimi {
 struct UdpStreamSettings {
   std::string host = "127.0.0.1";  // the address to listen on; 0.0.0.0 takes the lab's network
   int port = 9870;                 // 0: any free port (tests)
+  std::string from;                // "ip" or "ip:port": the only sender taken; empty: any
 
-  // {"udp_host", "udp_port"}: stored in the session's source description, for resuming.
+  // {"udp_host", "udp_port", "udp_from"}: stored in the session's source description, for resuming.
   nlohmann::json to_json() const;
   static UdpStreamSettings from_json(const nlohmann::json& source);
 };
+
+// A sender's address: an IPv4 address and a port, 0 standing for any port.
+struct UdpSender {
+  in_addr_t ip = 0;  // network byte order
+  int port = 0;
+};
+
+// "10.0.0.5" or "10.0.0.5:5005", or nullopt when text is neither.
+std::optional<UdpSender> parse_udp_sender(const std::string& text);
 
 // The numbers of one datagram, or nullopt when it is not dim finite numbers.
 std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, int dim);
@@ -36,7 +49,10 @@ std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, i
 struct UdpStreamStatus {
   long received = 0;               // datagrams applied as commands
   long ignored = 0;                // datagrams that were not a command
-  std::string last_problem;        // why the latest ignored one was, with its text (shortened)
+  std::string first_problem;       // why the first ignored one was, with its text (shortened)
+  std::string last_problem;        // and the latest
+  long foreign = 0;                // datagrams from a sender other than settings.from
+  std::string foreign_sender;      // "ip:port" of the latest
   std::string sender;              // "ip:port" of the latest command's sender
   long interleaved = 0;            // commands from a sender that came back after another
   std::string interleaving;        // the two senders of the latest such, "ip:port and ip:port"
@@ -47,7 +63,8 @@ struct UdpStreamStatus {
 class UdpCommandStream {
  public:
   // Listens on settings' address and feeds every command of size dim into feed from its own
-  // thread. Throws std::runtime_error naming the address when it cannot listen there.
+  // thread. Throws std::runtime_error naming the address when it cannot listen there, or the
+  // sender when settings.from is not one.
   UdpCommandStream(const UdpStreamSettings& settings, int dim, LatestCommandSource& feed);
   ~UdpCommandStream();  // stops the thread
   UdpCommandStream(const UdpCommandStream&) = delete;
@@ -55,6 +72,7 @@ class UdpCommandStream {
 
   int port() const { return port_; }  // the port listened on (what port 0 became)
   std::string address() const;        // "127.0.0.1:9870"
+  const std::string& only_from() const { return only_from_text_; }  // settings.from
   UdpStreamStatus status() const;
 
  private:
@@ -63,6 +81,8 @@ class UdpCommandStream {
   using Clock = std::chrono::steady_clock;
   std::string host_;
   int port_ = 0;
+  std::optional<UdpSender> only_from_;
+  std::string only_from_text_;
   int dim_;
   int socket_ = -1;
   LatestCommandSource& feed_;

@@ -9,6 +9,7 @@
 #include "app/session_files.h"
 #include "engine/recorder.h"
 #include "engine/recording_lock.h"
+#include "engine/udp_command_stream.h"
 
 namespace mimi {
 
@@ -106,11 +107,8 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
                      "Set up the session, then press Start. F2 shows the experimenter "
                      "dashboard, F11 toggles fullscreen.");
   ImGui::Dummy(ImVec2(0, 8));
-  ImGui::BeginChild("##fields",
-                    ImVec2(width, form.device == "webcam" ? 410
-                                  : form.device == "udp"  ? 370
-                                                          : 330),
-                    true);
+  ImGui::BeginChild(
+      "##fields", ImVec2(width, form.device == "webcam" || form.device == "udp" ? 410 : 330), true);
   ImGui::PushItemWidth(-1);
   label("Participant ID");
   ImGui::InputInt("##participant", &form.participant);
@@ -168,6 +166,13 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     ImGui::TextColored(ImColor(gui_colors::kMuted), "%s",
                        form.task == "cursor" ? "a datagram a command: \"0.3 -0.8\""
                                              : "a datagram a command: \"0.3 -0.8 0 1\"");
+    label("Only from");
+    ImGui::SetNextItemWidth(200);
+    ImGui::InputTextWithHint("##udp_from", "any sender", form.udp_from.data(),
+                             form.udp_from.size());
+    ImGui::SameLine();
+    ImGui::TextColored(ImColor(gui_colors::kMuted),
+                       "the decoder's address (or address:port); empty: any");
   }
   // The order: filled in from the participant number, can be overridden.
   std::string config_error;
@@ -214,6 +219,9 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     problem = "Name the camera: an index such as 0, or a video file.";
   if (problem.empty() && form.device == "udp" && (form.udp_port < 1 || form.udp_port > 65535))
     problem = "The UDP port must be between 1 and 65535.";
+  if (problem.empty() && form.device == "udp" && !text_of(form.udp_from).empty() &&
+      !parse_udp_sender(text_of(form.udp_from)))
+    problem = "Only from: an IPv4 address, or address:port (such as 10.0.0.5 or 10.0.0.5:5005).";
   ImGui::Dummy(ImVec2(0, 6));
   if (!problem.empty()) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", problem.c_str());
   if (!form.message.empty())

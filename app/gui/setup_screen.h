@@ -31,6 +31,7 @@ struct SetupForm {
   bool save_camera_video = false;  // webcam: keep the camera's frames beside the recording
   std::array<char, 64> udp_host{'1', '2', '7', '.', '0', '.', '0', '.', '1'};  // udp: listen here
   int udp_port = 9870;
+  std::array<char, 64> udp_from{};      // udp: the one sender taken; empty: any
   std::string order = "participant";    // participant | AB | BA
   std::array<char, 512> config_path{};  // empty: the task's default protocol
   std::array<char, 512> data_dir{};

@@ -51,7 +51,8 @@ struct RunningSession {
   std::unique_ptr<WebcamInput> webcam;  // with the webcam device; feeds `feed` from its own threads
   std::unique_ptr<UdpCommandStream> udp;  // with the udp device; feeds `feed` from its thread
   bool stream_lost = false;               // udp: silent during an episode (watch_stream)
-  bool stream_ignored_reported = false, stream_interleaving_reported = false;
+  bool stream_ignored_reported = false, stream_foreign_reported = false,
+       stream_interleaving_reported = false;
   std::unique_ptr<SessionLink> link;
   std::unique_ptr<StudySession> session;
   std::thread runner;
@@ -109,6 +110,7 @@ UdpStreamSettings udp_settings(const SetupForm& form) {
   UdpStreamSettings s;
   s.host = std::string(form.udp_host.data(), strnlen(form.udp_host.data(), form.udp_host.size()));
   s.port = form.udp_port;
+  s.from = std::string(form.udp_from.data(), strnlen(form.udp_from.data(), form.udp_from.size()));
   return s;
 }
 
@@ -117,7 +119,8 @@ UdpStreamSettings udp_settings(const SetupForm& form) {
 std::unique_ptr<UdpCommandStream> open_stream(const UdpStreamSettings& s, int dim,
                                               LatestCommandSource& feed) {
   auto stream = std::make_unique<UdpCommandStream>(s, dim, feed);
-  spdlog::info("listening for commands ({} numbers a datagram) on UDP {}", dim, stream->address());
+  spdlog::info("listening for commands ({} numbers a datagram) on UDP {}{}", dim, stream->address(),
+               s.from.empty() ? "" : ", from " + s.from + " alone");
   return stream;
 }
 
@@ -208,9 +211,15 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
 void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
   const UdpStreamStatus s = r.udp->status();
   if (s.ignored > 0 && !r.stream_ignored_reported) {
-    spdlog::warn("UDP {}: {} (such datagrams are ignored)", r.udp->address(), s.last_problem);
-    r.session->post_event("stream_ignored", nlohmann::json({{"problem", s.last_problem}}).dump());
+    spdlog::warn("UDP {}: {} (such datagrams are ignored)", r.udp->address(), s.first_problem);
+    r.session->post_event("stream_ignored", nlohmann::json({{"problem", s.first_problem}}).dump());
     r.stream_ignored_reported = true;
+  }
+  if (s.foreign > 0 && !r.stream_foreign_reported) {
+    spdlog::warn("UDP {}: {} sends commands too; only {}'s are taken", r.udp->address(),
+                 s.foreign_sender, r.udp->only_from());
+    r.session->post_event("stream_foreign", nlohmann::json({{"sender", s.foreign_sender}}).dump());
+    r.stream_foreign_reported = true;
   }
   if (s.interleaved > 0 && !r.stream_interleaving_reported) {
     spdlog::warn("UDP {}: two programs are sending commands at once ({}): stop one",
@@ -233,13 +242,17 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
     r.stream_lost = false;
   }
   dash.input_warning = r.stream_lost || s.interleaved > 0;
-  dash.input_status =
-      fmt::format("Commands: UDP {}, {} received{}", r.udp->address(), s.received,
-                  s.received ? fmt::format(", {:.0f} a second (the last from {}, {:.0f} ms ago)",
-                                           s.per_second, s.sender, 1000 * s.seconds_since_last)
-                             : "");
+  dash.input_status = fmt::format(
+      "Commands: UDP {}{}, {} received{}", r.udp->address(),
+      r.udp->only_from().empty() ? "" : " (from " + r.udp->only_from() + " alone)", s.received,
+      s.received ? fmt::format(", {:.0f} a second (the last from {}, {:.0f} ms ago)", s.per_second,
+                               s.sender, 1000 * s.seconds_since_last)
+                 : "");
   if (s.ignored)
     dash.input_status += fmt::format("; {} ignored, the last: {}", s.ignored, s.last_problem);
+  if (s.foreign)
+    dash.input_status += fmt::format("; {} from other senders ignored (the last from {})",
+                                     s.foreign, s.foreign_sender);
   if (s.interleaved)
     dash.input_status += fmt::format("; two programs are sending at once ({})", s.interleaving);
 }
@@ -326,6 +339,7 @@ int run_study_app(const StudyAppOptions& o) {
   form.save_camera_video = o.save_camera_video;
   std::snprintf(form.udp_host.data(), form.udp_host.size(), "%s", o.udp_host.c_str());
   form.udp_port = o.udp_port;
+  std::snprintf(form.udp_from.data(), form.udp_from.size(), "%s", o.udp_from.c_str());
   if (o.after_frames < 1) throw UsageError("--after-frames must be at least 1");
 
   GuiWindow window("MIMI Studio", o.width, o.height);

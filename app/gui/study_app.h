@@ -23,6 +23,7 @@ struct StudyAppOptions {
   bool save_camera_video = false;      // webcam: keep the camera's frames beside the recording
   std::string udp_host = "127.0.0.1";  // udp: the address to listen on for commands...
   int udp_port = 9870;                 // ...and its port
+  std::string udp_from;                // udp: the one sender taken ("ip" or "ip:port"); empty: any
   std::string user;                    // the simulated user's profile with device sim
   double intuitive_angle = 0.0;
   bool start = false;      // skip the setup screen (device sim implies it)

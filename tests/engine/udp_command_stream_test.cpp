@@ -68,6 +68,7 @@ TEST(UdpCommandStream, FeedsTheNewestCommandAndCountsWhatItIgnores) {
   sender.send("left\n");
   ASSERT_TRUE(wait_for(stream, 2, 3));
   EXPECT_EQ(stream.status().last_problem, "'left' is not 2 numbers");
+  EXPECT_EQ(stream.status().first_problem, "'0.6 0.8 1.0' is not 2 numbers");
   EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(-1, 0));  // the last command holds
 }
 
@@ -94,6 +95,49 @@ TEST(UdpCommandStream, TwoSendersAtOnceAreReportedAndANewPortAloneIsNot) {
   EXPECT_EQ(stream.status().interleaved, 1);
   EXPECT_EQ(stream.status().interleaving, first.address() + " and " + second.address());
   EXPECT_EQ(feed.command(*make_task("cursor"), RotationInterface()), Eigen::Vector2d(1, 0));
+}
+
+// Waits (at most 5 s) until the stream has taken `received` commands and ignored `foreign`
+// datagrams from other senders.
+bool wait_for_foreign(const UdpCommandStream& s, long received, long foreign) {
+  for (int i = 0; i < 500; ++i) {
+    const UdpStreamStatus st = s.status();
+    if (st.received == received && st.foreign == foreign) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+TEST(UdpCommandStream, TakesCommandsFromTheOneSenderNamedAlone) {
+  LatestCommandSource feed("udp", 2);
+  UdpStreamSettings settings;
+  settings.port = 0;
+  settings.from = "127.0.0.2";  // the decoder's machine
+  UdpCommandStream stream(settings, 2, feed);
+  EXPECT_EQ(stream.only_from(), "127.0.0.2");
+  const LoopbackUdpSocket decoder(stream.port(), "127.0.0.2"), other(stream.port());
+  decoder.send("1 0");
+  ASSERT_TRUE(wait_for_foreign(stream, 1, 0));
+  other.send("0 1");
+  other.send("not even a command");
+  ASSERT_TRUE(wait_for_foreign(stream, 1, 2));
+  EXPECT_EQ(stream.status().foreign_sender, other.address());
+  EXPECT_EQ(stream.status().ignored, 0);  // a stranger's datagrams are not read
+  EXPECT_EQ(stream.status().interleaved, 0);
+  const LoopbackUdpSocket restarted(stream.port(), "127.0.0.2");  // any port of that machine
+  restarted.send("-1 0");
+  ASSERT_TRUE(wait_for_foreign(stream, 2, 2));
+  EXPECT_EQ(feed.command(*make_task("cursor"), RotationInterface()), Eigen::Vector2d(-1, 0));
+
+  // An address and a port: one program alone, though others run on its machine.
+  settings.from = decoder.address();
+  UdpCommandStream one_program(settings, 2, feed);
+  LoopbackUdpSocket(one_program.port(), "127.0.0.2").send("0 -1");
+  ASSERT_TRUE(wait_for_foreign(one_program, 0, 1));
+  LoopbackUdpSocket(one_program.port()).send("0 -1");  // 127.0.0.1 rather than the decoder's
+  ASSERT_TRUE(wait_for_foreign(one_program, 0, 2));
+  decoder.send_to_port(one_program.port(), "0 -1");
+  ASSERT_TRUE(wait_for_foreign(one_program, 1, 2));
 }
 
 TEST(UdpCommandStream, CountsCommandsASecond) {
@@ -130,15 +174,31 @@ TEST(UdpCommandStream, AnAddressItCannotListenOnIsOneClearError) {
   settings.host = "127.0.0.1";
   settings.port = 70000;
   EXPECT_THROW(UdpCommandStream(settings, 2, feed), std::runtime_error);
+  settings.port = 0;
+  for (const char* bad : {"lab-pc", "10.0.0.5:", "10.0.0.5:0", "10.0.0.5:70000", "10.0.0.5:55x",
+                          "0.0.0.0", ":5005"}) {
+    settings.from = bad;
+    try {
+      const UdpCommandStream stream(settings, 2, feed);
+      FAIL() << "took " << bad << " for a sender";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), "cannot take commands from '" + std::string(bad) +
+                                           "' alone: not an IPv4 address, or address and port "
+                                           "(such as 10.0.0.5 or 10.0.0.5:5005)");
+    }
+  }
 }
 
 TEST(UdpCommandStream, SettingsRoundTripThroughTheSourceDescription) {
   UdpStreamSettings s;
   s.host = "0.0.0.0";
   s.port = 12345;
+  s.from = "10.0.0.5";
   const UdpStreamSettings back = UdpStreamSettings::from_json(s.to_json());
   EXPECT_EQ(back.host, "0.0.0.0");
   EXPECT_EQ(back.port, 12345);
+  EXPECT_EQ(back.from, "10.0.0.5");
+  EXPECT_EQ(UdpStreamSettings::from_json(nlohmann::json::object()).from, "");  // an older recording
   EXPECT_EQ(UdpStreamSettings::from_json(nlohmann::json::object()).port, 9870);
 }
 

@@ -330,17 +330,22 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   const auto data = dir / "data";
   const int port = LoopbackUdpSocket().port();  // free a moment ago: the app takes it
   BackgroundStudy app(display, dir,
-                      "--start --device udp --udp-port " + std::to_string(port) + " --config " +
-                          config + " --data-dir " + data.string());
+                      "--start --device udp --udp-port " + std::to_string(port) +
+                          " --udp-from 127.0.0.1 --config " + config + " --data-dir " +
+                          data.string());
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 640 400")) << app.output();
   for (int i = 0; i < 100 && app.output().find("listening for commands") == std::string::npos; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  // Another program streams "right" every 2 ms, after one datagram that is not a command.
+  // Another program streams "right" every 2 ms, after one datagram that is not a command; a third,
+  // on another address (another machine on the lab's network), streams "left", to be ignored.
   std::atomic<bool> stop{false};
+  const LoopbackUdpSocket stranger_socket(port, "127.0.0.2");
+  const std::string stranger = stranger_socket.address();
   std::thread sender([&] {
     LoopbackUdpSocket(port).send("left\n");
     while (!stop) {
       LoopbackUdpSocket(port).send("1 0");  // a socket per datagram, as a shell's /dev/udp
+      stranger_socket.send("-1 0");
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   });
@@ -363,6 +368,7 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   const Recorder r = Recorder::open(recording);
   EXPECT_EQ(r.session().source["device"], "udp");
   EXPECT_EQ(r.session().source["udp_port"], port);
+  EXPECT_EQ(r.session().source["udp_from"], "127.0.0.1");
   const EpisodeRecord e = r.episodes(r.blocks()[0].id, true).at(0);
   ASSERT_GT(e.steps.size(), 20u);
   long last_datagram = 0;
@@ -384,13 +390,17 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
                       std::pair<std::string, std::string>(
                           "stream_ignored", R"({"problem":"'left' is not 2 numbers"})")),
             events.end());
+  EXPECT_NE(std::find(events.begin(), events.end(),
+                      std::pair<std::string, std::string>(
+                          "stream_foreign", nlohmann::json({{"sender", stranger}}).dump())),
+            events.end());
   // A socket per datagram (the sender above) is not two programs; the two at the end are.
   EXPECT_EQ(std::count_if(events.begin(), events.end(),
                           [](const auto& e) { return e.first == "stream_interleaved"; }),
             1);
   EXPECT_NE(app.output().find("two programs are sending commands at once"), std::string::npos);
   EXPECT_NE(app.output().find("listening for commands (2 numbers a datagram) on UDP 127.0.0.1:" +
-                              std::to_string(port)),
+                              std::to_string(port) + ", from 127.0.0.1 alone"),
             std::string::npos)
       << app.output();
 }
@@ -549,6 +559,7 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
         std::string("study --resume ") + (dir / "missing.sqlite").string(),
         std::string("study --after-frames 0"), std::string("study --device udp --udp-port 0"),
         std::string("study --task lander --device udp --udp-port 70000"),
+        std::string("study --device udp --udp-from lab-pc"),
         std::string("replay ") + (dir / "missing.sqlite").string()}) {
     const auto r = run_mimi(args, "DISPLAY= ");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
