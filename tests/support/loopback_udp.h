@@ -5,9 +5,11 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <optional>
 #include <string>
 
 namespace mimi::testing {
@@ -31,6 +33,15 @@ class LoopbackUdpSocket {
   void send(const std::string& text) const { send_to(to_, text); }
   void send_to_port(int port, const std::string& text) const {
     send_to(loopback("127.0.0.1", port), text);
+  }
+  // The next datagram that comes to this socket, or nullopt after timeout_ms without one.
+  std::optional<std::string> receive(int timeout_ms) const {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, timeout_ms) <= 0) return std::nullopt;
+    char buffer[4096];
+    const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
+    if (n < 0) return std::nullopt;
+    return std::string(buffer, static_cast<std::size_t>(n));
   }
 
  private:
