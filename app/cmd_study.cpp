@@ -52,6 +52,15 @@ Subcommand add_study_command(CLI::App& app) {
                                          "10.0.0.5 or 10.0.0.5:5005)";
           },
           "SENDER"));
+  sub->add_option("--udp-state-to", o->udp_state_to,
+                  "Any device: stream each step and stage as JSON datagrams to this ip:port")
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            const std::optional<UdpSender> to = parse_udp_sender(s);
+            return to && to->port ? std::string()
+                                  : "not an IPv4 address and port (such as 127.0.0.1:9871)";
+          },
+          "IP:PORT"));
   sub->add_option("--user", o->user, "Simulated user profile with --drive sim (see mimi sim)");
   sub->add_option("--user-intuitive-angle", o->intuitive_angle,
                   "Cursor: the simulated user's intuitive rotation");

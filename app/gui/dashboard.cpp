@@ -143,6 +143,11 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     ImGui::TextWrapped("%s", d.input_status.c_str());
     if (d.input_warning) ImGui::PopStyleColor();
   }
+  if (!d.output_status.empty()) {
+    if (d.output_warning) ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
+    ImGui::TextWrapped("%s", d.output_status.c_str());
+    if (d.output_warning) ImGui::PopStyleColor();
+  }
   draw_disk_use(d.disk);
 
   if (view.ended) {

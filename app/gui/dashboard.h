@@ -29,6 +29,9 @@ struct Dashboard {
   // A line on the input device, when it has one to say (the udp stream), in amber if warning.
   std::string input_status;
   bool input_warning = false;
+  // A line on the session streamed out (--udp-state-to), in amber once the network refused some.
+  std::string output_status;
+  bool output_warning = false;
 };
 
 enum class DashboardAction { kNone, kPause, kResume, kAbort };

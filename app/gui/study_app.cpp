@@ -21,6 +21,7 @@
 #include "app/session_files.h"
 #include "engine/study_session.h"
 #include "engine/udp_command_stream.h"
+#include "engine/udp_state_stream.h"
 
 namespace mimi {
 
@@ -49,8 +50,9 @@ struct RunningSession {
   LatestCommandSource* feed =
       nullptr;  // the device the render loop feeds; null for a simulated user
   std::unique_ptr<WebcamInput> webcam;  // with the webcam device; feeds `feed` from its own threads
-  std::unique_ptr<UdpCommandStream> udp;  // with the udp device; feeds `feed` from its thread
-  bool stream_lost = false;               // udp: silent during an episode (watch_stream)
+  std::unique_ptr<UdpCommandStream> udp;      // with the udp device; feeds `feed` from its thread
+  std::unique_ptr<UdpStateStream> state_out;  // with --udp-state-to; sends from the runner
+  bool stream_lost = false;                   // udp: silent during an episode (watch_stream)
   bool stream_ignored_reported = false, stream_foreign_reported = false,
        stream_interleaving_reported = false;
   std::unique_ptr<SessionLink> link;
@@ -83,8 +85,21 @@ void leave_a_core_for_the_display(StudyConfig& config) {
     config.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
 }
 
+// The session's steps and stages to another program, with --udp-state-to: made before the
+// recording, attached after the link (start_runner).
+std::unique_ptr<UdpStateStream> open_state_stream(const StudyAppOptions& o) {
+  if (o.udp_state_to.empty()) return nullptr;
+  auto stream = std::make_unique<UdpStateStream>(o.udp_state_to);
+  spdlog::info("streaming the session's steps and stages to UDP {}", stream->address());
+  return stream;
+}
+
 void start_runner(RunningSession& r) {
   r.link->attach(*r.session);
+  if (r.state_out) {
+    r.state_out->attach(*r.session);
+    r.session->post_event("state_stream", nlohmann::json({{"to", r.state_out->address()}}).dump());
+  }
   r.runner = std::thread([&r] {
     try {
       const bool finished = r.session->run();
@@ -161,6 +176,7 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
   if (form.device == "udp")
     r->udp = open_stream(udp_settings(form), setup.source["dim"].get<int>(), *r->feed);
+  r->state_out = open_state_stream(o);
   if (form.device == "webcam") {
     r->webcam = std::make_unique<WebcamInput>(webcam_settings(form), *r->feed,
                                               r->path);  // models and camera, or throws
@@ -188,6 +204,7 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
   if (r->device == "udp")
     r->udp = open_stream(UdpStreamSettings::from_json(s.source), s.source.at("dim").get<int>(),
                          *r->feed);
+  r->state_out = open_state_stream(o);
   r->log = std::make_unique<SessionLog>(path);
   r->session = StudySession::resume(path, *r->source);
   warn_if_disk_is_nearly_full(
@@ -390,6 +407,13 @@ int run_study_app(const StudyAppOptions& o) {
       }
     } else {
       const LiveView view = running->link->snapshot();
+      if (const UdpStateStream* out = running->state_out.get()) {
+        dash.output_status =
+            fmt::format("Session out: UDP {}, {} datagrams sent", out->address(), out->sent());
+        if (out->failed())
+          dash.output_status += fmt::format(", {} refused by the network", out->failed());
+        dash.output_warning = out->failed() > 0;
+      }
       WebcamInput* webcam = running->webcam.get();
       if (webcam) {
         webcam->poll(*running->session);

@@ -24,7 +24,8 @@ struct StudyAppOptions {
   std::string udp_host = "127.0.0.1";  // udp: the address to listen on for commands...
   int udp_port = 9870;                 // ...and its port
   std::string udp_from;                // udp: the one sender taken ("ip" or "ip:port"); empty: any
-  std::string user;                    // the simulated user's profile with device sim
+  std::string udp_state_to;  // "ip:port": stream the session's steps and stages there; empty: not
+  std::string user;          // the simulated user's profile with device sim
   double intuitive_angle = 0.0;
   bool start = false;      // skip the setup screen (device sim implies it)
   std::string resume;      // resume this recording at once

@@ -329,21 +329,27 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   const std::string config = write_quarter_turn_practice_config(dir);
   const auto data = dir / "data";
   const int port = LoopbackUdpSocket().port();  // free a moment ago: the app takes it
+  const LoopbackUdpSocket state_receiver;       // the session streamed out to another program
+  std::vector<std::string> state_datagrams;     // read as they come: a socket's buffer is small
+  std::jthread state_reader([&](std::stop_token closed) {  // joined on a failed ASSERT too
+    while (!closed.stop_requested())
+      if (std::optional<std::string> d = state_receiver.receive(100))
+        state_datagrams.push_back(std::move(*d));
+  });
   BackgroundStudy app(display, dir,
                       "--start --device udp --udp-port " + std::to_string(port) +
-                          " --udp-from 127.0.0.1 --config " + config + " --data-dir " +
-                          data.string());
+                          " --udp-from 127.0.0.1 --udp-state-to " + state_receiver.address() +
+                          " --config " + config + " --data-dir " + data.string());
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 640 400")) << app.output();
   for (int i = 0; i < 100 && app.output().find("listening for commands") == std::string::npos; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   // Another program streams "right" every 2 ms, after one datagram that is not a command; a third,
   // on another address (another machine on the lab's network), streams "left", to be ignored.
-  std::atomic<bool> stop{false};
   const LoopbackUdpSocket stranger_socket(port, "127.0.0.2");
   const std::string stranger = stranger_socket.address();
-  std::thread sender([&] {
+  std::jthread sender([&](std::stop_token stop) {
     LoopbackUdpSocket(port).send("left\n");
-    while (!stop) {
+    while (!stop.stop_requested()) {
       LoopbackUdpSocket(port).send("1 0");  // a socket per datagram, as a shell's /dev/udp
       stranger_socket.send("-1 0");
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -352,7 +358,7 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(app.xdotool("key space"), 0);
   const std::string recording = wait_for_committed_episode(data);
-  stop = true;
+  sender.request_stop();
   sender.join();
   // Then two programs stream at once, each from its own socket: their commands interleave.
   {
@@ -364,6 +370,8 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
+  state_reader.request_stop();
+  state_reader.join();
   ASSERT_FALSE(recording.empty()) << app.output();
   const Recorder r = Recorder::open(recording);
   EXPECT_EQ(r.session().source["device"], "udp");
@@ -403,6 +411,29 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
                               std::to_string(port) + ", from 127.0.0.1 alone"),
             std::string::npos)
       << app.output();
+
+  // What the session streamed out: its stages, and the first episode's steps as recorded.
+  EXPECT_NE(
+      std::find(events.begin(), events.end(),
+                std::pair<std::string, std::string>(
+                    "state_stream", nlohmann::json({{"to", state_receiver.address()}}).dump())),
+      events.end());
+  std::vector<nlohmann::json> first_episode;
+  bool saw_stage = false;
+  for (const std::string& datagram : state_datagrams) {
+    const nlohmann::json m = nlohmann::json::parse(datagram);
+    saw_stage |= m["kind"] == "stage" && m["stage"] == "episode" && m["phase"] == "practice";
+    if (m["kind"] == "step" && m["episode"] == 1) first_episode.push_back(m);
+  }
+  EXPECT_TRUE(saw_stage);
+  ASSERT_EQ(first_episode.size(), e.steps.size());
+  for (std::size_t i = 0; i < e.steps.size(); ++i) {
+    EXPECT_EQ(first_episode[i]["t"], e.steps[i].t);
+    EXPECT_EQ(first_episode[i]["command"], nlohmann::json({1.0, 0.0}));
+    EXPECT_EQ(first_episode[i]["state"].get<std::vector<double>>(),
+              std::vector<double>(e.steps[i].state.data(), e.steps[i].state.data() + 2));
+  }
+  EXPECT_EQ(first_episode.back()["done"], true);
 }
 
 TEST(StudyGui, AUdpPortInUseIsOneLineAndStatusTwoAndRecordsNothing) {
@@ -560,6 +591,7 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
         std::string("study --after-frames 0"), std::string("study --device udp --udp-port 0"),
         std::string("study --task lander --device udp --udp-port 70000"),
         std::string("study --device udp --udp-from lab-pc"),
+        std::string("study --udp-state-to 127.0.0.1"),
         std::string("replay ") + (dir / "missing.sqlite").string()}) {
     const auto r = run_mimi(args, "DISPLAY= ");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
