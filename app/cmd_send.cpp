@@ -2,8 +2,6 @@
 // period, as a decoder sends them. It tries a lab's set-up for `mimi study --device udp` (the
 // address, the rate, a firewall) without the decoder, and replays a participant's commands into
 // any program that reads the stream.
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
@@ -20,6 +18,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/episode_replay.h"
+#include "engine/udp_address.h"
 #include "engine/udp_command_stream.h"
 
 namespace mimi {
@@ -47,9 +46,10 @@ std::string datagram_text(const Eigen::VectorXd& command) {
 }
 
 int run_send(const SendOptions& o) {
-  const std::optional<UdpSender> to = parse_udp_sender(o.to);
+  const std::optional<UdpAddress> to = parse_udp_address(o.to);
   if (!to)
-    throw UsageError("--to " + o.to + ": not an IPv4 address and port (such as 127.0.0.1:9870)");
+    throw UsageError("--to " + o.to + ": not an IPv4 address, or address:port (such as " +
+                     "127.0.0.1:9870)");
   const ReplayIndex index = load_replay_index(o.recording);
   const int count = static_cast<int>(index.items.size());
   if (count == 0) throw UsageError(o.recording + " has no recorded episodes to send");
@@ -60,13 +60,8 @@ int run_send(const SendOptions& o) {
     numbers = parse_episode_list(o.episodes, count);
   const double period_ms = o.period_ms >= 0 ? o.period_ms : index.step_period_ms;
 
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = to->ip;
-  addr.sin_port = htons(static_cast<std::uint16_t>(to->port ? to->port : 9870));
-  char ip[INET_ADDRSTRLEN] = "?";
-  inet_ntop(AF_INET, &addr.sin_addr, ip, sizeof ip);
-  const std::string where = fmt::format("{}:{}", ip, ntohs(addr.sin_port));
+  const sockaddr_in addr = socket_address(*to, UdpStreamSettings().port);
+  const std::string where = address_text(addr);
   const Socket socket;
   if (socket.fd < 0)
     throw std::runtime_error(std::string("cannot open a UDP socket: ") + std::strerror(errno));
@@ -108,7 +103,7 @@ Subcommand add_send_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "send", "Stream a recording's commands over UDP, as a decoder would (for --device udp)");
   sub->add_option("recording", o->recording, "Recording (.sqlite)")->required();
-  sub->add_option("--to", o->to, "Address and port to send to (default 127.0.0.1:9870)");
+  sub->add_option("--to", o->to, "Address[:port] to send to (default 127.0.0.1:9870)");
   sub->add_option("--episodes", o->episodes, "Episode numbers, e.g. 1,4,7-9 (default all)");
   sub->add_option("--period-ms", o->period_ms,
                   "Time between two commands (default: the recording's step period; 0: at once)")

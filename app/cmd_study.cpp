@@ -4,7 +4,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/gui/study_app.h"
-#include "engine/udp_command_stream.h"
+#include "engine/udp_address.h"
 
 namespace mimi {
 
@@ -47,16 +47,16 @@ Subcommand add_study_command(CLI::App& app) {
                   "Udp: take commands from this sender alone (10.0.0.5, or 10.0.0.5:5005)")
       ->check(CLI::Validator(
           [](std::string& s) {
-            return parse_udp_sender(s) ? std::string()
-                                       : "not an IPv4 address, or address:port (such as "
-                                         "10.0.0.5 or 10.0.0.5:5005)";
+            return parse_udp_address(s) ? std::string()
+                                        : "not an IPv4 address, or address:port (such as "
+                                          "10.0.0.5 or 10.0.0.5:5005)";
           },
           "SENDER"));
   sub->add_option("--udp-state-to", o->udp_state_to,
                   "Any device: stream each step and stage as JSON datagrams to this ip:port")
       ->check(CLI::Validator(
           [](std::string& s) {
-            const std::optional<UdpSender> to = parse_udp_sender(s);
+            const std::optional<UdpAddress> to = parse_udp_address(s);
             return to && to->port ? std::string()
                                   : "not an IPv4 address and port (such as 127.0.0.1:9871)";
           },

@@ -12,6 +12,7 @@ add_library(engine STATIC
   study_config.cpp
   study_session.cpp
   task.cpp
+  udp_address.cpp
   udp_command_stream.cpp
   udp_state_stream.cpp)
 target_include_directories(engine PUBLIC ${PROJECT_SOURCE_DIR})

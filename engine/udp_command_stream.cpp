@@ -27,21 +27,6 @@ UdpStreamSettings UdpStreamSettings::from_json(const nlohmann::json& source) {
   return s;
 }
 
-std::optional<UdpSender> parse_udp_sender(const std::string& text) {
-  const std::size_t colon = text.find(':');
-  const std::string ip = text.substr(0, colon);
-  UdpSender sender;
-  if (inet_pton(AF_INET, ip.c_str(), &sender.ip) != 1 || sender.ip == INADDR_ANY)
-    return std::nullopt;
-  if (colon == std::string::npos) return sender;
-  const std::string port = text.substr(colon + 1);
-  char* end = nullptr;
-  const long p = std::strtol(port.c_str(), &end, 10);
-  if (port.empty() || *end != '\0' || p < 1 || p > 65535) return std::nullopt;
-  sender.port = static_cast<int>(p);
-  return sender;
-}
-
 std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, int dim) {
   std::vector<double> values;
   const std::size_t first = text.find_first_not_of(" \t\r\n");
@@ -86,7 +71,7 @@ UdpCommandStream::UdpCommandStream(const UdpStreamSettings& settings, int dim,
     : host_(settings.host), dim_(dim), feed_(feed) {
   const std::string where = settings.host + ":" + std::to_string(settings.port);
   if (!settings.from.empty()) {
-    only_from_ = parse_udp_sender(settings.from);
+    only_from_ = parse_udp_address(settings.from);
     if (!only_from_)
       throw std::runtime_error("cannot take commands from '" + settings.from +
                                "' alone: not an IPv4 address, or address and port (such as "
@@ -141,9 +126,7 @@ void UdpCommandStream::receive_loop() {
     const ssize_t n = ::recvfrom(socket_, buffer.data(), buffer.size(), MSG_TRUNC,
                                  reinterpret_cast<sockaddr*>(&from), &from_len);
     if (n < 0) continue;
-    char ip[INET_ADDRSTRLEN] = "?";
-    inet_ntop(AF_INET, &from.sin_addr, ip, sizeof ip);
-    const std::string sender = std::string(ip) + ":" + std::to_string(ntohs(from.sin_port));
+    const std::string sender = address_text(from);
     const bool foreign =
         only_from_ && (from.sin_addr.s_addr != only_from_->ip ||
                        (only_from_->port && ntohs(from.sin_port) != only_from_->port));

@@ -10,8 +10,6 @@
 // take commands from; datagrams from anyone else are ignored and counted apart.
 #pragma once
 
-#include <netinet/in.h>
-
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -21,6 +19,7 @@
 #include <thread>
 
 #include "engine/command_source.h"
+#include "engine/udp_address.h"
 
 namespace mimi {
 
@@ -33,15 +32,6 @@ struct UdpStreamSettings {
   nlohmann::json to_json() const;
   static UdpStreamSettings from_json(const nlohmann::json& source);
 };
-
-// A sender's address: an IPv4 address and a port, 0 standing for any port.
-struct UdpSender {
-  in_addr_t ip = 0;  // network byte order
-  int port = 0;
-};
-
-// "10.0.0.5" or "10.0.0.5:5005", or nullopt when text is neither.
-std::optional<UdpSender> parse_udp_sender(const std::string& text);
 
 // The numbers of one datagram, or nullopt when it is not dim finite numbers.
 std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, int dim);
@@ -81,7 +71,7 @@ class UdpCommandStream {
   using Clock = std::chrono::steady_clock;
   std::string host_;
   int port_ = 0;
-  std::optional<UdpSender> only_from_;
+  std::optional<UdpAddress> only_from_;  // its port 0: any port of that machine
   std::string only_from_text_;
   int dim_;
   int socket_ = -1;

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "engine/udp_command_stream.h"
+#include "engine/udp_address.h"
 
 namespace mimi {
 
@@ -25,13 +25,11 @@ double unix_now() {
 }  // namespace
 
 UdpStateStream::UdpStateStream(const std::string& to) : address_(to) {
-  const std::optional<UdpSender> where = parse_udp_sender(to);
+  const std::optional<UdpAddress> where = parse_udp_address(to);
   if (!where || where->port == 0)
     throw std::runtime_error("cannot stream the session to '" + to +
                              "': not an IPv4 address and port (such as 127.0.0.1:9871)");
-  to_.sin_family = AF_INET;
-  to_.sin_addr.s_addr = where->ip;
-  to_.sin_port = htons(static_cast<std::uint16_t>(where->port));
+  to_ = socket_address(*where);
   socket_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (socket_ < 0)
     throw std::runtime_error("cannot stream the session to " + to + ": " + std::strerror(errno));

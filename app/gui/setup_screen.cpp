@@ -9,7 +9,7 @@
 #include "app/session_files.h"
 #include "engine/recorder.h"
 #include "engine/recording_lock.h"
-#include "engine/udp_command_stream.h"
+#include "engine/udp_address.h"
 
 namespace mimi {
 
@@ -220,7 +220,7 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   if (problem.empty() && form.device == "udp" && (form.udp_port < 1 || form.udp_port > 65535))
     problem = "The UDP port must be between 1 and 65535.";
   if (problem.empty() && form.device == "udp" && !text_of(form.udp_from).empty() &&
-      !parse_udp_sender(text_of(form.udp_from)))
+      !parse_udp_address(text_of(form.udp_from)))
     problem = "Only from: an IPv4 address, or address:port (such as 10.0.0.5 or 10.0.0.5:5005).";
   ImGui::Dummy(ImVec2(0, 6));
   if (!problem.empty()) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", problem.c_str());
