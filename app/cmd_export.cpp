@@ -21,8 +21,8 @@ struct ExportOptions {
   bool json = false;
 };
 
-constexpr const char* kTableFiles[] = {"session.csv", "blocks.csv", "episodes.csv", "steps.csv",
-                                       "questionnaire.csv"};
+constexpr const char* kTableFiles[] = {"session.csv", "blocks.csv",        "episodes.csv",
+                                       "steps.csv",   "questionnaire.csv", "events.csv"};
 
 // Refuses before anything is written, so a refusal leaves DIR as it was.
 void check_destination(const std::filesystem::path& dir, bool force) {

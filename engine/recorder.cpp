@@ -499,10 +499,16 @@ std::vector<QuestionnaireRecord> Recorder::questionnaires() const {
   return out;
 }
 
+std::vector<EventRecord> Recorder::event_records() const {
+  Statement q(db_, "SELECT time, kind, detail FROM events ORDER BY id");
+  std::vector<EventRecord> out;
+  while (q.step()) out.push_back({q.text(0), q.text(1), q.text(2)});
+  return out;
+}
+
 std::vector<std::pair<std::string, std::string>> Recorder::events() const {
-  Statement q(db_, "SELECT kind, detail FROM events ORDER BY id");
   std::vector<std::pair<std::string, std::string>> out;
-  while (q.step()) out.emplace_back(q.text(0), q.text(1));
+  for (EventRecord& e : event_records()) out.emplace_back(std::move(e.kind), std::move(e.detail));
   return out;
 }
 

@@ -84,6 +84,11 @@ struct EpisodeRecord {
   std::vector<StepRecord> steps;  // empty when read without steps
 };
 
+struct EventRecord {
+  std::string time;  // ISO 8601 UTC, when it was recorded
+  std::string kind, detail;
+};
+
 struct QuestionnaireRecord {
   std::string phase;
   std::vector<int> likert;
@@ -117,6 +122,7 @@ class Recorder {
   std::vector<EpisodeRecord> episodes(int block_id, bool with_steps) const;
   int episode_count() const;  // committed episodes, all blocks
   std::vector<QuestionnaireRecord> questionnaires() const;
+  std::vector<EventRecord> event_records() const;                   // in the order recorded
   std::vector<std::pair<std::string, std::string>> events() const;  // (kind, detail)
 
  private:

@@ -245,6 +245,15 @@ CsvTable questionnaire_table(const std::vector<QuestionnaireRecord>& answers) {
   }
   return t.done();
 }
+
+// What happened besides the episodes (pauses, aborts, a lost hand or stream, frame times), in the
+// order recorded; detail as stored (JSON for most kinds).
+CsvTable events_table(const std::vector<EventRecord>& events) {
+  Table t("events.csv");
+  t.header({"time", "kind", "detail"});
+  for (const EventRecord& e : events) t.add({e.time, e.kind, e.detail});
+  return t.done();
+}
 }  // namespace
 
 std::string csv_number(double v) {
@@ -286,6 +295,7 @@ std::vector<CsvTable> export_tables(const Recorder& recorder) {
   out.push_back(episodes_table(data));
   out.push_back(steps_table(data));
   out.push_back(questionnaire_table(recorder.questionnaires()));
+  out.push_back(events_table(recorder.event_records()));
   return out;
 }
 

@@ -1,6 +1,6 @@
-// A recording as plain CSV tables (session, blocks, episodes, steps, questionnaire) that pandas,
-// R and spreadsheets read as they are: a header line, comma-separated, RFC 4180 quoting, numbers
-// that read back to the same doubles, empty cells for missing values, 0/1 for booleans, and
+// A recording as plain CSV tables (session, blocks, episodes, steps, questionnaire, events) that
+// pandas, R and spreadsheets read as they are: a header line, comma-separated, RFC 4180 quoting,
+// numbers that read back to the same doubles, empty cells for missing values, 0/1 for booleans, and
 // vectors flattened into numbered columns (state_0, state_1, ...). README.md ("mimi export")
 // documents every column.
 #pragma once
@@ -18,7 +18,7 @@ struct CsvTable {
   long rows = 0;     // data rows
 };
 
-// The five tables, in the order session, blocks, episodes, steps, questionnaire.
+// The six tables, in the order session, blocks, episodes, steps, questionnaire, events.
 std::vector<CsvTable> export_tables(const Recorder& recorder);
 
 // One CSV line (with its newline), cells quoted where they hold a comma, a quote or a line break.

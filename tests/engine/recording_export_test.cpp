@@ -42,9 +42,11 @@ TEST(RecordingExport, AwkwardValuesSurviveTheTables) {
   Recorder r = Recorder::create((dir / "r.sqlite").string(), s);
   const std::string text = "left, then \"up\"\nand down";
   r.add_questionnaire({"B", {1, 7, 4, 2}, text});
+  r.add_event("pause", "");
+  r.add_event("stream_ignored", R"({"problem":"'left, right' is not 2 numbers"})");
 
   const std::vector<CsvTable> tables = export_tables(r);
-  ASSERT_EQ(tables.size(), 5u);
+  ASSERT_EQ(tables.size(), 6u);
   EXPECT_EQ(tables[0].file, "session.csv");
   const testing::CsvTable session = testing::parse_csv(tables[0].text);
   ASSERT_EQ(session.rows.size(), 1u);
@@ -65,6 +67,16 @@ TEST(RecordingExport, AwkwardValuesSurviveTheTables) {
             "The system responded to my input in the way that I expected");
   EXPECT_EQ(answers.at(4, "text"), text);
   EXPECT_EQ(answers.at(4, "item"), "4");
+
+  EXPECT_EQ(tables[5].file, "events.csv");
+  const testing::CsvTable events = testing::parse_csv(tables[5].text);
+  ASSERT_EQ(events.rows.size(), 2u);
+  EXPECT_EQ(events.header, (std::vector<std::string>{"time", "kind", "detail"}));
+  EXPECT_EQ(events.at(0, "kind"), "pause");
+  EXPECT_EQ(events.at(0, "detail"), "");
+  EXPECT_EQ(events.at(1, "detail"), R"({"problem":"'left, right' is not 2 numbers"})");
+  EXPECT_EQ(events.at(1, "time"), r.event_records()[1].time);
+  EXPECT_EQ(events.at(1, "time").back(), 'Z');
 }
 
 // A webcam's reading (here two fields of it) becomes columns of steps.csv; a step without one
