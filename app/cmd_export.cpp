@@ -63,9 +63,9 @@ int run_export(const ExportOptions& o) {
 
 Subcommand add_export_command(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "export",
-      "Write a recording's tables as CSV files: session, blocks, episodes, steps, questionnaire");
+  CLI::App* sub = app.add_subcommand("export",
+                                     "Write a recording's tables as CSV files: session, blocks, "
+                                     "episodes, steps, questionnaire, events");
   sub->add_option("recording", o->recording, "Recording (.sqlite)")->required();
   sub->add_option("--out", o->out, "Folder for the CSV files (created if missing)")->required();
   sub->add_flag("--force", o->force, "Replace tables already in the folder");
