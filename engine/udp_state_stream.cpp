@@ -91,6 +91,13 @@ void UdpStateStream::attach(StudySession& session) {
           {"goal", numbers(task.goal())},
           {"done", task.done()},
           {"success", task.success()}});
+    if (task.done())
+      send({{"kind", "episode"},
+            {"block", progress_.block + 1},
+            {"episode", progress_.episodes_done + 1},
+            {"length", task.steps()},
+            {"success", task.success()},
+            {"true_reward", task.true_reward()}});
   };
 }
 

@@ -8,6 +8,8 @@
 //   {"kind": "step", "block": 3, "episode": 12, "t": 0, "wall_time": ..., "state": [...],
 //    "command": [...], "action": [...], "next_state": [...], "goal": [...], "done": false,
 //    "success": false}                                      after every step
+//   {"kind": "episode", "block": 3, "episode": 12, "length": 41, "success": true,
+//    "true_reward": -0.081}                                 when an episode ends
 // Blocks and episodes are numbered from 1 in the session's order, as the dashboard, the replay
 // viewer and the recording's block ids number them; a stage's episode is the one running or next.
 // A step's state, command and action are the recording's, exactly (state: the one the step was

@@ -72,8 +72,15 @@ TEST(UdpStateStream, StreamsEveryStepStageAndBlockAsTheRecordingHasThem) {
 
   std::size_t step = 0;
   std::vector<std::string> stages;
-  int scored_blocks = 0;
+  int scored_blocks = 0, ended_episodes = 0;
   for (const nlohmann::json& m : messages) {
+    if (m["kind"] == "episode") {
+      const EpisodeRecord& e = episodes.at(m["episode"].get<int>() - 1);
+      EXPECT_EQ(m["length"], e.length);
+      EXPECT_EQ(m["success"], e.success);
+      EXPECT_EQ(m["true_reward"].get<double>(), e.true_reward);
+      EXPECT_EQ(m["episode"], ++ended_episodes);  // each once, in order
+    }
     if (m["kind"] == "stage")
       stages.push_back(m["stage"].get<std::string>() + " " + m["phase"].get<std::string>() +
                        " block " + std::to_string(m["block"].get<int>()) + " episode " +
@@ -100,6 +107,7 @@ TEST(UdpStateStream, StreamsEveryStepStageAndBlockAsTheRecordingHasThem) {
     }
   }
   EXPECT_EQ(step, steps.size());
+  EXPECT_EQ(ended_episodes, static_cast<int>(episodes.size()));
   EXPECT_EQ(scored_blocks, 2);  // phase A's block and phase B's
   ASSERT_FALSE(stages.empty());
   EXPECT_EQ(stages.front(), "episode practice block 1 episode 1");
