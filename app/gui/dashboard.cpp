@@ -29,6 +29,14 @@ std::string size_text(double mb) {
   return mb < 1000 ? fmt::format("{:.1f} MB", mb) : fmt::format("{:.1f} GB", mb / 1000);
 }
 
+// A wrapped line of the dashboard, in amber when it warns; nothing when empty.
+void draw_status_line(const std::string& text, bool warning) {
+  if (text.empty()) return;
+  if (warning) ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
+  ImGui::TextWrapped("%s", text.c_str());
+  if (warning) ImGui::PopStyleColor();
+}
+
 void draw_disk_use(const SessionDiskUse& u) {
   if (u.free_mb < 0) {
     ImGui::TextColored(ImColor(gui_colors::kWarn), "Disk: free space unknown");
@@ -37,16 +45,11 @@ void draw_disk_use(const SessionDiskUse& u) {
   const std::string text = size_text(u.free_mb) + " free; the session has written " +
                            size_text(u.written_mb) + ", about " + size_text(u.remaining_mb) +
                            " to come";
-  if (!u.low()) {
-    ImGui::TextWrapped("Disk: %s", text.c_str());
-    return;
-  }
-  ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
-  ImGui::TextWrapped(
-      "Disk nearly full: %s. Make room now: a full disk stops the session (what "
-      "it recorded stays).",
-      text.c_str());
-  ImGui::PopStyleColor();
+  draw_status_line(u.low() ? "Disk nearly full: " + text +
+                                 ". Make room now: a full disk stops the session (what it "
+                                 "recorded stays)."
+                           : "Disk: " + text,
+                   u.low());
 }
 }  // namespace
 
@@ -138,16 +141,8 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
               waits.empty() ? 0.0 : 1000 * percentile(waits, 0.95));
   ImGui::Text("Display: %.0f FPS, frame p99 %.1f ms, max %.1f ms", frames.fps(),
               frames.percentile_ms(0.99), frames.max_ms());
-  if (!d.input_status.empty()) {
-    if (d.input_warning) ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
-    ImGui::TextWrapped("%s", d.input_status.c_str());
-    if (d.input_warning) ImGui::PopStyleColor();
-  }
-  if (!d.output_status.empty()) {
-    if (d.output_warning) ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
-    ImGui::TextWrapped("%s", d.output_status.c_str());
-    if (d.output_warning) ImGui::PopStyleColor();
-  }
+  draw_status_line(d.input_status, d.input_warning);
+  draw_status_line(d.output_status, d.output_warning);
   draw_disk_use(d.disk);
 
   if (view.ended) {

@@ -24,11 +24,6 @@ std::string device_label(const std::string& device) {
   return "Simulated user (no person needed)";
 }
 
-template <std::size_t N>
-std::string text_of(const std::array<char, N>& buffer) {
-  return std::string(buffer.data(), strnlen(buffer.data(), N));
-}
-
 // The row label in a fixed first column, so the fields line up.
 void label(const char* text) {
   ImGui::AlignTextToFramePadding();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,12 @@ struct SetupForm {
   std::string space_warning;  // the data folder's disk is nearly full (low_space_warning)
   double scanned_at = -1e9;   // when unfinished and space_warning were last refreshed (seconds)
 };
+
+// A text field's contents: up to its first NUL.
+template <std::size_t N>
+std::string text_of(const std::array<char, N>& buffer) {
+  return std::string(buffer.data(), strnlen(buffer.data(), N));
+}
 
 // The input devices of a task, its default first (the simulated user is always one).
 std::vector<std::string> devices_for(const std::string& task);

@@ -113,7 +113,7 @@ void start_runner(RunningSession& r) {
 
 WebcamSettings webcam_settings(const SetupForm& form) {
   WebcamSettings w;
-  w.camera = std::string(form.camera.data(), strnlen(form.camera.data(), form.camera.size()));
+  w.camera = text_of(form.camera);
   w.width = kCameraSizes[form.camera_size][0];
   w.height = kCameraSizes[form.camera_size][1];
   w.full_models = form.full_models;
@@ -123,9 +123,9 @@ WebcamSettings webcam_settings(const SetupForm& form) {
 
 UdpStreamSettings udp_settings(const SetupForm& form) {
   UdpStreamSettings s;
-  s.host = std::string(form.udp_host.data(), strnlen(form.udp_host.data(), form.udp_host.size()));
+  s.host = text_of(form.udp_host);
   s.port = form.udp_port;
-  s.from = std::string(form.udp_from.data(), strnlen(form.udp_from.data(), form.udp_from.size()));
+  s.from = text_of(form.udp_from);
   return s;
 }
 
@@ -148,7 +148,7 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   setup.phase_order = form_order(form, setup.config);
   setup.seed = form.seed >= 0 ? static_cast<std::uint64_t>(form.seed)
                               : static_cast<std::uint64_t>(form.participant);
-  const std::string dir(form.data_dir.data(), strnlen(form.data_dir.data(), form.data_dir.size()));
+  const std::string dir = text_of(form.data_dir);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (!std::filesystem::is_directory(dir))

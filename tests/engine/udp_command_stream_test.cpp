@@ -25,11 +25,12 @@ TEST(UdpCommandDatagram, ParsesTextAndJsonCommandsOfTheTasksSize) {
 
 using testing::LoopbackUdpSocket;
 
-// Waits (at most 5 s) until the stream has taken `received` commands and ignored `ignored`.
-bool wait_for(const UdpCommandStream& s, long received, long ignored) {
+// Waits (at most 5 s) until the stream has taken `received` commands, ignored `ignored` that were
+// not commands and `foreign` from other senders than the one named.
+bool wait_for(const UdpCommandStream& s, long received, long ignored, long foreign = 0) {
   for (int i = 0; i < 500; ++i) {
     const UdpStreamStatus st = s.status();
-    if (st.received == received && st.ignored == ignored) return true;
+    if (st.received == received && st.ignored == ignored && st.foreign == foreign) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;
@@ -97,17 +98,6 @@ TEST(UdpCommandStream, TwoSendersAtOnceAreReportedAndANewPortAloneIsNot) {
   EXPECT_EQ(feed.command(*make_task("cursor"), RotationInterface()), Eigen::Vector2d(1, 0));
 }
 
-// Waits (at most 5 s) until the stream has taken `received` commands and ignored `foreign`
-// datagrams from other senders.
-bool wait_for_foreign(const UdpCommandStream& s, long received, long foreign) {
-  for (int i = 0; i < 500; ++i) {
-    const UdpStreamStatus st = s.status();
-    if (st.received == received && st.foreign == foreign) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
 TEST(UdpCommandStream, TakesCommandsFromTheOneSenderNamedAlone) {
   LatestCommandSource feed("udp", 2);
   UdpStreamSettings settings;
@@ -117,27 +107,27 @@ TEST(UdpCommandStream, TakesCommandsFromTheOneSenderNamedAlone) {
   EXPECT_EQ(stream.only_from(), "127.0.0.2");
   const LoopbackUdpSocket decoder(stream.port(), "127.0.0.2"), other(stream.port());
   decoder.send("1 0");
-  ASSERT_TRUE(wait_for_foreign(stream, 1, 0));
+  ASSERT_TRUE(wait_for(stream, 1, 0, 0));
   other.send("0 1");
   other.send("not even a command");
-  ASSERT_TRUE(wait_for_foreign(stream, 1, 2));
+  ASSERT_TRUE(wait_for(stream, 1, 0, 2));
   EXPECT_EQ(stream.status().foreign_sender, other.address());
   EXPECT_EQ(stream.status().ignored, 0);  // a stranger's datagrams are not read
   EXPECT_EQ(stream.status().interleaved, 0);
   const LoopbackUdpSocket restarted(stream.port(), "127.0.0.2");  // any port of that machine
   restarted.send("-1 0");
-  ASSERT_TRUE(wait_for_foreign(stream, 2, 2));
+  ASSERT_TRUE(wait_for(stream, 2, 0, 2));
   EXPECT_EQ(feed.command(*make_task("cursor"), RotationInterface()), Eigen::Vector2d(-1, 0));
 
   // An address and a port: one program alone, though others run on its machine.
   settings.from = decoder.address();
   UdpCommandStream one_program(settings, 2, feed);
   LoopbackUdpSocket(one_program.port(), "127.0.0.2").send("0 -1");
-  ASSERT_TRUE(wait_for_foreign(one_program, 0, 1));
+  ASSERT_TRUE(wait_for(one_program, 0, 0, 1));
   LoopbackUdpSocket(one_program.port()).send("0 -1");  // 127.0.0.1 rather than the decoder's
-  ASSERT_TRUE(wait_for_foreign(one_program, 0, 2));
+  ASSERT_TRUE(wait_for(one_program, 0, 0, 2));
   decoder.send_to_port(one_program.port(), "0 -1");
-  ASSERT_TRUE(wait_for_foreign(one_program, 1, 2));
+  ASSERT_TRUE(wait_for(one_program, 1, 0, 2));
 }
 
 TEST(UdpCommandStream, CountsCommandsASecond) {
