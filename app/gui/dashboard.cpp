@@ -51,6 +51,28 @@ void draw_disk_use(const SessionDiskUse& u) {
                            : "Disk: " + text,
                    u.low());
 }
+
+// The dashboard over the participant view: at the right, closable, movable.
+bool begin_overlay(const char* title, bool* visible) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(display.x - 20, 20), ImGuiCond_Appearing, ImVec2(1, 0));
+  ImGui::SetNextWindowSize(ImVec2(std::min(560.0f, display.x - 40), display.y - 40),
+                           ImGuiCond_Appearing);
+  ImGui::SetNextWindowBgAlpha(0.96f);
+  return ImGui::Begin(title, visible);
+}
+
+// The dashboard filling a window of its own.
+bool begin_own_window(const char* id) {
+  const ImGuiViewport* viewport = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(viewport->Pos);
+  ImGui::SetNextWindowSize(viewport->Size);
+  return ImGui::Begin(id, nullptr,
+                      ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize |
+                          ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoMove |
+                          ImGuiWindowFlags_NoSavedSettings |
+                          ImGuiWindowFlags_NoBringToFrontOnFocus);
+}
 }  // namespace
 
 void watch_session(Dashboard& d, const std::string& recording, const std::string& task,
@@ -98,53 +120,26 @@ void update_posterior_curve(Dashboard& d) {
   }
 }
 
+void draw_dashboard_before_session() {
+  begin_own_window("##dashboard");
+  ImGui::TextUnformatted("Experimenter dashboard");
+  ImGui::TextDisabled("It follows the session once one starts or resumes on the main window.");
+  ImGui::End();
+}
+
 DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const LiveView& view,
                                const FrameStats& frames, const std::string& recording, bool paused,
-                               double now) {
+                               double now, const std::function<void()>& device_panel) {
   if (link.blocks_if_newer(d.blocks_version, d.blocks)) update_posterior_curve(d);
   if (!d.visible) return DashboardAction::kNone;
   DashboardAction action = DashboardAction::kNone;
-  const ImVec2 display = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowPos(ImVec2(display.x - 20, 20), ImGuiCond_Appearing, ImVec2(1, 0));
-  ImGui::SetNextWindowSize(ImVec2(std::min(560.0f, display.x - 40), display.y - 40),
-                           ImGuiCond_Appearing);
-  ImGui::SetNextWindowBgAlpha(0.96f);
-  if (!ImGui::Begin("Experimenter dashboard (F2)", &d.visible)) {
+  const bool open = d.own_window ? begin_own_window("##dashboard")
+                                 : begin_overlay("Experimenter dashboard (F2)", &d.visible);
+  if (!open) {
     ImGui::End();
     return action;
   }
-  const SessionProgress& p = view.progress;
-  ImGui::TextWrapped("Recording: %s", recording.c_str());
-  ImGui::Text("Stage: %s   phase %s   block %d of %d", stage_name(p.stage), p.phase.c_str(),
-              p.block + 1, p.blocks_total);
-  ImGui::ProgressBar(
-      p.episodes_total ? static_cast<float>(p.episodes_done) / p.episodes_total : 0.0f,
-      ImVec2(-1, 0),
-      (std::to_string(p.episodes_done) + " / " + std::to_string(p.episodes_total) + " episodes")
-          .c_str());
-  if (d.run_started_at >= 0) {
-    const double elapsed = now - d.run_started_at;
-    const std::optional<double> to_go = seconds_to_go(
-        elapsed, p.episodes_done - d.episodes_before_run, p.episodes_total - p.episodes_done);
-    ImGui::Text("Time: %s so far%s", clock_text(elapsed).c_str(),
-                view.ended || !to_go ? "" : (", about " + clock_text(*to_go) + " to go").c_str());
-  }
-  if (!d.blocks.empty()) {
-    const BlockRecord& b = d.blocks.back();
-    ImGui::Text("Interface: [%s]  (%s)", params_text(b.params).c_str(), b.acquisition.c_str());
-  }
-  std::vector<double> waits;
-  for (const BlockRecord& b : d.blocks)
-    if (b.mi) waits.push_back(b.wait_seconds);
-  ImGui::Text("Wait beyond the pause screen: last %.0f ms, p95 %.0f ms",
-              waits.empty() ? 0.0 : 1000 * waits.back(),
-              waits.empty() ? 0.0 : 1000 * percentile(waits, 0.95));
-  ImGui::Text("Display: %.0f FPS, frame p99 %.1f ms, max %.1f ms", frames.fps(),
-              frames.percentile_ms(0.99), frames.max_ms());
-  draw_status_line(d.input_status, d.input_warning);
-  draw_status_line(d.output_status, d.output_warning);
-  draw_disk_use(d.disk);
-
+  // The controls first, where a hurried hand finds them whatever the lines below say.
   if (view.ended) {
     ImGui::TextColored(ImColor(gui_colors::kGood),
                        view.finished ? "Session finished." : "Session stopped.");
@@ -166,6 +161,40 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     if (ImGui::Button("Keep running", ImVec2(160, 0))) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
+
+  const SessionProgress& p = view.progress;
+  ImGui::TextWrapped("Recording: %s", recording.c_str());
+  ImGui::Text("Stage: %s   phase %s   block %d of %d", stage_name(p.stage), p.phase.c_str(),
+              p.block + 1, p.blocks_total);
+  ImGui::ProgressBar(
+      p.episodes_total ? static_cast<float>(p.episodes_done) / p.episodes_total : 0.0f,
+      ImVec2(-1, 0),
+      (std::to_string(p.episodes_done) + " / " + std::to_string(p.episodes_total) + " episodes")
+          .c_str());
+  if (d.run_started_at >= 0) {
+    const double elapsed = now - d.run_started_at;
+    const std::optional<double> to_go = seconds_to_go(
+        elapsed, p.episodes_done - d.episodes_before_run, p.episodes_total - p.episodes_done);
+    ImGui::Text("Time: %s so far%s", clock_text(elapsed).c_str(),
+                view.ended || !to_go ? "" : (", about " + clock_text(*to_go) + " to go").c_str());
+  }
+  if (!d.blocks.empty()) {
+    const BlockRecord& b = d.blocks.back();
+    ImGui::TextWrapped("Interface: [%s]  (%s)", params_text(b.params).c_str(),
+                       b.acquisition.c_str());
+  }
+  std::vector<double> waits;
+  for (const BlockRecord& b : d.blocks)
+    if (b.mi) waits.push_back(b.wait_seconds);
+  ImGui::Text("Wait beyond the pause screen: last %.0f ms, p95 %.0f ms",
+              waits.empty() ? 0.0 : 1000 * waits.back(),
+              waits.empty() ? 0.0 : 1000 * percentile(waits, 0.95));
+  ImGui::Text("Display: %.0f FPS, frame p99 %.1f ms, max %.1f ms", frames.fps(),
+              frames.percentile_ms(0.99), frames.max_ms());
+  draw_status_line(d.input_status, d.input_warning);
+  draw_status_line(d.output_status, d.output_warning);
+  draw_disk_use(d.disk);
+  if (device_panel) device_panel();
 
   ImGui::Separator();
   PlotSeries mi_a{{}, {}, {}, {}, IM_COL32(160, 160, 170, 255)},

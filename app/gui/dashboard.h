@@ -1,9 +1,11 @@
 // The experimenter's dashboard: an ImGui window over the participant view, toggled by F2 and
-// hidden unless asked for. It shows the blocks' MI and ground-truth reward, for the cursor the
+// hidden unless asked for, or filling a window of its own (--dashboard-window) on the
+// experimenter's monitor. It shows the blocks' MI and ground-truth reward, for the cursor the
 // GP posterior over theta, the current interface, progress, waits, frame times and the disk's free
 // space, and holds pause, resume and abort (with a confirmation).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,7 @@ namespace mimi {
 
 struct Dashboard {
   bool visible = false;
+  bool own_window = false;  // it fills its own SDL window instead of floating over the task
   long blocks_version = -1;
   std::vector<BlockRecord> blocks;
   // The GP posterior over theta (cursor), recomputed when the blocks change.
@@ -41,10 +44,13 @@ enum class DashboardAction { kNone, kPause, kResume, kAbort };
 // experimenter may not be looking.
 void watch_session(Dashboard& dash, const std::string& recording, const std::string& task,
                    const LiveView& view, double now);
-// Refreshes the cached blocks from the link and draws the window.
+// Refreshes the cached blocks from the link and draws the window; device_panel, when given,
+// draws the input device's section (the camera) under the status lines.
 DashboardAction draw_dashboard(Dashboard& dash, const SessionLink& link, const LiveView& view,
                                const FrameStats& frames, const std::string& recording, bool paused,
-                               double now);
+                               double now, const std::function<void()>& device_panel = {});
+// The dashboard's own window before a session starts (the setup screen is on the main window).
+void draw_dashboard_before_session();
 
 // The GP posterior of the latest phase-B optimizer over a 1-D space, told the newest score:
 // fills the gp_* and obs_* curves (cleared when there is no phase-B block yet or the space is not

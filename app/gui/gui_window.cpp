@@ -60,15 +60,32 @@ nlohmann::json FrameStats::summary() const {
 }
 
 GuiWindow::GuiWindow(const std::string& title, int width, int height) {
+  open(title, width, height, nullptr);
+}
+
+GuiWindow::GuiWindow(const std::string& title, int width, int height, const GuiWindow& main) {
+  open(title, width, height, &main);
+}
+
+void GuiWindow::open(const std::string& title, int width, int height, const GuiWindow* main) {
   const auto unset = [](const char* name) { return !std::getenv(name) || !*std::getenv(name); };
   if (unset("DISPLAY") && unset("WAYLAND_DISPLAY") && unset("SDL_VIDEODRIVER"))
     throw std::runtime_error("no display: DISPLAY is not set (run it on a desktop, or under Xvfb)");
+  // SDL counts its initialisations: each window takes one and gives it back when it closes.
   if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_TIMER) != 0)
     throw std::runtime_error(std::string("no display: ") + SDL_GetError());
+  const auto fail = [&](const std::string& what) {
+    const std::string error = what + SDL_GetError();
+    if (gl_) SDL_GL_DeleteContext(gl_);
+    if (window_) SDL_DestroyWindow(window_);
+    SDL_QuitSubSystem(SDL_INIT_VIDEO | SDL_INIT_TIMER);
+    if (main) SDL_GL_MakeCurrent(main->window_, main->gl_);
+    throw std::runtime_error(error);
+  };
   // Without a display SDL falls back to drivers nobody can see; use them only when asked to.
   const std::string driver = SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
   if ((driver == "offscreen" || driver == "dummy") && !std::getenv("SDL_VIDEODRIVER")) {
-    SDL_Quit();
+    SDL_QuitSubSystem(SDL_INIT_VIDEO | SDL_INIT_TIMER);
     throw std::runtime_error("no display: DISPLAY is unset or unreachable (set SDL_VIDEODRIVER=" +
                              driver + " to draw off screen anyway)");
   }
@@ -76,21 +93,27 @@ GuiWindow::GuiWindow(const std::string& title, int width, int height) {
   SDL_GL_SetAttribute(SDL_GL_CONTEXT_MAJOR_VERSION, 3);
   SDL_GL_SetAttribute(SDL_GL_CONTEXT_MINOR_VERSION, 3);
   SDL_GL_SetAttribute(SDL_GL_DOUBLEBUFFER, 1);
-  window_ =
-      SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, width, height,
-                       SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);
-  if (!window_) {
-    const std::string error = SDL_GetError();
-    SDL_Quit();
-    throw std::runtime_error("cannot open a window: " + error);
+  int x = SDL_WINDOWPOS_CENTERED, y = SDL_WINDOWPOS_CENTERED;
+  if (main) {
+    takes_focus_ = false;
+    // A second window: on the second display, or else at the top left, clear of the centre.
+    const bool two_displays = SDL_GetNumVideoDisplays() > 1;
+    x = two_displays ? SDL_WINDOWPOS_CENTERED_DISPLAY(1) : 0;
+    y = two_displays ? SDL_WINDOWPOS_CENTERED_DISPLAY(1) : 0;
+    SDL_Rect usable;
+    if (SDL_GetDisplayUsableBounds(two_displays ? 1 : 0, &usable) == 0) {
+      width = std::min(width, usable.w);
+      height = std::min(height, usable.h);
+    }
+    SDL_GL_MakeCurrent(main->window_, main->gl_);  // the context the new one shares with
+    SDL_GL_SetAttribute(SDL_GL_SHARE_WITH_CURRENT_CONTEXT, 1);
   }
+  window_ = SDL_CreateWindow(title.c_str(), x, y, width, height,
+                             SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);
+  if (!window_) fail("cannot open a window: ");
   gl_ = SDL_GL_CreateContext(window_);
-  if (!gl_) {
-    const std::string error = SDL_GetError();
-    SDL_DestroyWindow(window_);
-    SDL_Quit();
-    throw std::runtime_error("no OpenGL 3.3 core context: " + error);
-  }
+  SDL_GL_SetAttribute(SDL_GL_SHARE_WITH_CURRENT_CONTEXT, 0);
+  if (!gl_) fail("no OpenGL 3.3 core context: ");
   SDL_GL_MakeCurrent(window_, gl_);
   spdlog::info("window {}x{} on SDL's {} driver, OpenGL {} ({})", width, height,
                SDL_GetCurrentVideoDriver(), reinterpret_cast<const char*>(glGetString(GL_VERSION)),
@@ -98,7 +121,8 @@ GuiWindow::GuiWindow(const std::string& title, int width, int height) {
   SDL_GL_SetSwapInterval(0);  // the loop paces itself: a vsync that Xvfb lacks must not decide it
 
   IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
+  imgui_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(imgui_);
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // the layout is the program's, not a file's left from the last run
   ImGui::StyleColorsDark();
@@ -116,12 +140,15 @@ GuiWindow::GuiWindow(const std::string& title, int width, int height) {
 }
 
 GuiWindow::~GuiWindow() {
+  SDL_GL_MakeCurrent(window_, gl_);
+  ImGui::SetCurrentContext(imgui_);
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplSDL2_Shutdown();
-  ImGui::DestroyContext();
+  ImGui::DestroyContext(imgui_);
   SDL_GL_DeleteContext(gl_);
   SDL_DestroyWindow(window_);
-  SDL_Quit();
+  SDL_QuitSubSystem(SDL_INIT_VIDEO | SDL_INIT_TIMER);
+  if (SDL_WasInit(0) == 0) SDL_Quit();
 }
 
 void GuiWindow::load_fonts() {
@@ -140,18 +167,58 @@ void GuiWindow::load_fonts() {
   io.FontDefault = fonts_.body;
 }
 
-bool GuiWindow::poll_events(const std::function<void(const SDL_Event&)>& on_event) {
+namespace {
+// The window an event is for; 0 for an event of none (quit, a keymap change).
+Uint32 window_of(const SDL_Event& e) {
+  switch (e.type) {
+    case SDL_WINDOWEVENT:
+      return e.window.windowID;
+    case SDL_KEYDOWN:
+    case SDL_KEYUP:
+      return e.key.windowID;
+    case SDL_TEXTEDITING:
+      return e.edit.windowID;
+    case SDL_TEXTINPUT:
+      return e.text.windowID;
+    case SDL_MOUSEMOTION:
+      return e.motion.windowID;
+    case SDL_MOUSEBUTTONDOWN:
+    case SDL_MOUSEBUTTONUP:
+      return e.button.windowID;
+    case SDL_MOUSEWHEEL:
+      return e.wheel.windowID;
+    default:
+      return 0;
+  }
+}
+}  // namespace
+
+bool poll_events(const std::vector<GuiWindow*>& windows,
+                 const std::function<void(const SDL_Event&)>& on_event) {
   bool open = true;
   SDL_Event event;
   while (SDL_PollEvent(&event)) {
-    ImGui_ImplSDL2_ProcessEvent(&event);
+    const Uint32 id = window_of(event);
+    GuiWindow* target = windows.front();
+    for (GuiWindow* w : windows)
+      if (w->id() == id) target = w;
+    target->process_event(event);
     if (event.type == SDL_QUIT) open = false;
     if (event.type == SDL_WINDOWEVENT && event.window.event == SDL_WINDOWEVENT_CLOSE &&
-        event.window.windowID == SDL_GetWindowID(window_))
+        id == windows.front()->id())
       open = false;
     if (on_event) on_event(event);
   }
   return open;
+}
+
+bool GuiWindow::poll_events(const std::function<void(const SDL_Event&)>& on_event) {
+  return mimi::poll_events({this}, on_event);
+}
+
+void GuiWindow::process_event(const SDL_Event& event) {
+  ImGui::SetCurrentContext(imgui_);
+  ImGui_ImplSDL2_ProcessEvent(&event);
 }
 
 void GuiWindow::begin_frame() {
@@ -160,12 +227,21 @@ void GuiWindow::begin_frame() {
     frames_.intervals_ms.push_back(
         std::chrono::duration<double, std::milli>(now - frame_start_).count());
   frame_start_ = now;
+  SDL_GL_MakeCurrent(window_, gl_);
+  ImGui::SetCurrentContext(imgui_);
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplSDL2_NewFrame();
+  // Over this window, take the pointer from SDL's motion events: the backend reads X11's global
+  // pointer, which lags a pointer that is warped (xdotool, some remote desktops).
+  if (SDL_GetMouseFocus() == window_) {
+    int x = 0, y = 0;
+    SDL_GetMouseState(&x, &y);
+    ImGui::GetIO().MousePos = ImVec2(static_cast<float>(x), static_cast<float>(y));
+  }
   ImGui::NewFrame();
 }
 
-void GuiWindow::end_frame() {
+void GuiWindow::present() {
   ImGui::Render();
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
@@ -182,8 +258,11 @@ void GuiWindow::end_frame() {
   ++frame_count_;
   // Take the keyboard once the window is mapped (a study machine often runs no window manager to
   // give it): asked for during the first two seconds, until it is granted.
-  if (frame_count_ < 120 && !(SDL_GetWindowFlags(window_) & SDL_WINDOW_INPUT_FOCUS))
+  if (takes_focus_ && frame_count_ < 120 && !(SDL_GetWindowFlags(window_) & SDL_WINDOW_INPUT_FOCUS))
     SDL_SetWindowInputFocus(window_);
+}
+
+void GuiWindow::wait_for_next_frame() {
   // Sleep to the next frame time; after a stall, start the schedule afresh instead of racing.
   next_frame_ += kFramePeriod;
   const auto now = Clock::now();
@@ -214,7 +293,20 @@ void GuiWindow::set_fullscreen(bool on) {
 }
 
 ImVec2 GuiWindow::size() const {
-  return ImGui::GetIO().DisplaySize;
+  int w = 0, h = 0;
+  SDL_GetWindowSize(window_, &w, &h);
+  return ImVec2(static_cast<float>(w), static_cast<float>(h));
+}
+
+bool GuiWindow::shown() const {
+  return SDL_GetWindowFlags(window_) & SDL_WINDOW_SHOWN;
+}
+
+void GuiWindow::show(bool on) {
+  if (on)
+    SDL_ShowWindow(window_);
+  else
+    SDL_HideWindow(window_);
 }
 
 void centered_text(ImFont* font, ImU32 color, const std::string& text) {

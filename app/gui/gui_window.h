@@ -1,5 +1,6 @@
-// One SDL2 window with an OpenGL 3.3 core context and Dear ImGui on it, paced to 60 frames a
-// second, with frame-time statistics and PNG screenshots of what it shows.
+// One SDL2 window with an OpenGL 3.3 core context and a Dear ImGui context of its own, paced to 60
+// frames a second, with frame-time statistics and PNG screenshots of what it shows. A second
+// window (the experimenter's dashboard on another monitor) shares the first one's textures.
 #pragma once
 
 #include <SDL.h>
@@ -31,36 +32,57 @@ struct FrameStats {
 
 class GuiWindow {
  public:
-  // Throws std::runtime_error when there is no display or no OpenGL 3.3 context.
+  // The main window, centred, taking the keyboard focus once it shows. Throws std::runtime_error
+  // when there is no display or no OpenGL 3.3 context.
   GuiWindow(const std::string& title, int width, int height);
+  // A second window, on the second display when there is one: it shares main's textures (the
+  // camera preview draws in either) and leaves the keyboard focus to main. main must outlive it.
+  GuiWindow(const std::string& title, int width, int height, const GuiWindow& main);
   ~GuiWindow();
   GuiWindow(const GuiWindow&) = delete;
   GuiWindow& operator=(const GuiWindow&) = delete;
 
   // Handles pending events (ImGui sees each first, then on_event); false once asked to close.
   bool poll_events(const std::function<void(const SDL_Event&)>& on_event);
+  // Makes this window's OpenGL and ImGui contexts current and starts its frame; draw into this
+  // window alone until present().
   void begin_frame();
-  // Renders, writes the screenshot if one was requested, swaps, and sleeps to the next 1/60 s.
-  void end_frame();
+  // Renders, writes the screenshot if one was requested, and swaps.
+  void present();
+  // Sleeps to the next 1/60 s of this window's schedule.
+  void wait_for_next_frame();
+  void end_frame() {
+    present();
+    wait_for_next_frame();
+  }
+  // This window's ImGui sees the event (made current for it).
+  void process_event(const SDL_Event& event);
 
   // Written at the end of the current frame; false afterwards if it could not be written.
   void request_screenshot(const std::string& path) { screenshot_path_ = path; }
   bool screenshot_failed() const { return screenshot_failed_; }
+  bool screenshot_pending() const { return !screenshot_path_.empty(); }
 
   void set_fullscreen(bool on);
   bool fullscreen() const { return fullscreen_; }
   ImVec2 size() const;
+  bool shown() const;
+  void show(bool on);
   SDL_Window* sdl() const { return window_; }
+  Uint32 id() const { return SDL_GetWindowID(window_); }
   const GuiFonts& fonts() const { return fonts_; }
   const FrameStats& frames() const { return frames_; }
   long frame_count() const { return frame_count_; }
 
  private:
+  void open(const std::string& title, int width, int height, const GuiWindow* main);
   void load_fonts();
   bool write_screenshot(const std::string& path) const;
 
   SDL_Window* window_ = nullptr;
   SDL_GLContext gl_ = nullptr;
+  ImGuiContext* imgui_ = nullptr;
+  bool takes_focus_ = true;
   GuiFonts fonts_;
   bool fullscreen_ = false;
   std::string screenshot_path_;
@@ -69,6 +91,12 @@ class GuiWindow {
   long frame_count_ = 0;
   std::chrono::steady_clock::time_point frame_start_, next_frame_;
 };
+
+// Handles pending events for these windows (the first is the main one): each window's ImGui sees
+// the events that are its own (those of no window go to the first), then on_event sees every
+// one. False once the app is asked to quit or the first window to close.
+bool poll_events(const std::vector<GuiWindow*>& windows,
+                 const std::function<void(const SDL_Event&)>& on_event);
 
 // Colours of the participant screens: high contrast on a dark ground.
 namespace gui_colors {

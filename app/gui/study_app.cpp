@@ -7,8 +7,10 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "app/cli_util.h"
@@ -275,9 +277,20 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
 }
 
 // The mouse command of DESIGN.md: the unit vector from the window centre to the pointer, y up.
-Eigen::VectorXd mouse_command(const GuiWindow& window) {
+// SDL reads the pointer relative to the window it is over, the dashboard's among them; over none
+// of ours, there is no new command (the last one holds). SDL's global pointer state is no help:
+// on X11 it lags pointers moved by XTest (xdotool).
+std::optional<Eigen::VectorXd> mouse_command(const GuiWindow& window) {
+  SDL_Window* over = SDL_GetMouseFocus();
+  if (!over) return std::nullopt;
   int x = 0, y = 0;
   SDL_GetMouseState(&x, &y);
+  if (over != window.sdl()) {
+    int over_x = 0, over_y = 0, left = 0, top = 0;
+    SDL_GetWindowPosition(over, &over_x, &over_y);
+    SDL_GetWindowPosition(window.sdl(), &left, &top);
+    x += over_x - left, y += over_y - top;
+  }
   const ImVec2 size = window.size();
   Eigen::Vector2d v(x - size.x / 2.0, size.y / 2.0 - y);
   const double n = v.norm();
@@ -358,12 +371,21 @@ int run_study_app(const StudyAppOptions& o) {
   form.udp_port = o.udp_port;
   std::snprintf(form.udp_from.data(), form.udp_from.size(), "%s", o.udp_from.c_str());
   if (o.after_frames < 1) throw UsageError("--after-frames must be at least 1");
+  if (!o.dashboard_screenshot.empty() && (!o.dashboard_window || o.screenshot.empty()))
+    throw UsageError("--dashboard-screenshot needs --dashboard-window and --screenshot");
 
   GuiWindow window("MIMI Studio", o.width, o.height);
   if (o.fullscreen) window.set_fullscreen(true);
+  std::unique_ptr<GuiWindow> dash_window;
+  if (o.dashboard_window)
+    dash_window =
+        std::make_unique<GuiWindow>("MIMI Studio: experimenter dashboard", 640, 900, window);
+  std::vector<GuiWindow*> windows = {&window};
+  if (dash_window) windows.push_back(dash_window.get());
   std::unique_ptr<RunningSession> running;
   Dashboard dash;
-  dash.visible = o.dashboard;
+  dash.visible = o.dashboard || o.dashboard_window;
+  dash.own_window = o.dashboard_window;
   QuestionnaireForm questionnaire;
   const auto app_start = Clock::now();
   const auto seconds = [&] {
@@ -381,17 +403,55 @@ int run_study_app(const StudyAppOptions& o) {
   double ended_at = -1;  // when the session ended (app seconds); -1 while it runs
   int last_block_posted = -1;
   bool open = true;
+  // The experimenter's part of a frame, in whichever window the dashboard is: the camera, the
+  // dashboard, and what its buttons ask for.
+  const auto draw_experimenter = [&](const LiveView& view) {
+    WebcamInput* webcam = running->webcam.get();
+    std::function<void()> camera_section;
+    if (webcam && dash.own_window)
+      camera_section = [&] {
+        if (ImGui::CollapsingHeader("Camera", ImGuiTreeNodeFlags_DefaultOpen))
+          draw_camera_status(*webcam, *running->session, 320.0f);
+      };
+    else if (webcam && dash.visible)
+      draw_camera_panel(*webcam, *running->session);
+    switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
+                           running->paused, seconds(), camera_section)) {
+      case DashboardAction::kPause:
+      case DashboardAction::kResume:
+        running->paused = !running->paused;
+        running->session->set_paused(running->paused);
+        break;
+      case DashboardAction::kAbort:
+        running->session->request_abort();
+        running->link->abort();
+        break;
+      case DashboardAction::kNone:
+        break;
+    }
+  };
+  const auto show_dashboard = [&](bool on) {
+    dash.visible = on;
+    if (dash_window) dash_window->show(on);
+  };
+
   while (open) {
     bool space_pressed = false, enter_pressed = false;
-    open = window.poll_events([&](const SDL_Event& e) {
+    open = poll_events(windows, [&](const SDL_Event& e) {
+      if (dash_window && e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE &&
+          e.window.windowID == dash_window->id())
+        show_dashboard(false);  // F2 brings it back
       if (e.type != SDL_KEYDOWN || e.key.repeat) return;
-      if (e.key.keysym.sym == SDLK_SPACE) space_pressed = true;
+      // F2 and Enter (the end of the calibration) are the experimenter's, in either window.
+      if (e.key.keysym.sym == SDLK_F2) show_dashboard(!dash.visible);
       if (e.key.keysym.sym == SDLK_RETURN || e.key.keysym.sym == SDLK_KP_ENTER)
         enter_pressed = true;
-      if (e.key.keysym.sym == SDLK_F2) dash.visible = !dash.visible;
+      if (e.key.windowID != window.id()) return;  // the rest are the participant's screen's
+      if (e.key.keysym.sym == SDLK_SPACE) space_pressed = true;
       if (e.key.keysym.sym == SDLK_F11) window.set_fullscreen(!window.fullscreen());
       if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen()) window.set_fullscreen(false);
     });
+    std::optional<LiveView> dash_view;  // what the dashboard's own window shows this frame
     window.begin_frame();
     std::string screen = "setup";
     if (!running) {
@@ -420,9 +480,11 @@ int run_study_app(const StudyAppOptions& o) {
         running->paused = running->session->paused();  // a failed camera pauses the session
       } else if (running->udp) {
         watch_stream(*running, view, dash);
+      } else if (running->feed && running->device == "keyboard") {
+        running->feed->set(keyboard_command());
       } else if (running->feed) {
-        running->feed->set(running->device == "keyboard" ? keyboard_command()
-                                                         : mouse_command(window));
+        if (const std::optional<Eigen::VectorXd> command = mouse_command(window))
+          running->feed->set(*command);
       }
       const std::string order = running->session->setup().phase_order;
       const std::string task = running->session->setup().config.task;
@@ -476,22 +538,11 @@ int run_study_app(const StudyAppOptions& o) {
         post_frame_times(*running, window.frames());
         last_block_posted = view.progress.block;
       }
-      if (webcam && dash.visible) draw_camera_panel(*webcam, *running->session);
       watch_session(dash, running->path, running->session->setup().config.task, view, seconds());
-      switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
-                             running->paused, seconds())) {
-        case DashboardAction::kPause:
-        case DashboardAction::kResume:
-          running->paused = !running->paused;
-          running->session->set_paused(running->paused);
-          break;
-        case DashboardAction::kAbort:
-          running->session->request_abort();
-          running->link->abort();
-          break;
-        case DashboardAction::kNone:
-          break;
-      }
+      if (dash_window)
+        dash_view = view;
+      else
+        draw_experimenter(view);
       if (view.ended && ended_at < 0) ended_at = seconds();
       if (o.exit_when_done && ended_at >= 0 && seconds() - ended_at > 1.0) open = false;
     }
@@ -503,14 +554,29 @@ int run_study_app(const StudyAppOptions& o) {
       if (screenshot_trigger >= 0 && on_screen &&
           window.frame_count() - screenshot_trigger + 1 >= o.after_frames) {
         window.request_screenshot(o.screenshot);
+        if (dash_window && !o.dashboard_screenshot.empty())
+          dash_window->request_screenshot(o.dashboard_screenshot);
         screenshot_taken = true;
         open = false;
       } else if (!on_screen && ended_at >= 0) {
         open = false;  // the session has ended: the screen cannot show again
       }
     }
-    window.end_frame();
+    window.present();
+    if (dash_window && dash.visible) {
+      dash_window->begin_frame();
+      if (dash_view)
+        draw_experimenter(*dash_view);
+      else
+        draw_dashboard_before_session();
+      dash_window->present();
+    }
+    window.wait_for_next_frame();
   }
+  if (dash_window && !o.dashboard_screenshot.empty() &&
+      (dash_window->screenshot_pending() || dash_window->screenshot_failed()))
+    throw std::runtime_error("no screenshot written to " + o.dashboard_screenshot +
+                             (dash.visible ? "" : ": the dashboard's window was closed"));
   if (!o.screenshot.empty() && (!screenshot_taken || window.screenshot_failed())) {
     if (!screenshot_taken && !o.screenshot_screen.empty())
       throw UsageError("no screenshot written to " + o.screenshot + ": the " + o.screenshot_screen +

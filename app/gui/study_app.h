@@ -35,6 +35,11 @@ struct StudyAppOptions {
   // stopped; empty: any.
   std::string screenshot_screen;
   bool dashboard = false;  // open the dashboard at once
+  // The dashboard in a window of its own (on the second display when there is one), so the
+  // participant's screen shows none of it; dashboard_screenshot: a PNG of that window, written in
+  // the frame the screenshot above is.
+  bool dashboard_window = false;
+  std::string dashboard_screenshot;
   bool fullscreen = false;
   bool exit_when_done = false;  // close once the session has ended (for scripts and tests)
   bool json = false;            // print a JSON report at exit

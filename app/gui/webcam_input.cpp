@@ -187,15 +187,15 @@ float WebcamInput::preview_aspect() const {
 }
 
 void draw_camera_panel(WebcamInput& webcam, StudySession& session) {
-  const ImVec2 display = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(20, 20), ImGuiCond_Appearing);
   ImGui::SetNextWindowBgAlpha(0.96f);
-  if (!ImGui::Begin("Camera (F2)", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::End();
-    return;
-  }
+  if (ImGui::Begin("Camera (F2)", nullptr, ImGuiWindowFlags_AlwaysAutoResize))
+    draw_camera_status(webcam, session, std::min(360.0f, ImGui::GetIO().DisplaySize.x / 3));
+  ImGui::End();
+}
+
+void draw_camera_status(WebcamInput& webcam, StudySession& session, float width) {
   const vision::HandSnapshot& s = webcam.snapshot();
-  const float width = std::min(360.0f, display.x / 3);
   if (const ImTextureID tex = webcam.preview_texture())
     ImGui::Image(tex, ImVec2(width, width / webcam.preview_aspect()));
   else
@@ -215,7 +215,6 @@ void draw_camera_panel(WebcamInput& webcam, StudySession& session) {
                                  : webcam.calibrated() ? "done"
                                                        : "running min/max");
   if (webcam.camera_failed() && ImGui::Button("Restart camera")) webcam.restart(session);
-  ImGui::End();
 }
 
 void draw_participant_preview(WebcamInput& webcam, const ImFont* font) {

@@ -83,6 +83,9 @@ class WebcamInput {
 // The experimenter's camera window (beside the dashboard): the preview with the skeleton, the
 // tracking status, FPS and latency, the command and the calibrated range; Restart after a failure.
 void draw_camera_panel(WebcamInput& webcam, StudySession& session);
+// What that window holds, drawn in the current ImGui window, the preview width pixels wide (the
+// dashboard's own window has it as a section).
+void draw_camera_status(WebcamInput& webcam, StudySession& session, float width);
 
 // The participant's small preview in the window's lower right corner, with a warning while the
 // hand is not seen.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -73,7 +74,7 @@ class BackgroundStudy {
   // before it is mapped, when acting on it fails, so it tries again.
   bool wait_for_window(const std::string& command) {
     for (int i = 0; i < 50 && pid_ > 0; ++i) {
-      if (xdotool("search --sync --name 'MIMI Studio' " + command, 20) == 0) return true;
+      if (xdotool("search --sync --name '^MIMI Studio$' " + command, 20) == 0) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
     return false;
@@ -96,6 +97,13 @@ class BackgroundStudy {
     pid_ = -1;
     return exited;
   }
+  // What an xdotool command prints (its stdout), empty if it failed.
+  std::string xdotool_output(const std::string& command) const {
+    const auto out = dir_ / "xdotool_out.txt";
+    const std::string cmd = env_ + "timeout 5 xdotool " + command + " >" + out.string() + " 2>>" +
+                            (dir_ / "xdotool.txt").string();
+    return std::system(cmd.c_str()) == 0 ? testing::read_text(out) : "";
+  }
   std::string output() const {
     return testing::read_text(dir_ / "out.txt") + testing::read_text(dir_ / "xdotool.txt");
   }
@@ -115,15 +123,17 @@ bool calibrate_and_start(const BackgroundStudy& app, std::chrono::milliseconds c
   return app.xdotool("key space") == 0;
 }
 
-// The recording in data that has a committed episode, waiting up to 10 s for one; empty if none.
-std::string wait_for_committed_episode(const std::filesystem::path& data) {
+// The recording in data that has `episodes` committed episodes, waiting up to 10 s for them; empty
+// if none.
+std::string wait_for_committed_episode(const std::filesystem::path& data, int episodes = 1) {
   for (int i = 0; i < 100; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     std::error_code ec;
     for (const auto& f : std::filesystem::directory_iterator(data, ec))
       if (f.path().extension() == ".sqlite") {
         try {
-          if (Recorder::open(f.path().string()).episode_count() > 0) return f.path().string();
+          if (Recorder::open(f.path().string()).episode_count() >= episodes)
+            return f.path().string();
         } catch (const std::exception&) {
         }
       }
@@ -319,6 +329,118 @@ TEST(StudyGui, RealPointerSteersTheCursorThroughTheRotation) {
   EXPECT_NEAR(e.final_state[0], 0.5, 1e-6);
   EXPECT_GT(e.final_state[1], 0.95);  // the cursor went up to the wall
   EXPECT_EQ(r.session().status, "aborted");
+}
+
+// The geometry xdotool reports for the window whose name matches: {x, y, width, height}.
+std::array<int, 4> window_geometry(const BackgroundStudy& app, const std::string& name) {
+  const std::string text = app.xdotool_output("search --name '" + name + "' getwindowgeometry");
+  std::array<int, 4> g{-1, -1, -1, -1};
+  const auto at = text.find("Position: "), size = text.find("Geometry: ");
+  if (at == std::string::npos || size == std::string::npos) return g;
+  std::sscanf(text.c_str() + at, "Position: %d,%d", &g[0], &g[1]);
+  std::sscanf(text.c_str() + size, "Geometry: %dx%d", &g[2], &g[3]);
+  return g;
+}
+
+TEST(StudyGui, DashboardInAWindowOfItsOwnLeavesTheParticipantsScreenBare) {
+  VirtualDisplay display(1920, 1080);
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_dashboard_window");
+  const std::string config =
+      write_short_config(dir, R"(, "practice_episodes": 1, "episodes_per_block": 2,
+    "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 100)");
+  // The participant's last screen and the dashboard's window in the same frame: the scores are on
+  // the experimenter's screen alone (the orange phase-B points), as they are over the task with
+  // --dashboard.
+  const auto participant = dir / "participant.png", dashboard = dir / "dashboard.png";
+  const auto r =
+      run_mimi("study --drive sim --config " + config + " --data-dir " + (dir / "data").string() +
+                   " --dashboard-window --screenshot-screen thanks --after-frames 3"
+                   " --screenshot " +
+                   participant.string() + " --dashboard-screenshot " + dashboard.string(),
+               display.env());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const cv::Mat thanks = cv::imread(participant.string()), dash = cv::imread(dashboard.string());
+  ASSERT_FALSE(thanks.empty());
+  ASSERT_FALSE(dash.empty());
+  EXPECT_EQ(thanks.cols, 1280);
+  EXPECT_EQ(count_color(thanks, 250, 140, 40, 20), 0);
+  EXPECT_GT(count_bright(thanks), 3000);  // "Thank you"
+  EXPECT_EQ(dash.cols, 640);
+  EXPECT_EQ(dash.rows, 900);
+  EXPECT_GT(count_color(dash, 250, 140, 40, 20), 20);
+  EXPECT_GT(count_bright(dash), 2000);  // its lines and table
+
+  // Asked for without its window, or without the main screenshot: one line, status 2.
+  const auto bad =
+      run_mimi("study --drive sim --config " + config + " --dashboard-screenshot " +
+                   (dir / "d.png").string() + " --screenshot " + (dir / "p.png").string(),
+               display.env());
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--dashboard-screenshot needs --dashboard-window and --screenshot"),
+            std::string::npos)
+      << bad.err;
+}
+
+TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
+  VirtualDisplay display(1920, 1080);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_dashboard_window_pointer");
+  // Two practice episodes through a quarter turn, 300 steps of 4 ms each.
+  const std::string config =
+      write_short_config(dir, R"(, "practice_episodes": 2, "practice_params": [1.5707963267948966],
+    "step_period_ms": 4)");
+  const auto data = dir / "data";
+  BackgroundStudy app(display, dir,
+                      "--start --device mouse --dashboard-window --config " + config +
+                          " --data-dir " + data.string());
+  const std::string dash_name = "experimenter dashboard";
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::array<int, 4> main = window_geometry(app, "^MIMI Studio$");
+  const std::array<int, 4> side = window_geometry(app, dash_name);
+  ASSERT_GT(main[2], 0) << app.output();
+  ASSERT_EQ(side[2], 640) << app.output();
+  ASSERT_EQ(app.xdotool("key space"), 0);  // the participant's window has the keyboard
+
+  // The first episode with the pointer over the participant's window; the second with it over the
+  // dashboard's, out of the participant's window: the command is still the direction from the
+  // participant window's centre to the pointer.
+  ASSERT_FALSE(wait_for_committed_episode(data, 1).empty()) << app.output();
+  const int px = 100, py = 880;  // in the dashboard's window, clear of the participant's
+  ASSERT_EQ(app.xdotool("search --name '" + dash_name + "' mousemove --window %1 " +
+                        std::to_string(px) + " " + std::to_string(py)),
+            0);
+  const std::string recording = wait_for_committed_episode(data, 2);
+  ASSERT_FALSE(recording.empty()) << app.output();
+
+  // Pause, the first control of the dashboard, clicked in its own window (the session waits at
+  // phase A's instructions; the event is recorded when the session next writes, here its abort).
+  ASSERT_EQ(app.xdotool("search --name '" + dash_name + "' mousemove --window %1 70 30 click 1"),
+            0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
+  std::vector<std::pair<std::string, std::string>> events = Recorder::open(recording).events();
+  const auto pause = std::find(events.begin(), events.end(),
+                               std::pair<std::string, std::string>("pause", "by the experimenter"));
+  ASSERT_NE(pause, events.end()) << app.output();
+  const auto abort =
+      std::find_if(events.begin(), events.end(), [](const auto& e) { return e.first == "abort"; });
+  EXPECT_LT(pause, abort);
+
+  const Recorder r = Recorder::open(recording);
+  const std::vector<EpisodeRecord> practice = r.episodes(r.blocks()[0].id, true);
+  ASSERT_EQ(practice.size(), 2u);
+  ASSERT_GT(practice[0].steps.size(), 20u);
+  EXPECT_NEAR(practice[0].steps[10].command[0], 1.0, 1e-6);
+  EXPECT_NEAR(practice[0].steps[10].command[1], 0.0, 1e-6);
+  const Eigen::Vector2d to_pointer((side[0] + px) - (main[0] + main[2] / 2.0),
+                                   (main[1] + main[3] / 2.0) - (side[1] + py));
+  const Eigen::Vector2d expected = to_pointer.normalized();
+  const StepRecord& last = practice[1].steps.back();
+  EXPECT_NEAR(last.command[0], expected.x(), 1e-6) << to_pointer.transpose();
+  EXPECT_NEAR(last.command[1], expected.y(), 1e-6) << to_pointer.transpose();
 }
 
 TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
