@@ -4,10 +4,7 @@
 // any program that reads the stream.
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <memory>
@@ -20,6 +17,7 @@
 #include "app/episode_replay.h"
 #include "engine/udp_address.h"
 #include "engine/udp_command_stream.h"
+#include "engine/udp_sender.h"
 
 namespace mimi {
 
@@ -28,13 +26,6 @@ struct SendOptions {
   std::string recording, to = "127.0.0.1:9870", episodes;
   double period_ms = -1;  // -1: the recording's step period
   bool json = false;
-};
-
-struct Socket {
-  int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  ~Socket() {
-    if (fd >= 0) ::close(fd);
-  }
 };
 
 // The text of a command that parse_command_datagram reads back exactly.
@@ -60,11 +51,8 @@ int run_send(const SendOptions& o) {
     numbers = parse_episode_list(o.episodes, count);
   const double period_ms = o.period_ms >= 0 ? o.period_ms : index.step_period_ms;
 
-  const sockaddr_in addr = socket_address(*to, UdpStreamSettings().port);
-  const std::string where = address_text(addr);
-  const Socket socket;
-  if (socket.fd < 0)
-    throw std::runtime_error(std::string("cannot open a UDP socket: ") + std::strerror(errno));
+  const UdpSender sender(socket_address(*to, UdpStreamSettings().port));
+  const std::string& where = sender.address();
 
   spdlog::info("sending the commands of {} episode(s) of {} to UDP {}, one every {} ms",
                numbers.size(), o.recording, where, period_ms);
@@ -78,10 +66,8 @@ int run_send(const SendOptions& o) {
     for (const StepRecord& step : episode.steps) {
       std::this_thread::sleep_until(
           start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(sent * period));
-      const std::string text = datagram_text(step.command);
-      if (::sendto(socket.fd, text.data(), text.size(), 0, reinterpret_cast<const sockaddr*>(&addr),
-                   sizeof addr) < 0)
-        throw UsageError("--to " + where + ": cannot send there: " + std::strerror(errno));
+      if (const int error = sender.send(datagram_text(step.command), true))
+        throw UsageError("--to " + where + ": cannot send there: " + std::strerror(error));
       ++sent;
     }
     spdlog::info("episode {} of {}: {} commands sent", n, count, episode.steps.size());

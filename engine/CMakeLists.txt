@@ -14,6 +14,7 @@ add_library(engine STATIC
   task.cpp
   udp_address.cpp
   udp_command_stream.cpp
+  udp_sender.cpp
   udp_state_stream.cpp)
 target_include_directories(engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(engine PUBLIC envs estimator optimizer Eigen3::Eigen SQLite::SQLite3

@@ -1,11 +1,7 @@
 #include "engine/udp_state_stream.h"
 
-#include <arpa/inet.h>
 #include <spdlog/spdlog.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
@@ -22,34 +18,27 @@ nlohmann::json numbers(const Eigen::VectorXd& v) {
 double unix_now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
-}  // namespace
 
-UdpStateStream::UdpStateStream(const std::string& to) : address_(to) {
+sockaddr_in destination(const std::string& to) {
   const std::optional<UdpAddress> where = parse_udp_address(to);
   if (!where || where->port == 0)
     throw std::runtime_error("cannot stream the session to '" + to +
                              "': not an IPv4 address and port (such as 127.0.0.1:9871)");
-  to_ = socket_address(*where);
-  socket_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (socket_ < 0)
-    throw std::runtime_error("cannot stream the session to " + to + ": " + std::strerror(errno));
+  return socket_address(*where);
 }
+}  // namespace
 
-UdpStateStream::~UdpStateStream() {
-  ::close(socket_);
-}
+UdpStateStream::UdpStateStream(const std::string& to) : address_(to), sender_(destination(to)) {}
 
 void UdpStateStream::send(const nlohmann::json& message) {
-  const std::string text = message.dump();
-  // Non-blocking: a full send buffer costs a datagram, never a step.
-  if (::sendto(socket_, text.data(), text.size(), MSG_DONTWAIT,
-               reinterpret_cast<const sockaddr*>(&to_), sizeof to_) >= 0) {
+  // Not waiting: a full send buffer costs a datagram, never a step.
+  if (const int error = sender_.send(message.dump(), false); error == 0) {
     ++sent_;
   } else if (failed_++ == 0) {
     spdlog::warn(
         "UDP {}: cannot send the session's state: {} (the session goes on; the "
         "dashboard counts what is lost)",
-        address_, std::strerror(errno));
+        address_, std::strerror(error));
   }
 }
 

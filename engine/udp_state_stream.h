@@ -16,13 +16,12 @@
 // taken from); next_state is where it led.
 #pragma once
 
-#include <netinet/in.h>
-
 #include <atomic>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "engine/study_session.h"
+#include "engine/udp_sender.h"
 
 namespace mimi {
 
@@ -30,9 +29,6 @@ class UdpStateStream {
  public:
   // Sends to "ip:port". Throws std::runtime_error naming it when it is not an address and port.
   explicit UdpStateStream(const std::string& to);
-  ~UdpStateStream();
-  UdpStateStream(const UdpStateStream&) = delete;
-  UdpStateStream& operator=(const UdpStateStream&) = delete;
 
   // Chains itself after the session's on_progress, on_block and on_step: set those first.
   void attach(StudySession& session);
@@ -45,8 +41,7 @@ class UdpStateStream {
   void send(const nlohmann::json& message);
 
   std::string address_;
-  sockaddr_in to_{};
-  int socket_ = -1;
+  UdpSender sender_;
   std::atomic<long> sent_{0}, failed_{0};
   SessionProgress progress_;  // the latest, on the runner's thread
   bool progressed_ = false;   // progress_ has been reported
