@@ -100,7 +100,8 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   ImGui::PopFont();
   ImGui::TextColored(ImColor(gui_colors::kMuted),
                      "Set up the session, then press Start. F2 shows the experimenter "
-                     "dashboard, F11 toggles fullscreen.");
+                     "dashboard, F3 moves it to a window of its own and back, F11 toggles "
+                     "fullscreen.");
   ImGui::Dummy(ImVec2(0, 8));
   ImGui::BeginChild(
       "##fields", ImVec2(width, form.device == "webcam" || form.device == "udp" ? 410 : 330), true);

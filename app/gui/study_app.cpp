@@ -376,16 +376,23 @@ int run_study_app(const StudyAppOptions& o) {
 
   GuiWindow window("MIMI Studio", o.width, o.height);
   if (o.fullscreen) window.set_fullscreen(true);
-  std::unique_ptr<GuiWindow> dash_window;
-  if (o.dashboard_window)
-    dash_window =
-        std::make_unique<GuiWindow>("MIMI Studio: experimenter dashboard", 640, 900, window);
-  std::vector<GuiWindow*> windows = {&window};
-  if (dash_window) windows.push_back(dash_window.get());
   std::unique_ptr<RunningSession> running;
   Dashboard dash;
-  dash.visible = o.dashboard || o.dashboard_window;
-  dash.own_window = o.dashboard_window;
+  dash.visible = o.dashboard;
+  // The dashboard's own window, opened and closed between frames (F3 moves the dashboard there
+  // and back), with the list of windows whose events are polled.
+  std::unique_ptr<GuiWindow> dash_window;
+  std::vector<GuiWindow*> windows = {&window};
+  const auto own_dashboard_window = [&](bool on) {
+    dash_window =
+        on ? std::make_unique<GuiWindow>("MIMI Studio: experimenter dashboard", 640, 900, window)
+           : nullptr;
+    windows = {&window};
+    if (dash_window) windows.push_back(dash_window.get());
+    dash.own_window = on;
+    dash.visible = true;
+  };
+  if (o.dashboard_window) own_dashboard_window(true);
   QuestionnaireForm questionnaire;
   const auto app_start = Clock::now();
   const auto seconds = [&] {
@@ -436,14 +443,15 @@ int run_study_app(const StudyAppOptions& o) {
   };
 
   while (open) {
-    bool space_pressed = false, enter_pressed = false;
+    bool space_pressed = false, enter_pressed = false, move_dashboard = false;
     open = poll_events(windows, [&](const SDL_Event& e) {
       if (dash_window && e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE &&
           e.window.windowID == dash_window->id())
         show_dashboard(false);  // F2 brings it back
       if (e.type != SDL_KEYDOWN || e.key.repeat) return;
-      // F2 and Enter (the end of the calibration) are the experimenter's, in either window.
+      // F2, F3 and Enter (the end of the calibration) are the experimenter's, in either window.
       if (e.key.keysym.sym == SDLK_F2) show_dashboard(!dash.visible);
+      if (e.key.keysym.sym == SDLK_F3) move_dashboard = true;
       if (e.key.keysym.sym == SDLK_RETURN || e.key.keysym.sym == SDLK_KP_ENTER)
         enter_pressed = true;
       if (e.key.windowID != window.id()) return;  // the rest are the participant's screen's
@@ -451,6 +459,7 @@ int run_study_app(const StudyAppOptions& o) {
       if (e.key.keysym.sym == SDLK_F11) window.set_fullscreen(!window.fullscreen());
       if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen()) window.set_fullscreen(false);
     });
+    if (move_dashboard) own_dashboard_window(!dash_window);
     std::optional<LiveView> dash_view;  // what the dashboard's own window shows this frame
     window.begin_frame();
     std::string screen = "setup";
@@ -573,10 +582,12 @@ int run_study_app(const StudyAppOptions& o) {
     }
     window.wait_for_next_frame();
   }
-  if (dash_window && !o.dashboard_screenshot.empty() &&
-      (dash_window->screenshot_pending() || dash_window->screenshot_failed()))
+  if (!o.dashboard_screenshot.empty() && screenshot_taken &&
+      (!dash_window || dash_window->screenshot_pending() || dash_window->screenshot_failed()))
     throw std::runtime_error("no screenshot written to " + o.dashboard_screenshot +
-                             (dash.visible ? "" : ": the dashboard's window was closed"));
+                             (!dash_window   ? ": the dashboard is not in a window of its own"
+                              : dash.visible ? ""
+                                             : ": the dashboard's window was closed"));
   if (!o.screenshot.empty() && (!screenshot_taken || window.screenshot_failed())) {
     if (!screenshot_taken && !o.screenshot_screen.empty())
       throw UsageError("no screenshot written to " + o.screenshot + ": the " + o.screenshot_screen +

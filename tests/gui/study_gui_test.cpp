@@ -420,6 +420,13 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
   ASSERT_EQ(app.xdotool("search --name '" + dash_name + "' mousemove --window %1 70 30 click 1"),
             0);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // F3 moves the dashboard back over the participant's screen, and out again.
+  const std::string find_dash = "search --sync --name '" + dash_name + "'";
+  ASSERT_EQ(app.xdotool("key F3"), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_NE(app.xdotool("search --name '" + dash_name + "'"), 0) << "its window is still open";
+  ASSERT_EQ(app.xdotool("key F3"), 0);
+  EXPECT_EQ(app.xdotool(find_dash, 10), 0) << "its window did not open again";
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
   std::vector<std::pair<std::string, std::string>> events = Recorder::open(recording).events();
   const auto pause = std::find(events.begin(), events.end(),
