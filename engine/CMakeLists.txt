@@ -5,6 +5,7 @@ add_library(engine STATIC
   interface.cpp
   lander_user.cpp
   offline_eval.cpp
+  participant_texts.cpp
   recorder.cpp
   recording_export.cpp
   recording_lock.cpp

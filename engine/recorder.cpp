@@ -384,6 +384,11 @@ void Recorder::add_episode(const EpisodeRecord& e) {
   }
 }
 
+std::string QuestionnaireRecord::question(std::size_t item) const {
+  if (item < questions.size()) return questions[item];
+  return item < kLikertItems.size() ? kLikertItems[item] : kStrategyQuestion;
+}
+
 void Recorder::add_questionnaire(const QuestionnaireRecord& a) {
   exec("BEGIN IMMEDIATE");
   try {
@@ -393,14 +398,14 @@ void Recorder::add_questionnaire(const QuestionnaireRecord& a) {
     for (std::size_t i = 0; i < a.likert.size() && i < 4; ++i) {
       q.bind(1, a.phase)
           .bind(2, static_cast<long long>(i))
-          .bind(3, std::string(kLikertItems[i]))
+          .bind(3, a.question(i))
           .bind(4, static_cast<long long>(a.likert[i]))
           .bind(5, std::string());
       q.run();
     }
     q.bind(1, a.phase)
         .bind(2, 4LL)
-        .bind(3, std::string(kStrategyQuestion))
+        .bind(3, a.question(4))
         .bind(4, std::optional<double>())
         .bind(5, a.text);
     q.run();
@@ -487,14 +492,16 @@ std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) con
 }
 
 std::vector<QuestionnaireRecord> Recorder::questionnaires() const {
-  Statement q(db_, "SELECT phase, item, likert, text FROM questionnaire ORDER BY phase, item");
+  Statement q(db_,
+              "SELECT phase, item, likert, text, question FROM questionnaire ORDER BY phase, item");
   std::vector<QuestionnaireRecord> out;
   while (q.step()) {
-    if (out.empty() || out.back().phase != q.text(0)) out.push_back({q.text(0), {}, ""});
+    if (out.empty() || out.back().phase != q.text(0)) out.push_back({q.text(0), {}, "", {}});
     if (q.integer(1) < 4)
       out.back().likert.push_back(static_cast<int>(q.integer(2)));
     else
       out.back().text = q.text(3);
+    out.back().questions.push_back(q.text(4));
   }
   return out;
 }

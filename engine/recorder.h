@@ -93,6 +93,9 @@ struct QuestionnaireRecord {
   std::string phase;
   std::vector<int> likert;
   std::string text;
+  // The four statements and the open question as the participant read them; empty: English.
+  std::vector<std::string> questions;
+  std::string question(std::size_t item) const;  // items 0..3 the statements, 4 the question
 };
 
 class Recorder {

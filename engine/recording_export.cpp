@@ -240,8 +240,9 @@ CsvTable questionnaire_table(const std::vector<QuestionnaireRecord>& answers) {
   t.header({"phase", "item", "question", "likert", "text"});
   for (const QuestionnaireRecord& q : answers) {
     for (std::size_t i = 0; i < q.likert.size() && i < kLikertItems.size(); ++i)
-      t.add({q.phase, std::to_string(i), kLikertItems[i], std::to_string(q.likert[i]), ""});
-    t.add({q.phase, std::to_string(kLikertItems.size()), kStrategyQuestion, "", q.text});
+      t.add({q.phase, std::to_string(i), q.question(i), std::to_string(q.likert[i]), ""});
+    t.add({q.phase, std::to_string(kLikertItems.size()), q.question(kLikertItems.size()), "",
+           q.text});
   }
   return t.done();
 }

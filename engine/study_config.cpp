@@ -1,5 +1,6 @@
 #include "engine/study_config.h"
 
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -103,6 +104,31 @@ const std::map<std::string, Setter>& setters() {
   };
   return table;
 }
+
+// The texts inline, or from a file named relative to the config's folder (source, when it is a
+// file).
+ParticipantTexts parse_participant_texts(const nlohmann::json& value, const std::string& source) {
+  if (!value.is_string()) {
+    try {
+      return ParticipantTexts::parse(value);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(source + ": participant_texts: " + e.what());
+    }
+  }
+  std::filesystem::path path = value.get<std::string>();
+  if (path.is_relative() && std::filesystem::is_regular_file(source))
+    path = std::filesystem::path(source).parent_path() / path;
+  std::ifstream in(path);
+  if (!in)
+    throw std::invalid_argument(source + ": participant_texts: cannot read " + path.string());
+  try {
+    return ParticipantTexts::parse(nlohmann::json::parse(in));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(path.string() + ": not valid JSON (" + e.what() + ")");
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path.string() + ": " + e.what());
+  }
+}
 }  // namespace
 
 StudyConfig parse_study_config(const nlohmann::json& json, const std::string& source) {
@@ -121,6 +147,10 @@ StudyConfig parse_study_config(const nlohmann::json& json, const std::string& so
   }
   for (const auto& [key, value] : json.items()) {
     if (key == "task" || key.starts_with("_")) continue;  // "_comment" and the like
+    if (key == "participant_texts") {
+      config.texts = parse_participant_texts(value, source);
+      continue;
+    }
     const auto it = setters().find(key);
     if (it == setters().end()) throw std::invalid_argument(source + ": unknown key '" + key + "'");
     try {
@@ -152,7 +182,7 @@ StudyConfig load_study_config(const std::string& path) {
 }
 
 nlohmann::json to_json(const StudyConfig& c) {
-  return {
+  nlohmann::json j = {
       {"task", c.task},
       {"practice_episodes", c.practice_episodes},
       {"practice_params", std::vector<double>(c.practice_params.data(),
@@ -170,6 +200,8 @@ nlohmann::json to_json(const StudyConfig& c) {
       {"estimator_steps", c.estimator_steps},
       {"delta", c.delta},
       {"threads", c.threads}};
+  if (!c.texts.is_english()) j["participant_texts"] = c.texts.to_json();
+  return j;
 }
 
 std::string phase_order(const StudyConfig& config, int participant) {

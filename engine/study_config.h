@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "engine/participant_texts.h"
+
 namespace mimi {
 
 struct StudyConfig {
@@ -21,6 +23,9 @@ struct StudyConfig {
   double between_block_seconds = 2.0;  // the pause screen between blocks, for people
   int step_period_ms = 75;             // one step every this many ms, for people
   bool questionnaire = true;           // after each phase
+  // What the participant reads: "participant_texts" is a translation's file (relative to the
+  // config's folder) or the object itself; the recording keeps the texts themselves.
+  ParticipantTexts texts;
   // Online scoring of each block.
   int estimator_seeds = 2;
   int estimator_steps = 1000;

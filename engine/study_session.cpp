@@ -258,9 +258,14 @@ bool StudySession::finish_phase(const std::string& phase) {
   std::optional<QuestionnaireAnswers> answers = source_.answer_questionnaire(experience);
   if (gate_) answers = gate_->questionnaire(phase, answers);
   if (abort_) return false;
-  if (answers)
+  if (answers) {
+    const ParticipantTexts& t = setup_.config.texts;
     recorder_.add_questionnaire(
-        {phase, {answers->likert.begin(), answers->likert.end()}, answers->strategy});
+        {phase,
+         {answers->likert.begin(), answers->likert.end()},
+         answers->strategy,
+         {t("likert_1"), t("likert_2"), t("likert_3"), t("likert_4"), t("strategy_question")}});
+  }
   return true;
 }
 

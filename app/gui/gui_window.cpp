@@ -154,9 +154,13 @@ GuiWindow::~GuiWindow() {
 void GuiWindow::load_fonts() {
   ImGuiIO& io = ImGui::GetIO();
   const std::string regular = find_font("DejaVuSans.ttf"), bold = find_font("DejaVuSans-Bold.ttf");
+  // The scripts a translation of the participant's texts may use, as far as DejaVu Sans has them:
+  // Latin (with its extensions, Vietnamese's too), Greek, Cyrillic, and punctuation.
+  static const ImWchar kRanges[] = {0x0020, 0x024F, 0x0370, 0x03FF, 0x0400, 0x052F, 0x1E00,
+                                    0x1EFF, 0x2000, 0x206F, 0x20A0, 0x20BF, 0};
   const auto load = [&](const std::string& path, float size) -> ImFont* {
     if (!path.empty())
-      if (ImFont* f = io.Fonts->AddFontFromFileTTF(path.c_str(), size)) return f;
+      if (ImFont* f = io.Fonts->AddFontFromFileTTF(path.c_str(), size, nullptr, kRanges)) return f;
     ImFontConfig config;
     config.SizePixels = size;  // the built-in bitmap font, scaled: legible, if plainer
     return io.Fonts->AddFontDefault(&config);
@@ -230,6 +234,10 @@ void GuiWindow::begin_frame() {
   SDL_GL_MakeCurrent(window_, gl_);
   ImGui::SetCurrentContext(imgui_);
   ImGui_ImplOpenGL3_NewFrame();
+  // The fonts' texture is on the GPU from the first frame on: free the atlas's pixels here.
+  if (frame_count_ == 0) {
+    ImGui::GetIO().Fonts->ClearTexData();
+  }
   ImGui_ImplSDL2_NewFrame();
   // Over this window, take the pointer from SDL's motion events: the backend reads X11's global
   // pointer, which lags a pointer that is warped (xdotool, some remote desktops).

@@ -1,10 +1,12 @@
 #include "app/gui/participant_screens.h"
 
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 
 #include "app/gui/scene_draw.h"
-#include "engine/questionnaire.h"
 
 namespace mimi {
 
@@ -50,27 +52,12 @@ bool big_button(const GuiFonts& fonts, const char* label, bool enabled = true) {
   return pressed && enabled;
 }
 
-std::string device_instructions(const std::string& task, const std::string& device) {
-  if (device == "keyboard")
-    return "Hold the keys A/D, S/W, J/L and K/I (four pairs) to control the lander. Which key does "
-           "what is "
-           "not fixed: it changes from block to block, and the system learns from how you play.";
+std::string device_instructions(const ParticipantTexts& t, const std::string& task,
+                                const std::string& device) {
+  if (device == "keyboard") return t("instructions_keyboard");
   if (device == "udp")
-    return std::string(task == "lander" ? "Control the lander"
-                                        : "Steer the white dot to the green target") +
-           " with your device. How your commands move it changes from block to block, and the "
-           "system "
-           "learns from how you " +
-           (task == "lander" ? "play." : "move.");
-  if (task == "lander")
-    return "Control the lander with your hand. How your hand moves the lander changes from block "
-           "to block, "
-           "and the system learns from how you play.";
-  return "Move the mouse to steer the white dot to the green target. The dot moves in a direction "
-         "set by where "
-         "the pointer is relative to the centre of the window. How the direction is turned changes "
-         "from block "
-         "to block, and the system learns from how you move.";
+    return t(task == "lander" ? "instructions_stream_lander" : "instructions_stream_cursor");
+  return t(task == "lander" ? "instructions_hand" : "instructions_mouse");
 }
 }  // namespace
 
@@ -88,54 +75,65 @@ void end_participant_window() {
   ImGui::End();
 }
 
-std::string phase_title(const std::string& phase, const std::string& order) {
-  if (phase == "practice") return "Practice";
-  const std::size_t part = order.find(phase);
-  return part == std::string::npos
-             ? "Part"
-             : "Part " + std::to_string(part + 1) + " of " + std::to_string(order.size());
+void warn_of_missing_glyphs(const ParticipantTexts& texts, const ImFont& font) {
+  const nlohmann::json all = texts.to_json();
+  for (const auto& [key, text] : all.items()) {
+    ImFontGlyphRangesBuilder used;
+    used.AddText(text.get_ref<const std::string&>().c_str());
+    std::string missing;
+    for (unsigned c = 0x20; c <= IM_UNICODE_CODEPOINT_MAX; ++c)
+      if (used.GetBit(c) && !font.FindGlyphNoFallback(static_cast<ImWchar>(c)))
+        missing += fmt::format(" U+{:04X}", c);
+    if (!missing.empty())
+      spdlog::warn(
+          "participant text '{}' has characters the font cannot show ({}): they show as '?'", key,
+          missing.substr(1));
+  }
 }
 
-bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std::string& device,
-                       const std::string& phase, const std::string& order, int episodes_per_block,
-                       bool simulated, bool space_pressed) {
+std::string phase_title(const ParticipantTexts& t, const std::string& phase,
+                        const std::string& order) {
+  if (phase == "practice") return t("practice_title");
+  const std::size_t part = order.find(phase);
+  return t("part_title", {{"part", part == std::string::npos ? "?" : std::to_string(part + 1)},
+                          {"parts", std::to_string(order.size())}});
+}
+
+bool draw_instructions(const GuiFonts& fonts, const ParticipantTexts& t, const std::string& task,
+                       const std::string& device, const std::string& phase,
+                       const std::string& order, int episodes_per_block, bool simulated,
+                       bool space_pressed) {
   begin_participant_window("##instructions");
   begin_column(0.16f);
-  centered_text(fonts.title, gui_colors::kText, phase_title(phase, order));
+  centered_text(fonts.title, gui_colors::kText, phase_title(t, phase, order));
   ImGui::Dummy(ImVec2(0, 24));
+  const std::string instructions = device_instructions(t, task, device);
   if (phase == "practice")
-    wrapped(fonts.large, gui_colors::kText,
-            "Let's practise first. " + device_instructions(task, device));
+    wrapped(fonts.large, gui_colors::kText, t("practice_intro", {{"instructions", instructions}}));
   else
     wrapped(fonts.large, gui_colors::kText,
-            device_instructions(task, device) + " Each block has " +
-                std::to_string(episodes_per_block) +
-                " rounds; there is a short break between blocks.");
+            t("phase_intro",
+              {{"instructions", instructions}, {"episodes", std::to_string(episodes_per_block)}}));
   ImGui::Dummy(ImVec2(0, 16));
-  wrapped(fonts.large, gui_colors::kMuted,
-          task == "lander" ? "Land softly between the two flags."
-                           : "Reach the target as quickly as you can.");
+  wrapped(fonts.large, gui_colors::kMuted, t(task == "lander" ? "goal_lander" : "goal_cursor"));
   ImGui::Dummy(ImVec2(0, 40));
-  bool start = big_button(fonts, "Start");
+  bool start = big_button(fonts, t("start_button").c_str());
   ImGui::Dummy(ImVec2(0, 12));
   centered_text(fonts.body, gui_colors::kMuted,
-                simulated ? "Simulated participant: starts by itself" : "or press the space bar");
+                simulated ? "Simulated participant: starts by itself" : t("start_hint"));
   if (!simulated && space_pressed) start = true;
   end_column();
   end_participant_window();
   return start && !simulated;
 }
 
-bool draw_calibration(const GuiFonts& fonts, ImTextureID preview, float aspect,
-                      const std::string& status, bool enter_pressed) {
+bool draw_calibration(const GuiFonts& fonts, const ParticipantTexts& t, ImTextureID preview,
+                      float aspect, const std::string& status, bool enter_pressed) {
   begin_participant_window("##calibration");
   begin_column(0.06f, 1000.0f);
-  centered_text(fonts.title, gui_colors::kText, "Hand calibration");
+  centered_text(fonts.title, gui_colors::kText, t("calibration_title"));
   ImGui::Dummy(ImVec2(0, 12));
-  wrapped(fonts.large, gui_colors::kText,
-          "Hold your hand up to the camera. Open it wide, then touch each fingertip to your thumb, "
-          "one after "
-          "another.");
+  wrapped(fonts.large, gui_colors::kText, t("calibration_text"));
   ImGui::Dummy(ImVec2(0, 12));
   const float h = ImGui::GetIO().DisplaySize.y * 0.4f, w = h * aspect;
   ImGui::SetCursorPosX(ImGui::GetCursorPosX() + (ImGui::GetContentRegionAvail().x - w) / 2);
@@ -146,24 +144,24 @@ bool draw_calibration(const GuiFonts& fonts, ImTextureID preview, float aspect,
   ImGui::Dummy(ImVec2(0, 8));
   centered_text(fonts.body, gui_colors::kMuted, status);
   ImGui::Dummy(ImVec2(0, 12));
-  const bool done = big_button(fonts, "Done") || enter_pressed;
+  const bool done = big_button(fonts, t("calibration_done_button").c_str()) || enter_pressed;
   ImGui::Dummy(ImVec2(0, 8));
-  centered_text(fonts.body, gui_colors::kMuted,
-                "The experimenter ends the calibration (or presses Enter)");
+  centered_text(fonts.body, gui_colors::kMuted, t("calibration_hint"));
   end_column();
   end_participant_window();
   return done;
 }
 
-void draw_task(const GuiFonts& fonts, const LiveView& view, const std::string& order) {
+void draw_task(const GuiFonts& fonts, const ParticipantTexts& t, const LiveView& view,
+               const std::string& order) {
   ImDrawList* list = begin_participant_window("##task");
   const ImVec2 size = ImGui::GetWindowSize();
   const SessionProgress& p = view.progress;
   // Status line: the phase and the block, never the interface.
-  std::string status = phase_title(p.phase, order);
+  std::string status = phase_title(t, p.phase, order);
   if (p.phase != "practice")
-    status += "   ·   Block " + std::to_string(p.phase_block + 1) + " of " +
-              std::to_string(p.phase_blocks);
+    status += "   ·   " + t("block_status", {{"block", std::to_string(p.phase_block + 1)},
+                                             {"blocks", std::to_string(p.phase_blocks)}});
   ImGui::SetCursorPos(ImVec2(0, 14));
   centered_text(fonts.large, gui_colors::kMuted, status);
   // The task area: as large as fits under the status line, centred on the window's centre.
@@ -179,28 +177,28 @@ void draw_task(const GuiFonts& fonts, const LiveView& view, const std::string& o
       max(centre.x + half_w, centre.y + half_w / aspect);
   if (view.scene.items.empty()) {
     ImGui::SetCursorPos(ImVec2(0, centre.y - 20));
-    centered_text(fonts.large, gui_colors::kMuted, "Get ready");
+    centered_text(fonts.large, gui_colors::kMuted, t("get_ready"));
   } else {
     draw_scene(list, view.scene, min, max, fonts.large);
   }
   end_participant_window();
 }
 
-void draw_between_blocks(const GuiFonts& fonts, const LiveView& view, double seconds) {
+void draw_between_blocks(const GuiFonts& fonts, const ParticipantTexts& t, const LiveView& view,
+                         double seconds) {
   ImDrawList* list = begin_participant_window("##between");
   const SessionProgress& p = view.progress;
   begin_column(0.30f);
   centered_text(fonts.title, gui_colors::kText,
-                "Block " + std::to_string(p.phase_block + 1) + " of " +
-                    std::to_string(p.phase_blocks) + " done");
+                t("block_done", {{"block", std::to_string(p.phase_block + 1)},
+                                 {"blocks", std::to_string(p.phase_blocks)}}));
   ImGui::Dummy(ImVec2(0, 28));
   const bool last = p.phase_block + 1 == p.phase_blocks;
   if (view.progress.next_ready) {
     centered_text(fonts.large, gui_colors::kMuted,
-                  last ? "Well done. A few questions follow."
-                       : "Take a breath. The next block starts in a moment.");
+                  t(last ? "questions_follow" : "next_block_soon"));
   } else {
-    centered_text(fonts.large, gui_colors::kMuted, "Preparing the next block...");
+    centered_text(fonts.large, gui_colors::kMuted, t("preparing_next_block"));
     ImGui::Dummy(ImVec2(0, 30));
     const ImVec2 at = ImGui::GetCursorScreenPos();
     draw_spinner(list, ImVec2(at.x + ImGui::GetContentRegionAvail().x / 2, at.y + 30), 26.0f,
@@ -215,8 +213,8 @@ bool QuestionnaireForm::complete() const {
   return std::all_of(likert.begin(), likert.end(), [](int v) { return v >= 1 && v <= 7; });
 }
 
-bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const std::string& title,
-                        bool simulated) {
+bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, QuestionnaireForm& form,
+                        const std::string& title, bool simulated) {
   begin_participant_window("##questionnaire");
   begin_column(0.04f, 1100.0f);
   centered_text(fonts.title, gui_colors::kText, title);
@@ -235,21 +233,23 @@ bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const st
     ImGui::TableNextColumn();
     ImGui::TableNextColumn();
     ImGui::PushFont(fonts.body);
-    ImGui::TextColored(ImColor(gui_colors::kMuted), "strongly disagree");
-    ImGui::SameLine(choices - ImGui::CalcTextSize("strongly agree").x);
-    ImGui::TextColored(ImColor(gui_colors::kMuted), "strongly agree");
+    const std::string agree = t("strongly_agree");
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", t("strongly_disagree").c_str());
+    ImGui::SameLine(choices - ImGui::CalcTextSize(agree.c_str()).x);
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", agree.c_str());
     ImGui::PopFont();
     for (int item = 0; item < 4; ++item) {
       ImGui::PushID(item);
       ImGui::TableNextRow(ImGuiTableRowFlags_None, button + 8);
       ImGui::TableNextColumn();
       ImGui::PushFont(fonts.large);
+      const std::string statement = t("likert_" + std::to_string(item + 1));
       const float text_h =
-          ImGui::CalcTextSize(kLikertItems[item], nullptr, false, ImGui::GetContentRegionAvail().x)
+          ImGui::CalcTextSize(statement.c_str(), nullptr, false, ImGui::GetContentRegionAvail().x)
               .y;
       ImGui::SetCursorPosY(ImGui::GetCursorPosY() + std::max(0.0f, (button - text_h) / 2));
       ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kText);
-      ImGui::TextWrapped("%s", kLikertItems[item]);
+      ImGui::TextWrapped("%s", statement.c_str());
       ImGui::PopStyleColor();
       ImGui::TableNextColumn();
       for (int v = 1; v <= 7; ++v) {
@@ -272,7 +272,7 @@ bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const st
   }
   ImGui::PopStyleVar();
   ImGui::Dummy(ImVec2(0, 6));
-  wrapped(fonts.large, gui_colors::kText, kStrategyQuestion);
+  wrapped(fonts.large, gui_colors::kText, t("strategy_question"));
   ImGui::PushFont(fonts.large);
   const ImGuiInputTextFlags flags =
       simulated ? ImGuiInputTextFlags_ReadOnly : ImGuiInputTextFlags_None;
@@ -280,10 +280,10 @@ bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const st
                             ImVec2(width, ImGui::GetFontSize() * 2.6f), flags);
   ImGui::PopFont();
   ImGui::Dummy(ImVec2(0, 10));
-  const bool submit = big_button(fonts, "Submit", form.complete() && !simulated);
+  const bool submit = big_button(fonts, t("submit_button").c_str(), form.complete() && !simulated);
   ImGui::Dummy(ImVec2(0, 2));
   if (!form.complete())
-    centered_text(fonts.body, gui_colors::kMuted, "Please answer all four statements.");
+    centered_text(fonts.body, gui_colors::kMuted, t("answer_all"));
   else if (simulated)
     centered_text(fonts.body, gui_colors::kMuted, "Simulated participant: submits by itself");
   end_column();
@@ -291,27 +291,25 @@ bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const st
   return submit;
 }
 
-void draw_thank_you(const GuiFonts& fonts) {
+void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& t) {
   begin_participant_window("##thanks");
   begin_column(0.32f);
-  centered_text(fonts.title, gui_colors::kText, "Thank you!");
+  centered_text(fonts.title, gui_colors::kText, t("thanks_title"));
   ImGui::Dummy(ImVec2(0, 28));
-  centered_text(fonts.large, gui_colors::kMuted,
-                "The session is complete. Please let the experimenter know.");
+  centered_text(fonts.large, gui_colors::kMuted, t("thanks_text"));
   end_column();
   end_participant_window();
 }
 
-void draw_stopped(const GuiFonts& fonts, const std::string& why, const std::string& recording) {
+void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& t, const std::string& why,
+                  const std::string& recording) {
   begin_participant_window("##stopped");
   begin_column(0.30f);
-  centered_text(fonts.title, gui_colors::kWarn, "Session stopped");
+  centered_text(fonts.title, gui_colors::kWarn, t("stopped_title"));
   ImGui::Dummy(ImVec2(0, 24));
   wrapped(fonts.large, gui_colors::kText, why);
   ImGui::Dummy(ImVec2(0, 16));
-  wrapped(fonts.body, gui_colors::kMuted,
-          "Every finished episode is saved in " + recording +
-              ". Start MIMI Studio again to resume this session.");
+  wrapped(fonts.body, gui_colors::kMuted, t("stopped_text", {{"recording", recording}}));
   end_column();
   end_participant_window();
 }

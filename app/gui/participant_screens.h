@@ -1,5 +1,6 @@
 // The screens a participant sees, each filling the window: the phase instructions, the task, the
-// between-block screen, the questionnaire and the thank-you screen. Large type, high contrast.
+// between-block screen, the questionnaire and the thank-you screen. Large type, high contrast, in
+// the study's language (ParticipantTexts).
 #pragma once
 
 #include <array>
@@ -7,6 +8,7 @@
 
 #include "app/gui/gui_window.h"
 #include "app/gui/session_link.h"
+#include "engine/participant_texts.h"
 
 namespace mimi {
 
@@ -14,27 +16,35 @@ namespace mimi {
 ImDrawList* begin_participant_window(const char* id);
 void end_participant_window();
 
+// Logs each participant text that holds a character the font cannot show (ImGui draws it as
+// '?'): a translation into a script DejaVu Sans lacks, such as Chinese or Japanese.
+void warn_of_missing_glyphs(const ParticipantTexts& texts, const ImFont& font);
+
 // "Part 1 of 2" style names: participants are not told which phase is which.
-std::string phase_title(const std::string& phase, const std::string& order);
+std::string phase_title(const ParticipantTexts& texts, const std::string& phase,
+                        const std::string& order);
 
 // Returns true when the participant starts the phase (the button, or the space bar: space_pressed
 // comes from the window's key events, since a press and release within one frame never shows in
 // ImGui 1.86's key state).
-bool draw_instructions(const GuiFonts& fonts, const std::string& task, const std::string& device,
-                       const std::string& phase, const std::string& order, int episodes_per_block,
-                       bool simulated, bool space_pressed);
+bool draw_instructions(const GuiFonts& fonts, const ParticipantTexts& texts,
+                       const std::string& task, const std::string& device, const std::string& phase,
+                       const std::string& order, int episodes_per_block, bool simulated,
+                       bool space_pressed);
 
 // The task as it is now, with a status line above it. The task area is centred on the window's
 // centre, so the mouse command (from the window centre) starts at the cursor's home.
-void draw_task(const GuiFonts& fonts, const LiveView& view, const std::string& order);
+void draw_task(const GuiFonts& fonts, const ParticipantTexts& texts, const LiveView& view,
+               const std::string& order);
 
 // The webcam's calibration, before the practice: the participant opens the hand wide and touches
 // each fingertip to the thumb while the camera preview (a texture, 0 before the first frame)
 // shows the tracked hand. True when the experimenter ends it (the button, or Enter).
-bool draw_calibration(const GuiFonts& fonts, ImTextureID preview, float aspect,
-                      const std::string& status, bool enter_pressed);
+bool draw_calibration(const GuiFonts& fonts, const ParticipantTexts& texts, ImTextureID preview,
+                      float aspect, const std::string& status, bool enter_pressed);
 
-void draw_between_blocks(const GuiFonts& fonts, const LiveView& view, double seconds);
+void draw_between_blocks(const GuiFonts& fonts, const ParticipantTexts& texts, const LiveView& view,
+                         double seconds);
 
 struct QuestionnaireForm {
   std::string phase;  // the form belongs to this phase; a new phase starts a fresh form
@@ -43,11 +53,12 @@ struct QuestionnaireForm {
   bool complete() const;
 };
 // Returns true when the participant submits a complete form.
-bool draw_questionnaire(const GuiFonts& fonts, QuestionnaireForm& form, const std::string& title,
-                        bool simulated);
+bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& texts,
+                        QuestionnaireForm& form, const std::string& title, bool simulated);
 
-void draw_thank_you(const GuiFonts& fonts);
+void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& texts);
 // For the experimenter: the session stopped early (abort or error); committed episodes are kept.
-void draw_stopped(const GuiFonts& fonts, const std::string& why, const std::string& recording);
+void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& texts, const std::string& why,
+                  const std::string& recording);
 
 }  // namespace mimi

@@ -409,6 +409,7 @@ int run_study_app(const StudyAppOptions& o) {
   bool screenshot_taken = false;
   double ended_at = -1;  // when the session ended (app seconds); -1 while it runs
   int last_block_posted = -1;
+  const RunningSession* texts_checked = nullptr;  // the session whose texts were checked
   bool open = true;
   // The experimenter's part of a frame, in whichever window the dashboard is: the camera, the
   // dashboard, and what its buttons ask for.
@@ -462,6 +463,10 @@ int run_study_app(const StudyAppOptions& o) {
     if (move_dashboard) own_dashboard_window(!dash_window);
     std::optional<LiveView> dash_view;  // what the dashboard's own window shows this frame
     window.begin_frame();
+    if (running && texts_checked != running.get()) {  // the fonts are built by now
+      warn_of_missing_glyphs(running->session->setup().config.texts, *window.fonts().large);
+      texts_checked = running.get();
+    }
     std::string screen = "setup";
     if (!running) {
       const SetupChoice choice = draw_setup(form, window.fonts(), seconds());
@@ -497,19 +502,20 @@ int run_study_app(const StudyAppOptions& o) {
       }
       const std::string order = running->session->setup().phase_order;
       const std::string task = running->session->setup().config.task;
+      const ParticipantTexts& texts = running->session->setup().config.texts;
       screen = screen_of(view);
       if (webcam && webcam->calibrating() && screen == "instructions") screen = "calibration";
       if (screen == "calibration") {
         const vision::HandSnapshot& hand = webcam->snapshot();
         const std::string status = webcam->camera_failed() ? "Camera: " + hand.message
-                                   : hand.hand             ? "Hand found."
-                                                           : "Looking for your hand...";
-        if (draw_calibration(window.fonts(), webcam->preview_texture(), webcam->preview_aspect(),
-                             status, enter_pressed) &&
+                                   : hand.hand             ? texts("calibration_hand_found")
+                                                           : texts("calibration_looking");
+        if (draw_calibration(window.fonts(), texts, webcam->preview_texture(),
+                             webcam->preview_aspect(), status, enter_pressed) &&
             !webcam->end_calibration(*running->session))
           spdlog::warn("calibration: no hand seen yet, it goes on");
       } else if (screen == "instructions") {
-        if (draw_instructions(window.fonts(), task, running->device, view.gate_phase, order,
+        if (draw_instructions(window.fonts(), texts, task, running->device, view.gate_phase, order,
                               running->session->setup().config.episodes_per_block, !running->feed,
                               space_pressed))
           running->link->participant_ready();
@@ -523,8 +529,9 @@ int run_study_app(const StudyAppOptions& o) {
           std::snprintf(questionnaire.strategy.data(), questionnaire.strategy.size(), "%s",
                         view.prefill->strategy.c_str());
         }
-        if (draw_questionnaire(window.fonts(), questionnaire,
-                               phase_title(view.gate_phase, order) + ": a few questions",
+        if (draw_questionnaire(window.fonts(), texts, questionnaire,
+                               texts("questionnaire_title",
+                                     {{"part", phase_title(texts, view.gate_phase, order)}}),
                                !running->feed)) {
           QuestionnaireAnswers answers;
           answers.likert = questionnaire.likert;
@@ -532,15 +539,15 @@ int run_study_app(const StudyAppOptions& o) {
           running->link->submit(answers);
         }
       } else if (screen == "task") {
-        draw_task(window.fonts(), view, order);
+        draw_task(window.fonts(), texts, view, order);
         if (webcam) draw_participant_preview(*webcam, window.fonts().body);
       } else if (screen == "between_blocks") {
-        draw_between_blocks(window.fonts(), view, seconds());
+        draw_between_blocks(window.fonts(), texts, view, seconds());
       } else if (screen == "thanks") {
-        draw_thank_you(window.fonts());
+        draw_thank_you(window.fonts(), texts);
       } else {
-        draw_stopped(window.fonts(),
-                     view.error.empty() ? "The experimenter stopped the session." : view.error,
+        draw_stopped(window.fonts(), texts,
+                     view.error.empty() ? texts("stopped_by_experimenter") : view.error,
                      running->path);
       }
       if (view.started && view.progress.block != last_block_posted) {

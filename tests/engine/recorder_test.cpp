@@ -59,7 +59,10 @@ TEST(Recorder, RoundTripsEverything) {
     const int id = r.add_block(b);
     r.add_episode(episode(id, 0));
     r.set_block_score(id, 1.25, 0.125, -0.08, 0.01);
-    r.add_questionnaire({"B", {7, 6, 5, 4}, "straight lines"});
+    r.add_questionnaire({"B",
+                         {7, 6, 5, 4},
+                         "straight lines",
+                         {"Ich hatte die Kontrolle", "b", "c", "d", "Ihre Strategie?"}});
     r.add_event("pause", "by the experimenter");
   }
   const Recorder r = Recorder::open(path);
@@ -85,6 +88,9 @@ TEST(Recorder, RoundTripsEverything) {
   ASSERT_EQ(r.questionnaires().size(), 1u);
   EXPECT_EQ(r.questionnaires()[0].likert, (std::vector<int>{7, 6, 5, 4}));
   EXPECT_EQ(r.questionnaires()[0].text, "straight lines");
+  EXPECT_EQ(
+      r.questionnaires()[0].questions,  // as the participant read them
+      (std::vector<std::string>{"Ich hatte die Kontrolle", "b", "c", "d", "Ihre Strategie?"}));
   EXPECT_EQ(r.events().back().first, "pause");
 }
 

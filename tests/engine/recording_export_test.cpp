@@ -41,7 +41,7 @@ TEST(RecordingExport, AwkwardValuesSurviveTheTables) {
   s.app_version = "test";
   Recorder r = Recorder::create((dir / "r.sqlite").string(), s);
   const std::string text = "left, then \"up\"\nand down";
-  r.add_questionnaire({"B", {1, 7, 4, 2}, text});
+  r.add_questionnaire({"B", {1, 7, 4, 2}, text, {}});  // no questions given: the English ones
   r.add_event("pause", "");
   r.add_event("stream_ignored", R"({"problem":"'left, right' is not 2 numbers"})");
 

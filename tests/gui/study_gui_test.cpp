@@ -284,6 +284,49 @@ TEST(StudyGui, EveryScreenShowsWhatItMust) {
   EXPECT_FALSE(std::filesystem::exists(never));
 }
 
+TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_translation");
+  std::ifstream english(std::string(MIMI_SOURCE_DIR) + "/assets/participant_texts_en.json");
+  nlohmann::json texts = nlohmann::json::parse(english);
+  texts["thanks_title"] = "Vielen Dank, Łukasz!";  // Latin Extended-A
+  texts["thanks_text"] = "Сессия завершена.";      // Cyrillic
+  texts["likert_1"] = "Ich hatte die Kontrolle";
+  texts["strategy_question"] = "Wie sind Sie vorgegangen?";
+  texts["get_ready"] = "準備";  // no glyphs in DejaVu Sans: warned of
+  std::ofstream(dir / "texts_de.json") << texts.dump();
+  const std::string config =
+      write_short_config(dir, R"(, "practice_episodes": 1, "episodes_per_block": 2,
+    "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 100,
+    "participant_texts": "texts_de.json")");
+  const auto data = dir / "data";
+  const auto png = dir / "thanks.png";
+  const auto r =
+      run_mimi("study --drive sim --config " + config + " --data-dir " + data.string() +
+                   " --screenshot-screen thanks --after-frames 3 --screenshot " + png.string(),
+               display.env());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("participant text 'get_ready' has characters the font cannot show (U+5099 "
+                       "U+6E96)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("participant text 'thanks_title'"), std::string::npos) << r.err;
+  EXPECT_GT(count_bright(cv::imread(png.string())), 3000);
+
+  std::string recording;
+  for (const auto& f : std::filesystem::directory_iterator(data))
+    if (f.path().extension() == ".sqlite") recording = f.path().string();
+  const Recorder rec = Recorder::open(recording);
+  ASSERT_EQ(rec.questionnaires().size(), 2u);
+  for (const QuestionnaireRecord& q : rec.questionnaires()) {
+    EXPECT_EQ(q.question(0), "Ich hatte die Kontrolle");
+    EXPECT_EQ(q.question(1), "The system responded to my input in the way that I expected");
+    EXPECT_EQ(q.question(4), "Wie sind Sie vorgegangen?");
+  }
+  EXPECT_EQ(rec.session().config["participant_texts"]["thanks_title"], "Vielen Dank, Łukasz!");
+}
+
 TEST(StudyGui, ReplayViewerDrawsTheTaskWithCommandAndAction) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
