@@ -66,6 +66,8 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
   const auto dir = testing::scratch_dir("sim_bad");
   std::ofstream(dir / "typo.json") << R"({"phase_b_interfaces": 3, "episodes_per_blok": 4})";
   std::ofstream(dir / "garbage.sqlite") << "not a database at all, just text";
+  std::ofstream(dir / "texts.json") << R"({"likert_1": "Ich hatte die Kontrolle"})";
+  std::ofstream(dir / "translated.json") << R"({"participant_texts": "texts.json"})";
   const std::string out = " --out " + (dir / "s.sqlite").string();
   struct Case {
     std::string args, mentions;
@@ -73,6 +75,8 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
   for (const Case& c :
        {Case{"sim --config " + (dir / "typo.json").string() + out, "episodes_per_blok"},
         Case{"sim --config " + (dir / "none.json").string() + out, "none.json"},
+        Case{"sim --config " + (dir / "translated.json").string() + out,
+             "texts.json: no text for 'answer_all'"},
         Case{"sim --user wizard" + out, "wizard"},
         Case{"sim --task lander --user adaptive" + out, "adaptive"},
         Case{"sim --participant 2 --order BA" + out, "order"},
