@@ -137,6 +137,9 @@ void GuiWindow::open(const std::string& title, int width, int height, const GuiW
   ImGui_ImplSDL2_InitForOpenGL(window_, gl_);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   frame_start_ = next_frame_ = Clock::now();
+  // Mapping this window gave it the keyboard where no window manager decides: give it back, or
+  // the participant's first key presses would go to the dashboard.
+  if (main) SDL_SetWindowInputFocus(main->window_);
 }
 
 GuiWindow::~GuiWindow() {
