@@ -238,9 +238,7 @@ void GuiWindow::begin_frame() {
   ImGui::SetCurrentContext(imgui_);
   ImGui_ImplOpenGL3_NewFrame();
   // The fonts' texture is on the GPU from the first frame on: free the atlas's pixels here.
-  if (frame_count_ == 0) {
-    ImGui::GetIO().Fonts->ClearTexData();
-  }
+  if (frame_count_ == 0) ImGui::GetIO().Fonts->ClearTexData();
   ImGui_ImplSDL2_NewFrame();
   // Over this window, take the pointer from SDL's motion events: the backend reads X11's global
   // pointer, which lags a pointer that is warped (xdotool, some remote desktops).
@@ -307,10 +305,6 @@ ImVec2 GuiWindow::size() const {
   int w = 0, h = 0;
   SDL_GetWindowSize(window_, &w, &h);
   return ImVec2(static_cast<float>(w), static_cast<float>(h));
-}
-
-bool GuiWindow::shown() const {
-  return SDL_GetWindowFlags(window_) & SDL_WINDOW_SHOWN;
 }
 
 void GuiWindow::show(bool on) {

@@ -66,7 +66,6 @@ class GuiWindow {
   void set_fullscreen(bool on);
   bool fullscreen() const { return fullscreen_; }
   ImVec2 size() const;
-  bool shown() const;
   void show(bool on);
   SDL_Window* sdl() const { return window_; }
   Uint32 id() const { return SDL_GetWindowID(window_); }
