@@ -133,6 +133,7 @@ void GuiWindow::open(const std::string& title, int width, int height, const GuiW
   style.ItemSpacing = ImVec2(10, 8);
   style.WindowPadding = ImVec2(16, 14);
   style.Colors[ImGuiCol_WindowBg] = ImColor(gui_colors::kBackground);
+  glyphs_.AddRanges(io.Fonts->GetGlyphRangesDefault());
   load_fonts();
   ImGui_ImplSDL2_InitForOpenGL(window_, gl_);
   ImGui_ImplOpenGL3_Init("#version 330 core");
@@ -157,13 +158,12 @@ GuiWindow::~GuiWindow() {
 void GuiWindow::load_fonts() {
   ImGuiIO& io = ImGui::GetIO();
   const std::string regular = find_font("DejaVuSans.ttf"), bold = find_font("DejaVuSans-Bold.ttf");
-  // The scripts a translation of the participant's texts may use, as far as DejaVu Sans has them:
-  // Latin (with its extensions, Vietnamese's too), Greek, Cyrillic, and punctuation.
-  static const ImWchar kRanges[] = {0x0020, 0x024F, 0x0370, 0x03FF, 0x0400, 0x052F, 0x1E00,
-                                    0x1EFF, 0x2000, 0x206F, 0x20A0, 0x20BF, 0};
+  glyph_ranges_.clear();
+  glyphs_.BuildRanges(&glyph_ranges_);
   const auto load = [&](const std::string& path, float size) -> ImFont* {
     if (!path.empty())
-      if (ImFont* f = io.Fonts->AddFontFromFileTTF(path.c_str(), size, nullptr, kRanges)) return f;
+      if (ImFont* f = io.Fonts->AddFontFromFileTTF(path.c_str(), size, nullptr, glyph_ranges_.Data))
+        return f;
     ImFontConfig config;
     config.SizePixels = size;  // the built-in bitmap font, scaled: legible, if plainer
     return io.Fonts->AddFontDefault(&config);
@@ -223,6 +223,16 @@ bool GuiWindow::poll_events(const std::function<void(const SDL_Event&)>& on_even
   return mimi::poll_events({this}, on_event);
 }
 
+void GuiWindow::add_glyphs(const std::string& text) {
+  ImFontGlyphRangesBuilder used;
+  used.AddText(text.c_str());
+  for (unsigned c = 0; c <= IM_UNICODE_CODEPOINT_MAX; ++c)
+    if (used.GetBit(c) && !glyphs_.GetBit(c)) {
+      glyphs_.AddChar(static_cast<ImWchar>(c));
+      fonts_stale_ = true;
+    }
+}
+
 void GuiWindow::process_event(const SDL_Event& event) {
   ImGui::SetCurrentContext(imgui_);
   ImGui_ImplSDL2_ProcessEvent(&event);
@@ -236,6 +246,16 @@ void GuiWindow::begin_frame() {
   frame_start_ = now;
   SDL_GL_MakeCurrent(window_, gl_);
   ImGui::SetCurrentContext(imgui_);
+  if (fonts_stale_) {
+    ImGui::GetIO().Fonts->Clear();
+    load_fonts();
+    if (frame_count_ > 0) {  // else the first NewFrame makes the texture
+      ImGui_ImplOpenGL3_DestroyFontsTexture();
+      ImGui_ImplOpenGL3_CreateFontsTexture();
+      ImGui::GetIO().Fonts->ClearTexData();
+    }
+    fonts_stale_ = false;
+  }
   ImGui_ImplOpenGL3_NewFrame();
   // The fonts' texture is on the GPU from the first frame on: free the atlas's pixels here.
   if (frame_count_ == 0) ImGui::GetIO().Fonts->ClearTexData();

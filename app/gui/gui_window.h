@@ -57,6 +57,10 @@ class GuiWindow {
   }
   // This window's ImGui sees the event (made current for it).
   void process_event(const SDL_Event& event);
+  // Adds text's characters to the fonts, which start with ImGui's Latin-1 alone (a larger atlas
+  // slows every start): a translation's participant texts. The fonts are rebuilt at the next
+  // begin_frame when any character is new.
+  void add_glyphs(const std::string& text);
 
   // Written at the end of the current frame; false afterwards if it could not be written.
   void request_screenshot(const std::string& path) { screenshot_path_ = path; }
@@ -83,6 +87,9 @@ class GuiWindow {
   ImGuiContext* imgui_ = nullptr;
   bool takes_focus_ = true;
   GuiFonts fonts_;
+  ImFontGlyphRangesBuilder glyphs_;  // the characters the fonts hold
+  ImVector<ImWchar> glyph_ranges_;   // built from glyphs_, read by the atlas while it builds
+  bool fonts_stale_ = false;         // glyphs_ has characters the fonts have not
   bool fullscreen_ = false;
   std::string screenshot_path_;
   bool screenshot_failed_ = false;

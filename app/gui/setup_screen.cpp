@@ -98,10 +98,13 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   ImGui::PushFont(fonts.large);
   ImGui::TextUnformatted("MIMI Studio: new session");
   ImGui::PopFont();
-  ImGui::TextColored(ImColor(gui_colors::kMuted),
-                     "Set up the session, then press Start. F2 shows the experimenter "
-                     "dashboard, F3 moves it to a window of its own and back, F11 toggles "
-                     "fullscreen.");
+  ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kMuted);
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + width);
+  ImGui::TextUnformatted(
+      "Set up the session, then press Start. F2 shows the experimenter dashboard, F3 moves it to "
+      "a window of its own and back, F11 toggles fullscreen.");
+  ImGui::PopTextWrapPos();
+  ImGui::PopStyleColor();
   ImGui::Dummy(ImVec2(0, 8));
   ImGui::BeginChild(
       "##fields", ImVec2(width, form.device == "webcam" || form.device == "udp" ? 410 : 330), true);

@@ -462,8 +462,13 @@ int run_study_app(const StudyAppOptions& o) {
     });
     if (move_dashboard) own_dashboard_window(!dash_window);
     std::optional<LiveView> dash_view;  // what the dashboard's own window shows this frame
+    const bool new_texts = running && texts_checked != running.get();
+    if (new_texts) {
+      const nlohmann::json texts = running->session->setup().config.texts.to_json();
+      for (const auto& [key, text] : texts.items()) window.add_glyphs(text.get<std::string>());
+    }
     window.begin_frame();
-    if (running && texts_checked != running.get()) {  // the fonts are built by now
+    if (new_texts) {  // the fonts hold the texts' characters now, as far as DejaVu Sans has them
       warn_of_missing_glyphs(running->session->setup().config.texts, *window.fonts().large);
       texts_checked = running.get();
     }
