@@ -223,12 +223,19 @@ bool GuiWindow::poll_events(const std::function<void(const SDL_Event&)>& on_even
   return mimi::poll_events({this}, on_event);
 }
 
-void GuiWindow::add_glyphs(const std::string& text) {
+std::vector<ImWchar> characters_of(const std::string& text) {
   ImFontGlyphRangesBuilder used;
   used.AddText(text.c_str());
+  std::vector<ImWchar> characters;
   for (unsigned c = 0; c <= IM_UNICODE_CODEPOINT_MAX; ++c)
-    if (used.GetBit(c) && !glyphs_.GetBit(c)) {
-      glyphs_.AddChar(static_cast<ImWchar>(c));
+    if (used.GetBit(c)) characters.push_back(static_cast<ImWchar>(c));
+  return characters;
+}
+
+void GuiWindow::add_glyphs(const std::string& text) {
+  for (const ImWchar c : characters_of(text))
+    if (!glyphs_.GetBit(c)) {
+      glyphs_.AddChar(c);
       fonts_stale_ = true;
     }
 }

@@ -98,6 +98,9 @@ class GuiWindow {
   std::chrono::steady_clock::time_point frame_start_, next_frame_;
 };
 
+// The distinct characters of a UTF-8 text, in code-point order.
+std::vector<ImWchar> characters_of(const std::string& text);
+
 // Handles pending events for these windows (the first is the main one): each window's ImGui sees
 // the events that are its own (those of no window go to the first), then on_event sees every
 // one. False once the app is asked to quit or the first window to close.

@@ -78,12 +78,10 @@ void end_participant_window() {
 void warn_of_missing_glyphs(const ParticipantTexts& texts, const ImFont& font) {
   const nlohmann::json all = texts.to_json();
   for (const auto& [key, text] : all.items()) {
-    ImFontGlyphRangesBuilder used;
-    used.AddText(text.get_ref<const std::string&>().c_str());
     std::string missing;
-    for (unsigned c = 0x20; c <= IM_UNICODE_CODEPOINT_MAX; ++c)
-      if (used.GetBit(c) && !font.FindGlyphNoFallback(static_cast<ImWchar>(c)))
-        missing += fmt::format(" U+{:04X}", c);
+    for (const ImWchar c : characters_of(text.get_ref<const std::string&>()))
+      if (c >= 0x20 && !font.FindGlyphNoFallback(c))
+        missing += fmt::format(" U+{:04X}", static_cast<unsigned>(c));
     if (!missing.empty())
       spdlog::warn(
           "participant text '{}' has characters the font cannot show ({}): they show as '?'", key,

@@ -380,15 +380,12 @@ int run_study_app(const StudyAppOptions& o) {
   Dashboard dash;
   dash.visible = o.dashboard;
   // The dashboard's own window, opened and closed between frames (F3 moves the dashboard there
-  // and back), with the list of windows whose events are polled.
+  // and back).
   std::unique_ptr<GuiWindow> dash_window;
-  std::vector<GuiWindow*> windows = {&window};
   const auto own_dashboard_window = [&](bool on) {
     dash_window =
         on ? std::make_unique<GuiWindow>("MIMI Studio: experimenter dashboard", 640, 900, window)
            : nullptr;
-    windows = {&window};
-    if (dash_window) windows.push_back(dash_window.get());
     dash.own_window = on;
     dash.visible = true;
   };
@@ -445,6 +442,8 @@ int run_study_app(const StudyAppOptions& o) {
 
   while (open) {
     bool space_pressed = false, enter_pressed = false, move_dashboard = false;
+    std::vector<GuiWindow*> windows = {&window};
+    if (dash_window) windows.push_back(dash_window.get());
     open = poll_events(windows, [&](const SDL_Event& e) {
       if (dash_window && e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE &&
           e.window.windowID == dash_window->id())
