@@ -23,14 +23,29 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr auto kFramePeriod = std::chrono::microseconds(16667);
 
-// The first font file that exists: the project's assets, then Debian's fonts-dejavu-core.
-std::string find_font(const char* name) {
+// The font file: the project's assets/fonts, else the Debian package's folder; "" if neither.
+std::string find_font(const char* name, const char* debian_dir) {
   for (const std::string& dir :
-       {std::string(MIMI_ASSETS_DIR) + "/fonts", std::string("/usr/share/fonts/truetype/dejavu")}) {
+       {std::string(MIMI_ASSETS_DIR) + "/fonts", std::string(debian_dir)}) {
     const std::string path = dir + "/" + name;
     if (std::filesystem::exists(path)) return path;
   }
   return "";
+}
+
+// A font for the characters DejaVu Sans lacks: WenQuanYi Micro Hei has Chinese, Japanese kana
+// and Korean Hangul whole (Droid Sans Fallback lacks Hangul syllables).
+std::string find_fallback_font() {
+  const std::string wqy = find_font("wqy-microhei.ttc", "/usr/share/fonts/truetype/wqy");
+  return wqy.empty() ? find_font("DroidSansFallbackFull.ttf", "/usr/share/fonts/truetype/droid")
+                     : wqy;
+}
+
+// Whether the fonts must hold characters beyond Latin-1 (only then is the fallback worth loading).
+bool beyond_latin1(const ImFontGlyphRangesBuilder& glyphs) {
+  for (unsigned c = 0x100; c <= IM_UNICODE_CODEPOINT_MAX; ++c)
+    if (glyphs.GetBit(c)) return true;
+  return false;
 }
 }  // namespace
 
@@ -157,16 +172,27 @@ GuiWindow::~GuiWindow() {
 
 void GuiWindow::load_fonts() {
   ImGuiIO& io = ImGui::GetIO();
-  const std::string regular = find_font("DejaVuSans.ttf"), bold = find_font("DejaVuSans-Bold.ttf");
+  const char* dejavu = "/usr/share/fonts/truetype/dejavu";
+  const std::string regular = find_font("DejaVuSans.ttf", dejavu),
+                    bold = find_font("DejaVuSans-Bold.ttf", dejavu);
   glyph_ranges_.clear();
   glyphs_.BuildRanges(&glyph_ranges_);
+  const std::string fallback = beyond_latin1(glyphs_) ? find_fallback_font() : "";
   const auto load = [&](const std::string& path, float size) -> ImFont* {
-    if (!path.empty())
-      if (ImFont* f = io.Fonts->AddFontFromFileTTF(path.c_str(), size, nullptr, glyph_ranges_.Data))
-        return f;
-    ImFontConfig config;
-    config.SizePixels = size;  // the built-in bitmap font, scaled: legible, if plainer
-    return io.Fonts->AddFontDefault(&config);
+    ImFont* font = path.empty() ? nullptr
+                                : io.Fonts->AddFontFromFileTTF(path.c_str(), size, nullptr,
+                                                               glyph_ranges_.Data);
+    if (!font) {
+      ImFontConfig config;
+      config.SizePixels = size;  // the built-in bitmap font, scaled: legible, if plainer
+      font = io.Fonts->AddFontDefault(&config);
+    }
+    if (!fallback.empty()) {  // merged: it adds only the glyphs the first font lacks
+      ImFontConfig merge;
+      merge.MergeMode = true;
+      io.Fonts->AddFontFromFileTTF(fallback.c_str(), size, &merge, glyph_ranges_.Data);
+    }
+    return font;
   };
   fonts_.body = load(regular, 20.0f);
   fonts_.large = load(regular, 32.0f);
@@ -241,6 +267,8 @@ void GuiWindow::add_glyphs(const std::string& text) {
 }
 
 void GuiWindow::process_event(const SDL_Event& event) {
+  // What a participant types (an input method's Chinese, say) is drawn from the next frame on.
+  if (event.type == SDL_TEXTINPUT) add_glyphs(event.text.text);
   ImGui::SetCurrentContext(imgui_);
   ImGui_ImplSDL2_ProcessEvent(&event);
 }

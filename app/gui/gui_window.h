@@ -58,8 +58,9 @@ class GuiWindow {
   // This window's ImGui sees the event (made current for it).
   void process_event(const SDL_Event& event);
   // Adds text's characters to the fonts, which start with ImGui's Latin-1 alone (a larger atlas
-  // slows every start): a translation's participant texts. The fonts are rebuilt at the next
-  // begin_frame when any character is new.
+  // slows every start): a translation's participant texts, and what is typed. The fonts are
+  // rebuilt at the next begin_frame when any character is new; characters DejaVu Sans lacks come
+  // from a CJK fallback font when one is installed (fonts-wqy-microhei).
   void add_glyphs(const std::string& text);
 
   // Written at the end of the current frame; false afterwards if it could not be written.

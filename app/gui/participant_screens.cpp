@@ -79,13 +79,23 @@ void warn_of_missing_glyphs(const ParticipantTexts& texts, const ImFont& font) {
   const nlohmann::json all = texts.to_json();
   for (const auto& [key, text] : all.items()) {
     std::string missing;
-    for (const ImWchar c : characters_of(text.get_ref<const std::string&>()))
+    bool right_to_left = false;
+    for (const ImWchar c : characters_of(text.get_ref<const std::string&>())) {
       if (c >= 0x20 && !font.FindGlyphNoFallback(c))
         missing += fmt::format(" U+{:04X}", static_cast<unsigned>(c));
+      // Hebrew, Arabic, Syriac, Thaana, N'Ko and their presentation forms
+      right_to_left |= (c >= 0x0590 && c <= 0x07FF) || (c >= 0xFB1D && c <= 0xFDFF) ||
+                       (c >= 0xFE70 && c <= 0xFEFF);
+    }
     if (!missing.empty())
       spdlog::warn(
           "participant text '{}' has characters the font cannot show ({}): they show as '?'", key,
           missing.substr(1));
+    if (right_to_left)
+      spdlog::warn(
+          "participant text '{}' is written right to left: the screens draw it left to right, "
+          "letters unjoined",
+          key);
   }
 }
 

@@ -467,7 +467,7 @@ int run_study_app(const StudyAppOptions& o) {
       for (const auto& [key, text] : texts.items()) window.add_glyphs(text.get<std::string>());
     }
     window.begin_frame();
-    if (new_texts) {  // the fonts hold the texts' characters now, as far as DejaVu Sans has them
+    if (new_texts) {  // the fonts hold the texts' characters now, as far as they have them
       warn_of_missing_glyphs(running->session->setup().config.texts, *window.fonts().large);
       texts_checked = running.get();
     }

@@ -290,11 +290,13 @@ TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
   const auto dir = scratch_dir("gui_translation");
   std::ifstream english(std::string(MIMI_SOURCE_DIR) + "/assets/participant_texts_en.json");
   nlohmann::json texts = nlohmann::json::parse(english);
-  texts["thanks_title"] = "Vielen Dank, Łukasz!";  // Latin Extended-A
-  texts["thanks_text"] = "Сессия завершена.";      // Cyrillic
+  texts["thanks_title"] = "Vielen Dank, Łukasz!";         // Latin Extended-A
+  texts["thanks_text"] = "Сессия завершена. 감사합니다";  // Cyrillic, Hangul
   texts["likert_1"] = "Ich hatte die Kontrolle";
   texts["strategy_question"] = "Wie sind Sie vorgegangen?";
-  texts["get_ready"] = "準備";  // no glyphs in DejaVu Sans: warned of
+  texts["get_ready"] = "準備";                 // from the CJK fallback font
+  texts["block_done"] = "ሀ {block}/{blocks}";  // Ethiopic: in no font here, warned of
+  texts["stopped_text"] = "שלום {recording}";  // Hebrew: shown, but left to right, warned of
   std::ofstream(dir / "texts_de.json") << texts.dump();
   const std::string config =
       write_short_config(dir, R"(, "practice_episodes": 1, "episodes_per_block": 2,
@@ -307,8 +309,14 @@ TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
                    " --screenshot-screen thanks --after-frames 3 --screenshot " + png.string(),
                display.env());
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("participant text 'get_ready' has characters the font cannot show (U+5099 "
-                       "U+6E96)"),
+  ASSERT_TRUE(std::filesystem::exists("/usr/share/fonts/truetype/wqy/wqy-microhei.ttc"))
+      << "fonts-wqy-microhei is missing: run scripts/setup";
+  EXPECT_EQ(r.err.find("participant text 'get_ready'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("participant text 'block_done' has characters the font cannot show "
+                       "(U+1200)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("participant text 'stopped_text' is written right to left"),
             std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("participant text 'thanks_title'"), std::string::npos) << r.err;
