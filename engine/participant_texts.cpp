@@ -2,6 +2,8 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <stdexcept>
 
@@ -139,6 +141,20 @@ nlohmann::json ParticipantTexts::to_json() const {
 
 bool ParticipantTexts::is_english() const {
   return texts_ == english();
+}
+
+ParticipantTexts ParticipantTexts::load(const std::string& path) {
+  if (std::filesystem::is_directory(path))
+    throw std::invalid_argument(path + ": a folder, not a participant texts file");
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot read the participant texts");
+  try {
+    return parse(nlohmann::json::parse(in));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(path + ": not valid JSON (" + e.what() + ")");
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
 }
 
 }  // namespace mimi

@@ -21,6 +21,8 @@ class ParticipantTexts {
   // A translation: an object of every key to its text. Throws std::invalid_argument naming the
   // key at fault: unknown, missing, not a string, or with other placeholders than the English.
   static ParticipantTexts parse(const nlohmann::json& json);
+  // A translation from a JSON file; std::invalid_argument names the file (and the key).
+  static ParticipantTexts load(const std::string& path);
 
   // The text of key, its placeholders filled from values ({"block", "3"}, ...). An unknown key
   // is a programming error (std::logic_error).

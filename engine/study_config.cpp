@@ -118,16 +118,9 @@ ParticipantTexts parse_participant_texts(const nlohmann::json& value, const std:
   std::filesystem::path path = value.get<std::string>();
   if (path.is_relative() && std::filesystem::is_regular_file(source))
     path = std::filesystem::path(source).parent_path() / path;
-  std::ifstream in(path);
-  if (!in)
+  if (!std::filesystem::is_regular_file(path))
     throw std::invalid_argument(source + ": participant_texts: cannot read " + path.string());
-  try {
-    return ParticipantTexts::parse(nlohmann::json::parse(in));
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(path.string() + ": not valid JSON (" + e.what() + ")");
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path.string() + ": " + e.what());
-  }
+  return ParticipantTexts::load(path.string());
 }
 }  // namespace
 

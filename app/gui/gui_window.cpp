@@ -32,22 +32,19 @@ std::string find_font(const char* name, const char* debian_dir) {
   }
   return "";
 }
+}  // namespace
 
-// A font for the characters DejaVu Sans lacks: WenQuanYi Micro Hei has Chinese, Japanese kana
-// and Korean Hangul whole (Droid Sans Fallback lacks Hangul syllables).
-std::string find_fallback_font() {
+std::string fallback_font_file() {
   const std::string wqy = find_font("wqy-microhei.ttc", "/usr/share/fonts/truetype/wqy");
   return wqy.empty() ? find_font("DroidSansFallbackFull.ttf", "/usr/share/fonts/truetype/droid")
                      : wqy;
 }
 
-// Whether the fonts must hold characters beyond Latin-1 (only then is the fallback worth loading).
 bool beyond_latin1(const ImFontGlyphRangesBuilder& glyphs) {
   for (unsigned c = 0x100; c <= IM_UNICODE_CODEPOINT_MAX; ++c)
     if (glyphs.GetBit(c)) return true;
   return false;
 }
-}  // namespace
 
 double FrameStats::fps() const {
   double total = 0;
@@ -171,33 +168,37 @@ GuiWindow::~GuiWindow() {
 }
 
 void GuiWindow::load_fonts() {
-  ImGuiIO& io = ImGui::GetIO();
+  glyph_ranges_.clear();
+  glyphs_.BuildRanges(&glyph_ranges_);
+  fonts_ = add_fonts(*ImGui::GetIO().Fonts, glyph_ranges_.Data, beyond_latin1(glyphs_));
+  ImGui::GetIO().FontDefault = fonts_.body;
+}
+
+GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback) {
   const char* dejavu = "/usr/share/fonts/truetype/dejavu";
   const std::string regular = find_font("DejaVuSans.ttf", dejavu),
                     bold = find_font("DejaVuSans-Bold.ttf", dejavu);
-  glyph_ranges_.clear();
-  glyphs_.BuildRanges(&glyph_ranges_);
-  const std::string fallback = beyond_latin1(glyphs_) ? find_fallback_font() : "";
+  const std::string fallback = with_fallback ? fallback_font_file() : "";
   const auto load = [&](const std::string& path, float size) -> ImFont* {
-    ImFont* font = path.empty() ? nullptr
-                                : io.Fonts->AddFontFromFileTTF(path.c_str(), size, nullptr,
-                                                               glyph_ranges_.Data);
+    ImFont* font =
+        path.empty() ? nullptr : atlas.AddFontFromFileTTF(path.c_str(), size, nullptr, ranges);
     if (!font) {
       ImFontConfig config;
       config.SizePixels = size;  // the built-in bitmap font, scaled: legible, if plainer
-      font = io.Fonts->AddFontDefault(&config);
+      font = atlas.AddFontDefault(&config);
     }
     if (!fallback.empty()) {  // merged: it adds only the glyphs the first font lacks
       ImFontConfig merge;
       merge.MergeMode = true;
-      io.Fonts->AddFontFromFileTTF(fallback.c_str(), size, &merge, glyph_ranges_.Data);
+      atlas.AddFontFromFileTTF(fallback.c_str(), size, &merge, ranges);
     }
     return font;
   };
-  fonts_.body = load(regular, 20.0f);
-  fonts_.large = load(regular, 32.0f);
-  fonts_.title = load(bold.empty() ? regular : bold, 52.0f);
-  io.FontDefault = fonts_.body;
+  GuiFonts fonts;
+  fonts.body = load(regular, 20.0f);
+  fonts.large = load(regular, 32.0f);
+  fonts.title = load(bold.empty() ? regular : bold, 52.0f);
+  return fonts;
 }
 
 namespace {

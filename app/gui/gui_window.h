@@ -99,6 +99,17 @@ class GuiWindow {
   std::chrono::steady_clock::time_point frame_start_, next_frame_;
 };
 
+// Adds the app's three fonts to atlas, holding the characters of ranges (a zero-ended list of
+// pairs): DejaVu Sans, else ImGui's built-in font, with the CJK fallback merged in for what it
+// lacks when with_fallback (and one is installed).
+GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback);
+// The font for what DejaVu Sans lacks: WenQuanYi Micro Hei has Chinese, Japanese kana and Korean
+// Hangul whole (Droid Sans Fallback, the second choice, lacks Hangul syllables). assets/fonts/
+// may hold either; "" when neither is found.
+std::string fallback_font_file();
+// Whether glyphs holds characters beyond Latin-1 (only then is the fallback worth loading).
+bool beyond_latin1(const ImFontGlyphRangesBuilder& glyphs);
+
 // The distinct characters of a UTF-8 text, in code-point order.
 std::vector<ImWchar> characters_of(const std::string& text);
 

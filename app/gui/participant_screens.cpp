@@ -1,8 +1,5 @@
 #include "app/gui/participant_screens.h"
 
-#include <spdlog/fmt/fmt.h>
-#include <spdlog/spdlog.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -73,30 +70,6 @@ ImDrawList* begin_participant_window(const char* id) {
 
 void end_participant_window() {
   ImGui::End();
-}
-
-void warn_of_missing_glyphs(const ParticipantTexts& texts, const ImFont& font) {
-  const nlohmann::json all = texts.to_json();
-  for (const auto& [key, text] : all.items()) {
-    std::string missing;
-    bool right_to_left = false;
-    for (const ImWchar c : characters_of(text.get_ref<const std::string&>())) {
-      if (c >= 0x20 && !font.FindGlyphNoFallback(c))
-        missing += fmt::format(" U+{:04X}", static_cast<unsigned>(c));
-      // Hebrew, Arabic, Syriac, Thaana, N'Ko and their presentation forms
-      right_to_left |= (c >= 0x0590 && c <= 0x07FF) || (c >= 0xFB1D && c <= 0xFDFF) ||
-                       (c >= 0xFE70 && c <= 0xFEFF);
-    }
-    if (!missing.empty())
-      spdlog::warn(
-          "participant text '{}' has characters the font cannot show ({}): they show as '?'", key,
-          missing.substr(1));
-    if (right_to_left)
-      spdlog::warn(
-          "participant text '{}' is written right to left: the screens draw it left to right, "
-          "letters unjoined",
-          key);
-  }
 }
 
 std::string phase_title(const ParticipantTexts& t, const std::string& phase,

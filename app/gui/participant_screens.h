@@ -16,10 +16,6 @@ namespace mimi {
 ImDrawList* begin_participant_window(const char* id);
 void end_participant_window();
 
-// Logs each participant text that holds a character the font cannot show (ImGui draws it as
-// '?'): a translation into a script DejaVu Sans lacks, such as Chinese or Japanese.
-void warn_of_missing_glyphs(const ParticipantTexts& texts, const ImFont& font);
-
 // "Part 1 of 2" style names: participants are not told which phase is which.
 std::string phase_title(const ParticipantTexts& texts, const std::string& phase,
                         const std::string& order);

@@ -19,6 +19,7 @@
 #include "app/gui/participant_screens.h"
 #include "app/gui/session_link.h"
 #include "app/gui/setup_screen.h"
+#include "app/gui/text_check.h"
 #include "app/gui/webcam_input.h"
 #include "app/session_files.h"
 #include "engine/study_session.h"
@@ -468,7 +469,8 @@ int run_study_app(const StudyAppOptions& o) {
     }
     window.begin_frame();
     if (new_texts) {  // the fonts hold the texts' characters now, as far as they have them
-      warn_of_missing_glyphs(running->session->setup().config.texts, *window.fonts().large);
+      warn_of_text_problems(
+          find_text_problems(running->session->setup().config.texts, *window.fonts().large));
       texts_checked = running.get();
     }
     std::string screen = "setup";

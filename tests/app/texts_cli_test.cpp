@@ -1,0 +1,94 @@
+// mimi texts: a translation of the participant texts checked before a session, against the fonts
+// the study app loads for it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/run_mimi.h"
+
+namespace mimi {
+namespace {
+
+using testing::CommandResult;
+using testing::run_mimi;
+using testing::scratch_dir;
+
+const std::string kEnglish = std::string(MIMI_SOURCE_DIR) + "/assets/participant_texts_en.json";
+
+nlohmann::json english() {
+  std::ifstream in(kEnglish);
+  return nlohmann::json::parse(in);
+}
+
+TEST(TextsCli, TheEnglishTextsAreShownAsWritten) {
+  const CommandResult r = run_mimi("texts " + kEnglish + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["texts"], 40);
+  EXPECT_EQ(report["english"], true);
+  EXPECT_EQ(report["shown_as_written"], true);
+  EXPECT_EQ(report["fallback_font"], "");  // Latin-1 alone: the fallback is not loaded
+  EXPECT_TRUE(report["missing"].empty());
+}
+
+TEST(TextsCli, ATranslationsCharactersAreCheckedAgainstTheFonts) {
+  const char* wqy = "/usr/share/fonts/truetype/wqy/wqy-microhei.ttc";
+  ASSERT_TRUE(std::filesystem::exists(wqy)) << "fonts-wqy-microhei is missing: run scripts/setup";
+  const auto dir = scratch_dir("texts_cli");
+  nlohmann::json texts = english();
+  texts["thanks_title"] = "谢谢您的参与！";           // Chinese
+  texts["thanks_text"] = "감사합니다. ありがとう。";  // Korean, Japanese kana
+  texts["get_ready"] = "Готовы? Łódź";                // Cyrillic, Latin Extended-A
+  texts["block_done"] = "ሀ {block}/{blocks}";         // Ethiopic: in no font here
+  texts["stopped_text"] = "שלום {recording}";         // Hebrew: right to left
+  std::ofstream(dir / "texts.json") << texts.dump();
+  const CommandResult r = run_mimi("texts " + (dir / "texts.json").string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["english"], false);
+  EXPECT_EQ(report["fallback_font"], wqy);
+  EXPECT_EQ(report["missing"], nlohmann::json({{"block_done", "U+1200"}}));
+  EXPECT_EQ(report["right_to_left"], nlohmann::json({"stopped_text"}));
+  EXPECT_EQ(report["shown_as_written"], false);
+  EXPECT_NE(r.err.find("participant text 'block_done' has characters the font cannot show "
+                       "(U+1200): they show as '?'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("participant text 'stopped_text' is written right to left"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(testing::count_lines(r.err), 2) << r.err;
+}
+
+TEST(TextsCli, BadInputIsOneLineAndStatusTwo) {
+  const auto dir = scratch_dir("texts_cli_bad");
+  const auto write = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    return (dir / name).string();
+  };
+  nlohmann::json unknown = english(), missing = english(), placeholder = english();
+  unknown["thanks_titel"] = "Danke";
+  missing.erase("likert_1");
+  placeholder["block_done"] = "Block {block} fertig";
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"texts " + (dir / "missing.json").string(), "cannot read"},
+           {"texts " + dir.string(), "a folder"},
+           {"texts " + write("broken.json", "{\"likert_1\": "), "not valid JSON"},
+           {"texts " + write("latin1.json", "{\"thanks_title\": \"tr\xe8s\"}"), "UTF-8"},
+           {"texts " + write("array.json", "[1, 2]"), "array.json"},
+           {"texts " + write("unknown.json", unknown.dump()), "thanks_titel"},
+           {"texts " + write("short.json", missing.dump()), "likert_1"},
+           {"texts " + write("placeholder.json", placeholder.dump()), "block_done"},
+           {"texts", "file is required"}}) {
+    const CommandResult r = run_mimi(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(testing::count_lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+}
+
+}  // namespace
+}  // namespace mimi
