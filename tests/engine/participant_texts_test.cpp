@@ -90,6 +90,10 @@ TEST(ParticipantTexts, AStudyConfigNamesItsFileOrHoldsTheTexts) {
   EXPECT_EQ(error(R"({"participant_texts": "missing.json"})"),
             (dir / "bad.json").string() + ": participant_texts: cannot read " +
                 (dir / "missing.json").string());
+  std::filesystem::create_directories(dir / "texts");  // a folder: once an internal error
+  EXPECT_EQ(
+      error(R"({"participant_texts": "texts"})"),
+      (dir / "bad.json").string() + ": participant_texts: cannot read " + (dir / "texts").string());
   std::ofstream(dir / "broken.json") << "{\"likert_1\": ";
   EXPECT_NE(error(R"({"participant_texts": "broken.json"})")
                 .find((dir / "broken.json").string() + ": not valid JSON"),
