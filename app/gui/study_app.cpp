@@ -376,6 +376,7 @@ int run_study_app(const StudyAppOptions& o) {
     throw UsageError("--dashboard-screenshot needs --dashboard-window and --screenshot");
 
   GuiWindow window("MIMI Studio", o.width, o.height);
+  window.add_glyphs(o.config + o.data_dir);  // the setup screen shows both paths
   if (o.fullscreen) window.set_fullscreen(true);
   std::unique_ptr<RunningSession> running;
   Dashboard dash;
@@ -466,6 +467,7 @@ int run_study_app(const StudyAppOptions& o) {
     if (new_texts) {
       const nlohmann::json texts = running->session->setup().config.texts.to_json();
       for (const auto& [key, text] : texts.items()) window.add_glyphs(text.get<std::string>());
+      window.add_glyphs(running->path);  // the stopped screen names the recording
     }
     window.begin_frame();
     if (new_texts) {  // the fonts hold the texts' characters now, as far as they have them

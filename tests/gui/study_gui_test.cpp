@@ -335,6 +335,22 @@ TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
   EXPECT_EQ(rec.session().config["participant_texts"]["thanks_title"], "Vielen Dank, Łukasz!");
 }
 
+TEST(StudyGui, ADataFolderInAnyScriptIsDrawnOnTheSetupScreen) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_path_glyphs");
+  // Two names that differ only in a CJK character: drawn as '?' they would look the same.
+  std::vector<cv::Mat> shots;
+  for (const std::string name : {"数据", "数字"}) {
+    std::filesystem::create_directories(dir / name);
+    shots.push_back(screenshot(display,
+                               "study --data-dir " + (dir / name).string() + " --after-frames 3",
+                               dir / ("setup_" + std::to_string(shots.size()) + ".png")));
+  }
+  ASSERT_EQ(shots[0].size(), shots[1].size());
+  EXPECT_GT(cv::norm(shots[0], shots[1], cv::NORM_L1), 0.0);
+}
+
 TEST(StudyGui, ReplayViewerDrawsTheTaskWithCommandAndAction) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
