@@ -715,9 +715,10 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   REQUIRE_DISPLAY(display);
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_camera_stops");
-  // A camera that stops after 2 s, in the middle of the first episode (500 steps of 20 ms).
+  // A camera that stops after 1 s, during the calibration or early in the first episode. With a
+  // 2 s video that episode (a free fall crashes in about 2 s) once ended before the camera did.
   const auto video = dir / "short.avi";
-  ASSERT_TRUE(vision::testing::write_synthetic_video(video, 60));
+  ASSERT_TRUE(vision::testing::write_synthetic_video(video, 30));
   std::ofstream(dir / "lander.json")
       << R"({"task": "lander", "practice_episodes": 2, "episodes_per_block": 1,
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
