@@ -22,14 +22,10 @@ int run_texts(const TextsOptions& o) {
   warn_of_text_problems(problems);
   nlohmann::json missing = nlohmann::json::object();
   for (const auto& [key, characters] : problems.missing) missing[key] = code_points(characters);
-  const nlohmann::json all = texts.to_json();
-  ImFontGlyphRangesBuilder glyphs;
-  for (const auto& [key, text] : all.items())
-    glyphs.AddText(text.get_ref<const std::string&>().c_str());
   print_report({{"file", o.file},
-                {"texts", all.size()},
+                {"texts", texts.to_json().size()},
                 {"english", texts.is_english()},
-                {"fallback_font", beyond_latin1(glyphs) ? fallback_font_file() : ""},
+                {"fallback_font", beyond_latin1(glyphs_of(texts)) ? fallback_font_file() : ""},
                 {"missing", missing},
                 {"right_to_left", problems.right_to_left},
                 {"shown_as_written", problems.none()}},

@@ -29,13 +29,18 @@ TextProblems find_text_problems(const ParticipantTexts& texts, const ImFont& fon
   return problems;
 }
 
-TextProblems find_text_problems(const ParticipantTexts& texts) {
-  ImFontAtlas atlas;
+ImFontGlyphRangesBuilder glyphs_of(const ParticipantTexts& texts) {
   ImFontGlyphRangesBuilder glyphs;
-  glyphs.AddRanges(atlas.GetGlyphRangesDefault());
+  glyphs.AddRanges(ImFontAtlas().GetGlyphRangesDefault());
   const nlohmann::json all = texts.to_json();
   for (const auto& [key, text] : all.items())
     glyphs.AddText(text.get_ref<const std::string&>().c_str());
+  return glyphs;
+}
+
+TextProblems find_text_problems(const ParticipantTexts& texts) {
+  ImFontAtlas atlas;
+  ImFontGlyphRangesBuilder glyphs = glyphs_of(texts);  // BuildRanges is not const
   ImVector<ImWchar> ranges;
   glyphs.BuildRanges(&ranges);
   const GuiFonts fonts = add_fonts(atlas, ranges.Data, beyond_latin1(glyphs));

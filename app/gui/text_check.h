@@ -25,6 +25,9 @@ TextProblems find_text_problems(const ParticipantTexts& texts, const ImFont& fon
 // Against the fonts the app would load for these texts (built here, no window needed).
 TextProblems find_text_problems(const ParticipantTexts& texts);
 
+// The texts' characters, with ImGui's default Latin-1: what the fonts are built to hold.
+ImFontGlyphRangesBuilder glyphs_of(const ParticipantTexts& texts);
+
 // One warning line a problem.
 void warn_of_text_problems(const TextProblems& problems);
 
