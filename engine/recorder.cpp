@@ -416,9 +416,10 @@ void Recorder::add_questionnaire(const QuestionnaireRecord& a) {
   }
 }
 
-void Recorder::add_event(const std::string& kind, const std::string& detail) {
+void Recorder::add_event(const std::string& kind, const std::string& detail,
+                         const std::string& time) {
   Statement q(db_, "INSERT INTO events(time, kind, detail) VALUES (?, ?, ?)");
-  q.bind(1, utc_now()).bind(2, kind).bind(3, detail);
+  q.bind(1, time.empty() ? utc_now() : time).bind(2, kind).bind(3, detail);
   q.run();
 }
 

@@ -85,7 +85,7 @@ struct EpisodeRecord {
 };
 
 struct EventRecord {
-  std::string time;  // ISO 8601 UTC, when it was recorded
+  std::string time;  // ISO 8601 UTC, when it happened
   std::string kind, detail;
 };
 
@@ -119,7 +119,8 @@ class Recorder {
   // One transaction: the episode row and all its steps.
   void add_episode(const EpisodeRecord& episode);
   void add_questionnaire(const QuestionnaireRecord& answers);
-  void add_event(const std::string& kind, const std::string& detail);
+  // time: when it happened (utc_now() format); now if empty.
+  void add_event(const std::string& kind, const std::string& detail, const std::string& time = {});
 
   std::vector<BlockRecord> blocks() const;
   std::vector<EpisodeRecord> episodes(int block_id, bool with_steps) const;

@@ -276,16 +276,16 @@ void StudySession::set_paused(bool paused) {
 
 void StudySession::post_event(const std::string& kind, const std::string& detail) {
   std::lock_guard lock(events_mutex_);
-  posted_events_.emplace_back(kind, detail);
+  posted_events_.push_back({utc_now(), kind, detail});
 }
 
 void StudySession::flush_events() {
-  std::vector<std::pair<std::string, std::string>> events;
+  std::vector<EventRecord> events;
   {
     std::lock_guard lock(events_mutex_);
     events.swap(posted_events_);
   }
-  for (const auto& [kind, detail] : events) recorder_.add_event(kind, detail);
+  for (const EventRecord& e : events) recorder_.add_event(e.kind, e.detail, e.time);
 }
 
 bool StudySession::abort_session(std::size_t block, const std::string& where) {

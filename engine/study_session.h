@@ -105,8 +105,8 @@ class StudySession {
   // Holds the runner before its next step (recorded as a pause or resume event).
   void set_paused(bool paused);
   bool paused() const { return paused_; }
-  // An event from another thread (the app's frame times, say): recorded by the runner with the
-  // next episode, or when the session ends. Thread-safe.
+  // An event from another thread (the app's frame times, say), stamped with the time of the call:
+  // recorded by the runner with the next episode, or when the session ends. Thread-safe.
   void post_event(const std::string& kind, const std::string& detail);
 
   const Recorder& recorder() const { return recorder_; }
@@ -145,7 +145,7 @@ class StudySession {
 
   std::atomic<bool> abort_{false}, paused_{false};
   std::mutex events_mutex_;
-  std::vector<std::pair<std::string, std::string>> posted_events_;
+  std::vector<EventRecord> posted_events_;  // stamped when posted, written at the next write
 };
 
 // The headline numbers of a recording (what `mimi sim --json` prints, less timing).

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <thread>
 
 #include "engine/offline_eval.h"
 #include "support/recording_text.h"
@@ -258,13 +259,19 @@ TEST(StudySession, PostedEventsAndPausesAreRecorded) {
   session->set_paused(true);
   session->set_paused(true);  // no change, no event
   session->set_paused(false);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_TRUE(session->run());
   session.reset();
+  const Recorder r = Recorder::open(path);
   std::vector<std::string> kinds;
-  for (const auto& [kind, detail] : Recorder::open(path).events()) kinds.push_back(kind);
+  for (const auto& [kind, detail] : r.events()) kinds.push_back(kind);
   EXPECT_EQ(std::count(kinds.begin(), kinds.end(), "frame_times"), 1);
   EXPECT_EQ(std::count(kinds.begin(), kinds.end(), "pause"), 1);
   EXPECT_EQ(std::count(kinds.begin(), kinds.end(), "resume"), 1);
+  // Written with the first episode, but stamped when posted, 20 ms before that episode began.
+  const std::string first_start = r.episodes(r.blocks()[0].id, false)[0].started_at;
+  for (const EventRecord& e : r.event_records())
+    if (e.kind == "pause" || e.kind == "frame_times") EXPECT_LT(e.time, first_start) << e.kind;
 }
 
 // A simulated user whose device reports the step number with each command.

@@ -715,10 +715,10 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   REQUIRE_DISPLAY(display);
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_camera_stops");
-  // A camera that stops after 1 s, during the calibration or early in the first episode. With a
-  // 2 s video that episode (a free fall crashes in about 2 s) once ended before the camera did.
+  // A camera that stops after 2 s, mostly in the middle of the first episode; an episode that a
+  // slow start lets end before the camera stops is rightly kept, and the times tell them apart.
   const auto video = dir / "short.avi";
-  ASSERT_TRUE(vision::testing::write_synthetic_video(video, 30));
+  ASSERT_TRUE(vision::testing::write_synthetic_video(video, 60));
   std::ofstream(dir / "lander.json")
       << R"({"task": "lander", "practice_episodes": 2, "episodes_per_block": 1,
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
@@ -728,7 +728,7 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
                           (dir / "lander.json").string() + " --data-dir " + data.string());
   ASSERT_TRUE(app.wait_for_window("windowfocus --sync %1")) << app.output();
   ASSERT_TRUE(calibrate_and_start(app, std::chrono::milliseconds(500))) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(4000));  // the video has ended by now
+  std::this_thread::sleep_for(std::chrono::milliseconds(5000));  // the video has ended by now
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
 
   std::string recording;
@@ -737,15 +737,20 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   ASSERT_FALSE(recording.empty()) << app.output();
   const Recorder r = Recorder::open(recording);
   EXPECT_EQ(r.session().status, "aborted");
-  std::vector<std::string> kinds;
-  for (const auto& [kind, detail] : r.events()) kinds.push_back(kind);
+  const std::vector<EventRecord> events = r.event_records();
   const auto at = [&](const std::string& kind) {
-    return std::find(kinds.begin(), kinds.end(), kind) - kinds.begin();
+    return std::find_if(events.begin(), events.end(),
+                        [&](const EventRecord& e) { return e.kind == kind; });
   };
-  ASSERT_LT(at("camera_failed"), static_cast<long>(kinds.size())) << app.output();
-  ASSERT_LT(at("pause"), static_cast<long>(kinds.size()));
+  ASSERT_NE(at("camera_failed"), events.end()) << app.output();
+  ASSERT_NE(at("pause"), events.end());
   EXPECT_LT(at("camera_failed"), at("pause"));  // the failure paused the session
-  EXPECT_EQ(r.episode_count(), 0);  // the paused episode never finished; nothing half-made was kept
+  // The episode in progress when the camera stopped never finished, so nothing half-made was
+  // kept: every committed episode ended before the failure.
+  const std::string failed = at("camera_failed")->time;
+  for (const BlockRecord& b : r.blocks())
+    for (const EpisodeRecord& e : r.episodes(b.id, false))
+      EXPECT_LE(e.ended_at, failed) << "block " << b.id << " episode " << e.index;
 }
 
 TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
