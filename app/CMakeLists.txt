@@ -23,10 +23,15 @@ add_library(session_link STATIC gui/session_link.cpp)
 target_include_directories(session_link PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(session_link PUBLIC engine Threads::Threads)
 
+# Right-to-left participant texts: the Unicode bidirectional algorithm and Arabic joining.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FRIBIDI REQUIRED IMPORTED_TARGET fribidi)
+
 file(GLOB gui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
 list(REMOVE_ITEM gui_sources ${CMAKE_CURRENT_SOURCE_DIR}/gui/session_link.cpp)
 add_library(mimi_gui STATIC ${gui_sources})
 target_link_libraries(mimi_gui PUBLIC mimi_app_core session_link vision imgui_backends Threads::Threads)
+target_link_libraries(mimi_gui PRIVATE PkgConfig::FRIBIDI)
 target_compile_definitions(mimi_gui PRIVATE MIMI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp

@@ -40,8 +40,8 @@ Subcommand add_texts_command(CLI::App& app) {
       "texts",
       "Check a translation of the participant texts (the config's participant_texts file): its "
       "keys and placeholders, and whether the screens can show every character. A file that "
-      "is not a valid translation exits with status 2; characters no font has, and text written "
-      "right to left, are listed (shown_as_written false) with status 0");
+      "is not a valid translation exits with status 2; characters no font has are listed "
+      "(shown_as_written false) with status 0, and so are the texts written right to left");
   sub->add_option("file", o->file,
                   "Participant texts (.json), such as assets/participant_texts_en.json")
       ->required();

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "app/gui/bidi_text.h"
 #include "engine/stats.h"
 
 namespace mimi {
@@ -260,7 +261,9 @@ std::vector<ImWchar> characters_of(const std::string& text) {
 }
 
 void GuiWindow::add_glyphs(const std::string& text) {
-  for (const ImWchar c : characters_of(text))
+  // Participant texts are drawn shaped, what is typed as typed.
+  const std::string drawn = has_right_to_left(text) ? text + shaped(text) : text;
+  for (const ImWchar c : characters_of(drawn))
     if (!glyphs_.GetBit(c)) {
       glyphs_.AddChar(c);
       fonts_stale_ = true;
@@ -370,8 +373,55 @@ void GuiWindow::show(bool on) {
     SDL_HideWindow(window_);
 }
 
+namespace {
+// Text with a right-to-left paragraph, line by line in visual order, each line centred or at its
+// paragraph's start (the right for Hebrew and Arabic); as tall as ImGui's wrapped text.
+void draw_visual_lines(ImFont* font, ImU32 color, const std::string& text, bool centred) {
+  const float size = ImGui::GetFontSize(), width = ImGui::GetContentRegionAvail().x;
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImDrawList* list = ImGui::GetWindowDrawList();
+  float y = 0;
+  for (const VisualLine& line : visual_lines(text, font, size, width)) {
+    const float slack =
+        std::max(0.0f, width - font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str()).x);
+    const float x = centred ? slack / 2 : line.right_to_left ? slack : 0.0f;
+    list->AddText(font, size, ImVec2(origin.x + x, origin.y + y), color, line.text.c_str());
+    y += size;
+  }
+  ImGui::Dummy(ImVec2(width, y));
+}
+}  // namespace
+
+void wrapped_text(ImFont* font, ImU32 color, const std::string& text) {
+  ImGui::PushFont(font);
+  if (has_right_to_left(text)) {
+    draw_visual_lines(font, color, text, false);
+  } else {
+    ImGui::PushStyleColor(ImGuiCol_Text, color);
+    ImGui::TextWrapped("%s", text.c_str());
+    ImGui::PopStyleColor();
+  }
+  ImGui::PopFont();
+}
+
+float wrapped_text_height(ImFont* font, const std::string& text) {
+  ImGui::PushFont(font);
+  const float width = ImGui::GetContentRegionAvail().x;
+  const float height =
+      has_right_to_left(text)
+          ? ImGui::GetFontSize() * visual_lines(text, font, ImGui::GetFontSize(), width).size()
+          : ImGui::CalcTextSize(text.c_str(), nullptr, false, width).y;
+  ImGui::PopFont();
+  return height;
+}
+
 void centered_text(ImFont* font, ImU32 color, const std::string& text) {
   ImGui::PushFont(font);
+  if (has_right_to_left(text)) {
+    draw_visual_lines(font, color, text, true);
+    ImGui::PopFont();
+    return;
+  }
   const float wrap = ImGui::GetContentRegionAvail().x;
   const ImVec2 size = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap);
   ImGui::SetCursorPosX(ImGui::GetCursorPosX() + std::max(0.0f, (wrap - size.x) / 2));

@@ -130,7 +130,12 @@ inline constexpr ImU32 kWarn = IM_COL32(240, 180, 40, 255);
 }  // namespace gui_colors
 
 // Text centred horizontally in the current window at the cursor's line, in the given font.
+// Text written right to left is put in visual order first (bidi_text.h), as in wrapped_text.
 void centered_text(ImFont* font, ImU32 color, const std::string& text);
+// Text wrapped to the content region, each paragraph at its start: the left, or the right for a
+// paragraph written right to left. wrapped_text_height: how tall it will be.
+void wrapped_text(ImFont* font, ImU32 color, const std::string& text);
+float wrapped_text_height(ImFont* font, const std::string& text);
 // A spinning arc around centre (for "the next interface is not ready yet").
 void draw_spinner(ImDrawList* list, ImVec2 centre, float radius, ImU32 color, double seconds);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "app/gui/bidi_text.h"
 #include "app/gui/scene_draw.h"
 
 namespace mimi {
@@ -25,16 +26,10 @@ void end_column() {
   ImGui::EndChild();
 }
 
-void wrapped(ImFont* font, ImU32 color, const std::string& text) {
-  ImGui::PushFont(font);
-  ImGui::PushStyleColor(ImGuiCol_Text, color);
-  ImGui::TextWrapped("%s", text.c_str());
-  ImGui::PopStyleColor();
-  ImGui::PopFont();
-}
-
 // A big button centred in the column.
-bool big_button(const GuiFonts& fonts, const char* label, bool enabled = true) {
+bool big_button(const GuiFonts& fonts, const std::string& text, bool enabled = true) {
+  const std::string shown = visual_text(text);
+  const char* label = shown.c_str();
   ImGui::PushFont(fonts.large);
   const ImVec2 size(std::max(260.0f, ImGui::CalcTextSize(label).x + 60),
                     ImGui::GetFontSize() * 2.0f);
@@ -90,15 +85,17 @@ bool draw_instructions(const GuiFonts& fonts, const ParticipantTexts& t, const s
   ImGui::Dummy(ImVec2(0, 24));
   const std::string instructions = device_instructions(t, task, device);
   if (phase == "practice")
-    wrapped(fonts.large, gui_colors::kText, t("practice_intro", {{"instructions", instructions}}));
+    wrapped_text(fonts.large, gui_colors::kText,
+                 t("practice_intro", {{"instructions", instructions}}));
   else
-    wrapped(fonts.large, gui_colors::kText,
-            t("phase_intro",
-              {{"instructions", instructions}, {"episodes", std::to_string(episodes_per_block)}}));
+    wrapped_text(fonts.large, gui_colors::kText,
+                 t("phase_intro", {{"instructions", instructions},
+                                   {"episodes", std::to_string(episodes_per_block)}}));
   ImGui::Dummy(ImVec2(0, 16));
-  wrapped(fonts.large, gui_colors::kMuted, t(task == "lander" ? "goal_lander" : "goal_cursor"));
+  wrapped_text(fonts.large, gui_colors::kMuted,
+               t(task == "lander" ? "goal_lander" : "goal_cursor"));
   ImGui::Dummy(ImVec2(0, 40));
-  bool start = big_button(fonts, t("start_button").c_str());
+  bool start = big_button(fonts, t("start_button"));
   ImGui::Dummy(ImVec2(0, 12));
   centered_text(fonts.body, gui_colors::kMuted,
                 simulated ? "Simulated participant: starts by itself" : t("start_hint"));
@@ -114,7 +111,7 @@ bool draw_calibration(const GuiFonts& fonts, const ParticipantTexts& t, ImTextur
   begin_column(0.06f, 1000.0f);
   centered_text(fonts.title, gui_colors::kText, t("calibration_title"));
   ImGui::Dummy(ImVec2(0, 12));
-  wrapped(fonts.large, gui_colors::kText, t("calibration_text"));
+  wrapped_text(fonts.large, gui_colors::kText, t("calibration_text"));
   ImGui::Dummy(ImVec2(0, 12));
   const float h = ImGui::GetIO().DisplaySize.y * 0.4f, w = h * aspect;
   ImGui::SetCursorPosX(ImGui::GetCursorPosX() + (ImGui::GetContentRegionAvail().x - w) / 2);
@@ -125,7 +122,7 @@ bool draw_calibration(const GuiFonts& fonts, const ParticipantTexts& t, ImTextur
   ImGui::Dummy(ImVec2(0, 8));
   centered_text(fonts.body, gui_colors::kMuted, status);
   ImGui::Dummy(ImVec2(0, 12));
-  const bool done = big_button(fonts, t("calibration_done_button").c_str()) || enter_pressed;
+  const bool done = big_button(fonts, t("calibration_done_button")) || enter_pressed;
   ImGui::Dummy(ImVec2(0, 8));
   centered_text(fonts.body, gui_colors::kMuted, t("calibration_hint"));
   end_column();
@@ -214,8 +211,9 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
     ImGui::TableNextColumn();
     ImGui::TableNextColumn();
     ImGui::PushFont(fonts.body);
-    const std::string agree = t("strongly_agree");
-    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", t("strongly_disagree").c_str());
+    const std::string agree = visual_text(t("strongly_agree"));
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s",
+                       visual_text(t("strongly_disagree")).c_str());
     ImGui::SameLine(choices - ImGui::CalcTextSize(agree.c_str()).x);
     ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", agree.c_str());
     ImGui::PopFont();
@@ -223,16 +221,12 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
       ImGui::PushID(item);
       ImGui::TableNextRow(ImGuiTableRowFlags_None, button + 8);
       ImGui::TableNextColumn();
-      ImGui::PushFont(fonts.large);
       const std::string statement = t("likert_" + std::to_string(item + 1));
-      const float text_h =
-          ImGui::CalcTextSize(statement.c_str(), nullptr, false, ImGui::GetContentRegionAvail().x)
-              .y;
+      const float text_h = wrapped_text_height(fonts.large, statement);
       ImGui::SetCursorPosY(ImGui::GetCursorPosY() + std::max(0.0f, (button - text_h) / 2));
-      ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kText);
-      ImGui::TextWrapped("%s", statement.c_str());
-      ImGui::PopStyleColor();
+      wrapped_text(fonts.large, gui_colors::kText, statement);
       ImGui::TableNextColumn();
+      ImGui::PushFont(fonts.large);
       for (int v = 1; v <= 7; ++v) {
         if (v > 1) ImGui::SameLine(0, gap);
         const bool chosen = form.likert[item] == v;
@@ -253,7 +247,7 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   }
   ImGui::PopStyleVar();
   ImGui::Dummy(ImVec2(0, 6));
-  wrapped(fonts.large, gui_colors::kText, t("strategy_question"));
+  wrapped_text(fonts.large, gui_colors::kText, t("strategy_question"));
   ImGui::PushFont(fonts.large);
   const ImGuiInputTextFlags flags =
       simulated ? ImGuiInputTextFlags_ReadOnly : ImGuiInputTextFlags_None;
@@ -261,7 +255,7 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
                             ImVec2(width, ImGui::GetFontSize() * 2.6f), flags);
   ImGui::PopFont();
   ImGui::Dummy(ImVec2(0, 10));
-  const bool submit = big_button(fonts, t("submit_button").c_str(), form.complete() && !simulated);
+  const bool submit = big_button(fonts, t("submit_button"), form.complete() && !simulated);
   ImGui::Dummy(ImVec2(0, 2));
   if (!form.complete())
     centered_text(fonts.body, gui_colors::kMuted, t("answer_all"));
@@ -288,9 +282,9 @@ void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& t, const std::s
   begin_column(0.30f);
   centered_text(fonts.title, gui_colors::kWarn, t("stopped_title"));
   ImGui::Dummy(ImVec2(0, 24));
-  wrapped(fonts.large, gui_colors::kText, why);
+  wrapped_text(fonts.large, gui_colors::kText, why);
   ImGui::Dummy(ImVec2(0, 16));
-  wrapped(fonts.body, gui_colors::kMuted, t("stopped_text", {{"recording", recording}}));
+  wrapped_text(fonts.body, gui_colors::kMuted, t("stopped_text", {{"recording", recording}}));
   end_column();
   end_participant_window();
 }

@@ -3,28 +3,19 @@
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
+#include "app/gui/bidi_text.h"
 #include "app/gui/gui_window.h"
 
 namespace mimi {
 
-namespace {
-// Hebrew, Arabic, Syriac, Thaana, N'Ko and their presentation forms.
-bool right_to_left(ImWchar c) {
-  return (c >= 0x0590 && c <= 0x07FF) || (c >= 0xFB1D && c <= 0xFDFF) ||
-         (c >= 0xFE70 && c <= 0xFEFF);
-}
-}  // namespace
-
 TextProblems find_text_problems(const ParticipantTexts& texts, const ImFont& font) {
   TextProblems problems;
   const nlohmann::json all = texts.to_json();
-  for (const auto& [key, text] : all.items()) {
-    bool rtl = false;
-    for (const ImWchar c : characters_of(text.get_ref<const std::string&>())) {
+  for (const auto& [key, value] : all.items()) {
+    const std::string& text = value.get_ref<const std::string&>();
+    for (const ImWchar c : characters_of(shaped(text)))  // the forms drawn
       if (c >= 0x20 && !font.FindGlyphNoFallback(c)) problems.missing[key].push_back(c);
-      rtl |= right_to_left(c);
-    }
-    if (rtl) problems.right_to_left.push_back(key);
+    if (has_right_to_left(text)) problems.right_to_left.push_back(key);
   }
   return problems;
 }
@@ -34,7 +25,7 @@ ImFontGlyphRangesBuilder glyphs_of(const ParticipantTexts& texts) {
   glyphs.AddRanges(ImFontAtlas().GetGlyphRangesDefault());
   const nlohmann::json all = texts.to_json();
   for (const auto& [key, text] : all.items())
-    glyphs.AddText(text.get_ref<const std::string&>().c_str());
+    glyphs.AddText(shaped(text.get_ref<const std::string&>()).c_str());
   return glyphs;
 }
 
@@ -52,11 +43,6 @@ void warn_of_text_problems(const TextProblems& problems) {
   for (const auto& [key, characters] : problems.missing)
     spdlog::warn("participant text '{}' has characters the font cannot show ({}): they show as '?'",
                  key, code_points(characters));
-  for (const std::string& key : problems.right_to_left)
-    spdlog::warn(
-        "participant text '{}' is written right to left: the screens draw it left to right, "
-        "letters unjoined",
-        key);
 }
 
 std::string code_points(const std::vector<ImWchar>& characters) {

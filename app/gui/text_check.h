@@ -1,7 +1,8 @@
 // Whether the fonts can show a study's participant texts: characters no font here has (ImGui
-// draws them as '?'), and texts written right to left (drawn left to right, letters unjoined:
-// Dear ImGui neither reorders nor shapes text). The app checks the fonts it draws with when a
-// session starts; `mimi texts` checks a translation before any session, with fonts of its own.
+// draws them as '?'). Texts written right to left are listed too, for the researcher to look at
+// (they are drawn right to left, Arabic letters joined: bidi_text.h). The app checks the fonts it
+// draws with when a session starts; `mimi texts` checks a translation before any session, with
+// fonts of its own.
 #pragma once
 
 #include <imgui.h>
@@ -16,8 +17,8 @@ namespace mimi {
 
 struct TextProblems {
   std::map<std::string, std::vector<ImWchar>> missing;  // key: the characters no font has
-  std::vector<std::string> right_to_left;               // keys, in key order
-  bool none() const { return missing.empty() && right_to_left.empty(); }
+  std::vector<std::string> right_to_left;               // keys, in key order: not a problem
+  bool none() const { return missing.empty(); }
 };
 
 // Against a font that is built and holds the texts' characters as far as it can.
@@ -25,7 +26,8 @@ TextProblems find_text_problems(const ParticipantTexts& texts, const ImFont& fon
 // Against the fonts the app would load for these texts (built here, no window needed).
 TextProblems find_text_problems(const ParticipantTexts& texts);
 
-// The texts' characters, with ImGui's default Latin-1: what the fonts are built to hold.
+// The texts' characters as drawn (Arabic letters in their joined forms), with ImGui's default
+// Latin-1: what the fonts are built to hold.
 ImFontGlyphRangesBuilder glyphs_of(const ParticipantTexts& texts);
 
 // One warning line a problem.

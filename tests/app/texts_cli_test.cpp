@@ -43,6 +43,7 @@ TEST(TextsCli, ATranslationsCharactersAreCheckedAgainstTheFonts) {
   texts["get_ready"] = "Готовы? Łódź";                // Cyrillic, Latin Extended-A
   texts["block_done"] = "ሀ {block}/{blocks}";         // Ethiopic: in no font here
   texts["stopped_text"] = "שלום {recording}";         // Hebrew: right to left
+  texts["practice_title"] = "تمرين";                  // Arabic: joined, from DejaVu Sans
   std::ofstream(dir / "texts.json") << texts.dump();
   const CommandResult r = run_mimi("texts " + (dir / "texts.json").string() + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -50,16 +51,21 @@ TEST(TextsCli, ATranslationsCharactersAreCheckedAgainstTheFonts) {
   EXPECT_EQ(report["english"], false);
   EXPECT_EQ(report["fallback_font"], wqy);
   EXPECT_EQ(report["missing"], nlohmann::json({{"block_done", "U+1200"}}));
-  EXPECT_EQ(report["right_to_left"], nlohmann::json({"stopped_text"}));
-  EXPECT_EQ(report["shown_as_written"], false);
+  EXPECT_EQ(report["right_to_left"], nlohmann::json({"practice_title", "stopped_text"}));
+  EXPECT_EQ(report["shown_as_written"], false);  // for the Ethiopic alone
   EXPECT_NE(r.err.find("participant text 'block_done' has characters the font cannot show "
                        "(U+1200): they show as '?'"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("participant text 'stopped_text' is written right to left"),
-            std::string::npos)
-      << r.err;
-  EXPECT_EQ(testing::count_lines(r.err), 2) << r.err;
+  EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
+
+  // Without it, the translation shows as written: right to left is drawn right to left.
+  texts["block_done"] = "Block {block}/{blocks}";
+  std::ofstream(dir / "texts.json") << texts.dump();
+  const CommandResult fixed = run_mimi("texts " + (dir / "texts.json").string() + " --json");
+  ASSERT_EQ(fixed.status, 0) << fixed.err;
+  EXPECT_EQ(nlohmann::json::parse(fixed.out)["shown_as_written"], true) << fixed.out;
+  EXPECT_EQ(fixed.err, "");
 }
 
 TEST(TextsCli, BadInputIsOneLineAndStatusTwo) {

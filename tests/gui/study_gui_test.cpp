@@ -296,7 +296,8 @@ TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
   texts["strategy_question"] = "Wie sind Sie vorgegangen?";
   texts["get_ready"] = "準備";                 // from the CJK fallback font
   texts["block_done"] = "ሀ {block}/{blocks}";  // Ethiopic: in no font here, warned of
-  texts["stopped_text"] = "שלום {recording}";  // Hebrew: shown, but left to right, warned of
+  texts["stopped_text"] = "שלום {recording}";  // Hebrew: drawn right to left
+  texts["practice_title"] = "تمرين";           // Arabic: joined, from DejaVu Sans
   std::ofstream(dir / "texts_de.json") << texts.dump();
   const std::string config =
       write_short_config(dir, R"(, "practice_episodes": 1, "episodes_per_block": 2,
@@ -316,10 +317,8 @@ TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
                        "(U+1200)"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("participant text 'stopped_text' is written right to left"),
-            std::string::npos)
-      << r.err;
-  EXPECT_EQ(r.err.find("participant text 'thanks_title'"), std::string::npos) << r.err;
+  for (const std::string key : {"thanks_title", "stopped_text", "practice_title"})
+    EXPECT_EQ(r.err.find("participant text '" + key + "'"), std::string::npos) << r.err;
   EXPECT_GT(count_bright(cv::imread(png.string())), 3000);
 
   std::string recording;

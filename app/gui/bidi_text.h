@@ -1,0 +1,36 @@
+// Participant text written right to left (Hebrew, Arabic, Persian, Urdu) made drawable by Dear
+// ImGui, which draws code points left to right, one glyph each. FriBidi runs the Unicode
+// bidirectional algorithm on each paragraph, gives Arabic letters their joined presentation forms
+// (which DejaVu Sans has), wraps the lines in reading order and puts each in visual order.
+// Text without a right-to-left character is left exactly as it is.
+#pragma once
+
+#include <imgui.h>
+
+#include <string>
+#include <vector>
+
+namespace mimi {
+
+// Whether the text has a character of a right-to-left script (Hebrew, Arabic, Syriac, Thaana,
+// N'Ko and their presentation forms).
+bool has_right_to_left(const std::string& utf8);
+
+// The characters that drawing the text takes, Arabic letters in their joined forms, in reading
+// order: what a font atlas must hold for it.
+std::string shaped(const std::string& utf8);
+
+struct VisualLine {
+  std::string text;            // UTF-8, left to right as drawn
+  bool right_to_left = false;  // its paragraph's direction: align it right
+};
+
+// The lines of the text as drawn, each paragraph ('\n') wrapped at wrap_width in font at size
+// (no wrapping without a font), its direction from its first strong character.
+std::vector<VisualLine> visual_lines(const std::string& utf8, const ImFont* font, float size,
+                                     float wrap_width);
+
+// The text as drawn on one line a paragraph, for labels and buttons.
+std::string visual_text(const std::string& utf8);
+
+}  // namespace mimi

@@ -1,0 +1,80 @@
+// Participant texts written right to left, put in the order Dear ImGui draws them (headless).
+#include "app/gui/bidi_text.h"
+
+#include <gtest/gtest.h>
+
+namespace mimi {
+namespace {
+
+// ImGui's own font, built without a window: 7 pixels a character at size 13, the missing
+// Hebrew ones included (they take the fallback's width).
+struct DefaultFont {
+  ImFontAtlas atlas;
+  ImFont* font = nullptr;
+  DefaultFont() {
+    font = atlas.AddFontDefault();
+    unsigned char* pixels = nullptr;
+    int w = 0, h = 0;
+    atlas.GetTexDataAsAlpha8(&pixels, &w, &h);
+  }
+};
+
+TEST(BidiText, TextWithoutRightToLeftIsLeftAsItIs) {
+  for (const std::string text : {"", "Block 3 of 5", "Vielen Dank, Łukasz!", "谢谢 (1/2)"}) {
+    EXPECT_FALSE(has_right_to_left(text)) << text;
+    EXPECT_EQ(shaped(text), text);
+    EXPECT_EQ(visual_text(text), text);
+  }
+}
+
+TEST(BidiText, HebrewReadsRightToLeftWithNumbersAndBracketsKeptWhole) {
+  EXPECT_TRUE(has_right_to_left("שלום"));
+  EXPECT_EQ(visual_text("שלום עולם"), "םלוע םולש");
+  // A number keeps its digits' order; brackets are mirrored, so they still enclose.
+  EXPECT_EQ(visual_text("עמוד 12 מתוך 30"), "30 ךותמ 12 דומע");
+  EXPECT_EQ(visual_text("(שלום)"), "(םולש)");
+  // An English word inside keeps its own order, at its place in the sentence.
+  EXPECT_EQ(visual_text("לחצו Start כדי"), "ידכ Start וצחל");
+  // Direction marks steer the algorithm but are not drawn (they would show as '?').
+  EXPECT_EQ(visual_text("\u200Fשלום!"), "!םולש");
+}
+
+TEST(BidiText, ArabicLettersTakeTheirJoinedForms) {
+  // seen, lam-alef (a mandatory ligature), meem: initial, final ligature, isolated.
+  EXPECT_EQ(shaped("سلام"), "\uFEB3\uFEFC\uFEE1");
+  EXPECT_EQ(visual_text("سلام"), "\uFEE1\uFEFC\uFEB3");
+  // Persian's peh (outside the Arabic block's core letters) joins too: peh initial, alef final.
+  EXPECT_EQ(shaped("پا"), "\uFB58\uFE8E");
+}
+
+TEST(BidiText, EachParagraphHasItsOwnDirection) {
+  const std::vector<VisualLine> lines = visual_lines("שלום\nBlock 1\n\nاهلا", nullptr, 0, 0);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0].text, "םולש");
+  EXPECT_TRUE(lines[0].right_to_left);
+  EXPECT_EQ(lines[1].text, "Block 1");
+  EXPECT_FALSE(lines[1].right_to_left);
+  EXPECT_EQ(lines[2].text, "");
+  EXPECT_TRUE(lines[3].right_to_left);
+  EXPECT_EQ(visual_text("שלום\nBlock 1"), "םולש\nBlock 1");
+}
+
+TEST(BidiText, LinesAreWrappedInReadingOrderThenEachReordered) {
+  const DefaultFont f;
+  // 5 words of 4 letters, 7 px each: two words (63 px) fit in 70 px, three (98 px) do not.
+  const std::vector<VisualLine> lines = visual_lines("אבגד הוזח טיכל מנסע פצקר", f.font, 13, 70);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0].text, "חזוה דגבא");  // the first words read come first, at the top
+  EXPECT_EQ(lines[1].text, "עסנמ לכיט");
+  EXPECT_EQ(lines[2].text, "רקצפ");
+  for (const VisualLine& line : lines) EXPECT_TRUE(line.right_to_left);
+  // A word wider than the line is broken, never dropped.
+  const std::vector<VisualLine> narrow = visual_lines("אבגדהוזחטי", f.font, 13, 30);
+  std::string all;  // the lines' letters, the last line's first: the whole word, as drawn
+  for (const VisualLine& line : narrow) all = line.text + all;
+  EXPECT_GT(narrow.size(), 1u);
+  EXPECT_EQ(all, visual_text("אבגדהוזחטי"));
+}
+
+}  // namespace
+}  // namespace mimi
