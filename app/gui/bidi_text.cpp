@@ -144,9 +144,11 @@ std::vector<VisualLine> visual_lines(const std::string& utf8, const ImFont* font
       const std::size_t a = first_char[static_cast<std::size_t>(s - begin)],
                         b = first_char[static_cast<std::size_t>(last - begin)];
       Chars visual = p.text;
-      fribidi_reorder_line(FRIBIDI_FLAGS_DEFAULT, p.types.data(),
-                           static_cast<FriBidiStrIndex>(b - a), static_cast<FriBidiStrIndex>(a),
-                           p.direction, p.levels.data(), visual.data(), nullptr);
+      if (b > a &&
+          fribidi_reorder_line(FRIBIDI_FLAGS_DEFAULT, p.types.data(),
+                               static_cast<FriBidiStrIndex>(b - a), static_cast<FriBidiStrIndex>(a),
+                               p.direction, p.levels.data(), visual.data(), nullptr) == 0)
+        throw std::bad_alloc();  // its only failure
       lines.push_back({encode(visual.begin() + a, visual.begin() + b), right_to_left});
       s = eol;
       while (s < end && blank(*s)) ++s;
