@@ -131,6 +131,7 @@ std::vector<VisualLine> visual_lines(const std::string& utf8, const ImFont* font
     const bool right_to_left = p.direction == FRIBIDI_PAR_RTL;
     const char* const begin = logical.data();
     const char* const end = begin + logical.size();
+    Chars visual = p.text;  // each line is reordered in its own part of it
     const char* s = begin;
     do {
       const char* eol =
@@ -143,7 +144,6 @@ std::vector<VisualLine> visual_lines(const std::string& utf8, const ImFont* font
       while (last > s && blank(last[-1])) --last;
       const std::size_t a = first_char[static_cast<std::size_t>(s - begin)],
                         b = first_char[static_cast<std::size_t>(last - begin)];
-      Chars visual = p.text;
       if (b > a &&
           fribidi_reorder_line(FRIBIDI_FLAGS_DEFAULT, p.types.data(),
                                static_cast<FriBidiStrIndex>(b - a), static_cast<FriBidiStrIndex>(a),
