@@ -114,6 +114,22 @@ std::string shaped(const std::string& utf8) {
   return out;
 }
 
+std::string joining_forms(const std::string& utf8) {
+  std::string out = utf8;
+  if (!has_right_to_left(utf8)) return out;
+  const std::string tatweel = "\u0640", lam = "\u0644", alef = "\u0627";  // join on both sides
+  for (const FriBidiChar c : decode(utf8)) {
+    if (!FRIBIDI_IS_ARABIC(fribidi_get_bidi_type(c))) continue;
+    std::string one;
+    append_utf8(one, c);
+    for (const std::string& context :
+         {one, tatweel + one, one + tatweel, tatweel + one + tatweel,         // the four positions
+          lam + one, tatweel + lam + one, one + alef, tatweel + one + alef})  // lam-alef
+      out += shaped(context);
+  }
+  return out;
+}
+
 std::vector<VisualLine> visual_lines(const std::string& utf8, const ImFont* font, float size,
                                      float wrap_width) {
   std::vector<VisualLine> lines;

@@ -20,6 +20,11 @@ bool has_right_to_left(const std::string& utf8);
 // order: what a font atlas must hold for it.
 std::string shaped(const std::string& utf8);
 
+// Every form the text's Arabic letters can take as more is typed around them (isolated, initial,
+// medial, final, and the lam-alef ligatures), with the text itself: what a font atlas must hold
+// for text a participant types one letter at a time.
+std::string joining_forms(const std::string& utf8);
+
 struct VisualLine {
   std::string text;            // UTF-8, left to right as drawn
   bool right_to_left = false;  // its paragraph's direction: align it right

@@ -271,8 +271,9 @@ void GuiWindow::add_glyphs(const std::string& text) {
 }
 
 void GuiWindow::process_event(const SDL_Event& event) {
-  // What a participant types (an input method's Chinese, say) is drawn from the next frame on.
-  if (event.type == SDL_TEXTINPUT) add_glyphs(event.text.text);
+  // What a participant types (an input method's Chinese, say) is drawn from the next frame on;
+  // an Arabic letter in all its forms, as the next letters typed will join it.
+  if (event.type == SDL_TEXTINPUT) add_glyphs(joining_forms(event.text.text));
   ImGui::SetCurrentContext(imgui_);
   ImGui_ImplSDL2_ProcessEvent(&event);
 }

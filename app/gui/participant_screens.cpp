@@ -1,6 +1,7 @@
 #include "app/gui/participant_screens.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "app/gui/bidi_text.h"
@@ -42,6 +43,56 @@ bool big_button(const GuiFonts& fonts, const std::string& text, bool enabled = t
   if (!enabled) ImGui::EndDisabled();
   ImGui::PopFont();
   return pressed && enabled;
+}
+
+int read_cursor(ImGuiInputTextCallbackData* data) {
+  *static_cast<int*>(data->UserData) = data->CursorPos;
+  return 0;
+}
+
+// The strategy answer's field. ImGui draws what is typed left to right, letters unjoined: an
+// answer with a right-to-left letter is drawn over the field in reading order instead (the
+// field's own text, caret and selection made invisible), with a caret when typing at its end.
+template <std::size_t N>
+void answer_field(ImFont* font, std::array<char, N>& answer, float width, bool read_only) {
+  ImGui::PushFont(font);
+  const float size = ImGui::GetFontSize();
+  const ImU32 color = ImGui::GetColorU32(ImGuiCol_Text);
+  const bool right_to_left = has_right_to_left(answer.data());
+  if (right_to_left) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(0, 0, 0, 0));
+    ImGui::PushStyleColor(ImGuiCol_TextSelectedBg, IM_COL32(0, 0, 0, 0));
+  }
+  int cursor = -1;  // set while the field is being typed in
+  ImGui::InputTextMultiline(
+      "##strategy", answer.data(), N, ImVec2(width, size * 2.6f),
+      (read_only ? ImGuiInputTextFlags_ReadOnly : 0) | ImGuiInputTextFlags_CallbackAlways,
+      read_cursor, &cursor);
+  if (right_to_left) {
+    ImGui::PopStyleColor(2);
+    const std::string typed = answer.data();
+    const ImVec2 pad = ImGui::GetStyle().FramePadding, min = ImGui::GetItemRectMin(),
+                 max = ImGui::GetItemRectMax();
+    const std::vector<VisualLine> lines =
+        visual_lines(typed, font, size, max.x - min.x - 2 * pad.x);
+    // More lines than fit: the last ones show, as ImGui scrolls to the caret.
+    float y = min.y + pad.y -
+              std::max(0.0f, static_cast<float>(lines.size()) * size - (max.y - min.y - 2 * pad.y));
+    ImDrawList* list = ImGui::GetWindowDrawList();
+    list->PushClipRect(min, max, true);
+    for (const VisualLine& line : lines) {
+      const float w = font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str()).x;
+      const float x = line.right_to_left ? max.x - pad.x - w : min.x + pad.x;
+      list->AddText(font, size, ImVec2(x, y), color, line.text.c_str());
+      if (&line == &lines.back() && cursor == static_cast<int>(typed.size())) {
+        const float caret = line.right_to_left ? x - 1 : x + w + 1;
+        list->AddLine(ImVec2(caret, y), ImVec2(caret, y + size), color);
+      }
+      y += size;
+    }
+    list->PopClipRect();
+  }
+  ImGui::PopFont();
 }
 
 std::string device_instructions(const ParticipantTexts& t, const std::string& task,
@@ -248,12 +299,7 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   ImGui::PopStyleVar();
   ImGui::Dummy(ImVec2(0, 6));
   wrapped_text(fonts.large, gui_colors::kText, t("strategy_question"));
-  ImGui::PushFont(fonts.large);
-  const ImGuiInputTextFlags flags =
-      simulated ? ImGuiInputTextFlags_ReadOnly : ImGuiInputTextFlags_None;
-  ImGui::InputTextMultiline("##strategy", form.strategy.data(), form.strategy.size(),
-                            ImVec2(width, ImGui::GetFontSize() * 2.6f), flags);
-  ImGui::PopFont();
+  answer_field(fonts.large, form.strategy, width, simulated);
   ImGui::Dummy(ImVec2(0, 10));
   const bool submit = big_button(fonts, t("submit_button"), form.complete() && !simulated);
   ImGui::Dummy(ImVec2(0, 2));

@@ -47,6 +47,25 @@ TEST(BidiText, ArabicLettersTakeTheirJoinedForms) {
   EXPECT_EQ(shaped("پا"), "\uFB58\uFE8E");
 }
 
+TEST(BidiText, ATypedArabicLetterBringsEveryFormItWillTake) {
+  // kaf: isolated, final, initial, medial, as the letters typed next and before join it.
+  const std::string kaf = joining_forms("\u0643");
+  for (const char* form : {"\uFED9", "\uFEDA", "\uFEDB", "\uFEDC"})
+    EXPECT_NE(kaf.find(form), std::string::npos) << form;
+  // lam: the lam-alef ligature it makes with an alef typed after it, alone and joined.
+  const std::string lam = joining_forms("\u0644");
+  EXPECT_NE(lam.find("\uFEFB"), std::string::npos);
+  EXPECT_NE(lam.find("\uFEFC"), std::string::npos);
+  // alef: only isolated and final (it joins on one side), and the ligature after a lam.
+  const std::string alef = joining_forms("\u0627");
+  EXPECT_NE(alef.find("\uFE8D"), std::string::npos);
+  EXPECT_NE(alef.find("\uFE8E"), std::string::npos);
+  EXPECT_NE(alef.find("\uFEFB"), std::string::npos);
+  // Hebrew and Latin do not join: the text itself.
+  EXPECT_EQ(joining_forms("ש"), "ש");
+  EXPECT_EQ(joining_forms("abc"), "abc");
+}
+
 TEST(BidiText, EachParagraphHasItsOwnDirection) {
   const std::vector<VisualLine> lines = visual_lines("שלום\nBlock 1\n\nاهلا", nullptr, 0, 0);
   ASSERT_EQ(lines.size(), 4u);
