@@ -106,8 +106,10 @@ bool has_right_to_left(const std::string& utf8) {
 std::string shaped(const std::string& utf8) {
   if (!has_right_to_left(utf8)) return utf8;
   std::string out;
+  bool first = true;
   for_each_paragraph(utf8, [&](const std::string& paragraph) {
-    if (!out.empty()) out += '\n';
+    if (!first) out += '\n';
+    first = false;
     const Paragraph p = resolve(decode(paragraph));
     out += encode(p.text.begin(), p.text.end());
   });

@@ -76,6 +76,7 @@ TEST(BidiText, EachParagraphHasItsOwnDirection) {
   EXPECT_EQ(lines[2].text, "");
   EXPECT_TRUE(lines[3].right_to_left);
   EXPECT_EQ(visual_text("שלום\nBlock 1"), "םולש\nBlock 1");
+  EXPECT_EQ(shaped("\nسلام\n"), "\n\uFEB3\uFEFC\uFEE1\n");  // empty paragraphs kept
 }
 
 TEST(BidiText, LinesAreWrappedInReadingOrderThenEachReordered) {
