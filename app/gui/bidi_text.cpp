@@ -116,6 +116,10 @@ std::string shaped(const std::string& utf8) {
   return out;
 }
 
+std::string isolated(const std::string& utf8) {
+  return "\u2068" + utf8 + "\u2069";
+}
+
 std::string joining_forms(const std::string& utf8) {
   std::string out = utf8;
   if (!has_right_to_left(utf8)) return out;

@@ -25,6 +25,10 @@ std::string shaped(const std::string& utf8);
 // for text a participant types one letter at a time.
 std::string joining_forms(const std::string& utf8);
 
+// The text marked to be ordered on its own, by its own first strong character (U+2068 ... U+2069,
+// which are not drawn): a path or a name put into a sentence written right to left reads whole.
+std::string isolated(const std::string& utf8);
+
 struct VisualLine {
   std::string text;            // UTF-8, left to right as drawn
   bool right_to_left = false;  // its paragraph's direction: align it right

@@ -330,7 +330,10 @@ void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& t, const std::s
   ImGui::Dummy(ImVec2(0, 24));
   wrapped_text(fonts.large, gui_colors::kText, why);
   ImGui::Dummy(ImVec2(0, 16));
-  wrapped_text(fonts.body, gui_colors::kMuted, t("stopped_text", {{"recording", recording}}));
+  std::string text = t("stopped_text", {{"recording", recording}});
+  // In a sentence written right to left, the path would have its leading '/' moved to its end.
+  if (has_right_to_left(text)) text = t("stopped_text", {{"recording", isolated(recording)}});
+  wrapped_text(fonts.body, gui_colors::kMuted, text);
   end_column();
   end_participant_window();
 }

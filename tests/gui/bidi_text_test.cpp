@@ -39,6 +39,16 @@ TEST(BidiText, HebrewReadsRightToLeftWithNumbersAndBracketsKeptWhole) {
   EXPECT_EQ(visual_text("\u200Fשלום!"), "!םולש");
 }
 
+TEST(BidiText, AnIsolatedPathReadsWholeInARightToLeftSentence) {
+  // Alone, the path's leading '/' sits between a Hebrew word and the path, so it takes the
+  // sentence's direction and moves to the path's other end.
+  EXPECT_EQ(visual_text("נשמר בקובץ /tmp/a.sqlite"), "tmp/a.sqlite/ ץבוקב רמשנ");
+  EXPECT_EQ(visual_text("נשמר בקובץ " + isolated("/tmp/a.sqlite") + "."),
+            "./tmp/a.sqlite ץבוקב רמשנ");
+  // A folder named in Hebrew, in an English sentence: the marks are not drawn.
+  EXPECT_EQ(visual_text("Saved in " + isolated("/data/נתונים")), "Saved in /data/םינותנ");
+}
+
 TEST(BidiText, ArabicLettersTakeTheirJoinedForms) {
   // seen, lam-alef (a mandatory ligature), meem: initial, final ligature, isolated.
   EXPECT_EQ(shaped("سلام"), "\uFEB3\uFEFC\uFEE1");
