@@ -75,11 +75,15 @@ Subcommand add_study_command(CLI::App& app) {
                              "questionnaire", "thanks", "stopped"}));
   sub->add_flag("--dashboard", o->dashboard, "Open the experimenter dashboard at once");
   sub->add_flag("--dashboard-window", o->dashboard_window,
-                "The dashboard in a window of its own (on the second display when there is one): "
+                "The dashboard in a window of its own (on another display when there is one): "
                 "the participant's screen shows none of it");
   sub->add_option("--dashboard-screenshot", o->dashboard_screenshot,
                   "With --dashboard-window and --screenshot: a PNG of the dashboard's window too");
   sub->add_flag("--fullscreen", o->fullscreen, "Start fullscreen (F11 toggles)");
+  sub->add_option("--display", o->display,
+                  "The participant's display, numbered from 0 (default 0): the window opens, and "
+                  "goes fullscreen, there")
+      ->check(CLI::Range(0, 63));
   sub->add_flag("--exit-when-done", o->exit_when_done,
                 "Close the window once the session has ended");
   sub->add_option("--width", o->width, "Window width (default 1280)")->check(CLI::Range(640, 8192));

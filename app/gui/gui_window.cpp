@@ -72,15 +72,16 @@ nlohmann::json FrameStats::summary() const {
           {"max_ms", max_ms()}};
 }
 
-GuiWindow::GuiWindow(const std::string& title, int width, int height) {
-  open(title, width, height, nullptr);
+GuiWindow::GuiWindow(const std::string& title, int width, int height, int display) {
+  open(title, width, height, display, nullptr);
 }
 
 GuiWindow::GuiWindow(const std::string& title, int width, int height, const GuiWindow& main) {
-  open(title, width, height, &main);
+  open(title, width, height, -1, &main);
 }
 
-void GuiWindow::open(const std::string& title, int width, int height, const GuiWindow* main) {
+void GuiWindow::open(const std::string& title, int width, int height, int display,
+                     const GuiWindow* main) {
   const auto unset = [](const char* name) { return !std::getenv(name) || !*std::getenv(name); };
   if (unset("DISPLAY") && unset("WAYLAND_DISPLAY") && unset("SDL_VIDEODRIVER"))
     throw std::runtime_error("no display: DISPLAY is not set (run it on a desktop, or under Xvfb)");
@@ -106,20 +107,32 @@ void GuiWindow::open(const std::string& title, int width, int height, const GuiW
   SDL_GL_SetAttribute(SDL_GL_CONTEXT_MAJOR_VERSION, 3);
   SDL_GL_SetAttribute(SDL_GL_CONTEXT_MINOR_VERSION, 3);
   SDL_GL_SetAttribute(SDL_GL_DOUBLEBUFFER, 1);
-  int x = SDL_WINDOWPOS_CENTERED, y = SDL_WINDOWPOS_CENTERED;
+  const int displays = SDL_GetNumVideoDisplays();
+  int x = 0, y = 0;
   if (main) {
     takes_focus_ = false;
-    // A second window: on the second display, or else at the top left, clear of the centre.
-    const bool two_displays = SDL_GetNumVideoDisplays() > 1;
-    x = two_displays ? SDL_WINDOWPOS_CENTERED_DISPLAY(1) : 0;
-    y = two_displays ? SDL_WINDOWPOS_CENTERED_DISPLAY(1) : 0;
-    SDL_Rect usable;
-    if (SDL_GetDisplayUsableBounds(two_displays ? 1 : 0, &usable) == 0) {
-      width = std::min(width, usable.w);
-      height = std::min(height, usable.h);
-    }
+    // A second window: on another display, or else at the top left of main's, clear of its centre.
+    const int beside = main->display();
+    display = displays < 2 ? beside : beside == 0 ? 1 : 0;
+    SDL_Rect bounds{};
+    SDL_GetDisplayBounds(display, &bounds);
+    x = display == beside ? bounds.x : SDL_WINDOWPOS_CENTERED_DISPLAY(display);
+    y = display == beside ? bounds.y : SDL_WINDOWPOS_CENTERED_DISPLAY(display);
     SDL_GL_MakeCurrent(main->window_, main->gl_);  // the context the new one shares with
     SDL_GL_SetAttribute(SDL_GL_SHARE_WITH_CURRENT_CONTEXT, 1);
+  } else {
+    if (display < 0 || display >= displays) {
+      SDL_QuitSubSystem(SDL_INIT_VIDEO | SDL_INIT_TIMER);
+      throw std::runtime_error("there is no display " + std::to_string(display) +
+                               ": this desktop has " + std::to_string(displays) +
+                               " (numbered from 0)");
+    }
+    x = y = SDL_WINDOWPOS_CENTERED_DISPLAY(display);
+  }
+  SDL_Rect usable;
+  if (SDL_GetDisplayUsableBounds(display, &usable) == 0) {
+    width = std::min(width, usable.w);
+    height = std::min(height, usable.h);
   }
   window_ = SDL_CreateWindow(title.c_str(), x, y, width, height,
                              SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);

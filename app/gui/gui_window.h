@@ -32,11 +32,13 @@ struct FrameStats {
 
 class GuiWindow {
  public:
-  // The main window, centred, taking the keyboard focus once it shows. Throws std::runtime_error
-  // when there is no display or no OpenGL 3.3 context.
-  GuiWindow(const std::string& title, int width, int height);
-  // A second window, on the second display when there is one: it shares main's textures (the
-  // camera preview draws in either) and leaves the keyboard focus to main. main must outlive it.
+  // The main window, centred on display (SDL's numbering, from 0) and no larger than it, taking
+  // the keyboard focus once it shows. Throws std::runtime_error when there is no such display, no
+  // display at all, or no OpenGL 3.3 context.
+  GuiWindow(const std::string& title, int width, int height, int display = 0);
+  // A second window, on the first display that is not main's when there is one (else at the top
+  // left of main's): it shares main's textures (the camera preview draws in either) and leaves the
+  // keyboard focus to main. main must outlive it.
   GuiWindow(const std::string& title, int width, int height, const GuiWindow& main);
   ~GuiWindow();
   GuiWindow(const GuiWindow&) = delete;
@@ -73,13 +75,15 @@ class GuiWindow {
   ImVec2 size() const;
   void show(bool on);
   SDL_Window* sdl() const { return window_; }
+  // The display the window is on (most of it, when it spans two).
+  int display() const { return SDL_GetWindowDisplayIndex(window_); }
   Uint32 id() const { return SDL_GetWindowID(window_); }
   const GuiFonts& fonts() const { return fonts_; }
   const FrameStats& frames() const { return frames_; }
   long frame_count() const { return frame_count_; }
 
  private:
-  void open(const std::string& title, int width, int height, const GuiWindow* main);
+  void open(const std::string& title, int width, int height, int display, const GuiWindow* main);
   void load_fonts();
   bool write_screenshot(const std::string& path) const;
 

@@ -375,7 +375,7 @@ int run_study_app(const StudyAppOptions& o) {
   if (!o.dashboard_screenshot.empty() && (!o.dashboard_window || o.screenshot.empty()))
     throw UsageError("--dashboard-screenshot needs --dashboard-window and --screenshot");
 
-  GuiWindow window("MIMI Studio", o.width, o.height);
+  GuiWindow window("MIMI Studio", o.width, o.height, o.display);
   window.add_glyphs(o.config + o.data_dir);  // the setup screen shows both paths
   if (o.fullscreen) window.set_fullscreen(true);
   std::unique_ptr<RunningSession> running;
@@ -610,7 +610,8 @@ int run_study_app(const StudyAppOptions& o) {
     throw std::runtime_error("no screenshot written to " + o.screenshot);
   }
 
-  nlohmann::json report = {{"frames", window.frames().summary()}};
+  nlohmann::json report = {{"frames", window.frames().summary()}, {"display", window.display()}};
+  if (dash_window) report["dashboard_display"] = dash_window->display();
   bool stopped_on_error = false;  // the runner threw (and the error was logged then)
   if (running) {
     running->stop();

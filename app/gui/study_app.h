@@ -35,12 +35,14 @@ struct StudyAppOptions {
   // stopped; empty: any.
   std::string screenshot_screen;
   bool dashboard = false;  // open the dashboard at once
-  // The dashboard in a window of its own (on the second display when there is one), so the
+  // The dashboard in a window of its own (on a display other than the participant's when there is
+  // one), so the
   // participant's screen shows none of it; dashboard_screenshot: a PNG of that window, written in
   // the frame the screenshot above is.
   bool dashboard_window = false;
   std::string dashboard_screenshot;
   bool fullscreen = false;
+  int display = 0;  // the participant's window goes on this display (SDL's numbering, from 0)
   bool exit_when_done = false;  // close once the session has ended (for scripts and tests)
   bool json = false;            // print a JSON report at exit
   int width = 1280, height = 800;

@@ -448,6 +448,44 @@ TEST(StudyGui, DashboardInAWindowOfItsOwnLeavesTheParticipantsScreenBare) {
       << bad.err;
 }
 
+// A desktop with a second monitor, as a lab has one: --display puts the participant's window
+// (fullscreen: that monitor whole) on the display asked for, and the dashboard's window on the
+// other one.
+TEST(StudyGui, TheParticipantsWindowOpensOnTheDisplayAskedForAndTheDashboardOnTheOther) {
+  const auto dir = scratch_dir("gui_two_monitors");
+  const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
+  REQUIRE_DISPLAY(display);
+  const std::string config = write_short_config(dir, R"(, "practice_episodes": 1)");
+  const auto run = [&](const std::string& args, const std::filesystem::path& png) {
+    return run_mimi("study --drive sim --config " + config + " --data-dir " +
+                        (dir / "data").string() +
+                        " --dashboard-window --fullscreen --screenshot-screen task"
+                        " --after-frames 3 --json --screenshot " +
+                        png.string() + " " + args,
+                    display.env());
+  };
+  for (const int asked : {1, 0}) {
+    const auto png = dir / ("display" + std::to_string(asked) + ".png");
+    const auto r = run(asked == 0 ? "" : "--display " + std::to_string(asked), png);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto report = nlohmann::json::parse(r.out);
+    EXPECT_EQ(report.at("display"), asked) << r.out;
+    EXPECT_EQ(report.at("dashboard_display"), 1 - asked) << r.out;
+    const cv::Mat task = cv::imread(png.string());
+    EXPECT_EQ(task.cols, 1024);  // one monitor, not the two of the desktop
+    EXPECT_EQ(task.rows, 768);
+  }
+  // A display the desktop does not have: one line, status 2, nothing recorded.
+  const auto before = std::distance(std::filesystem::directory_iterator(dir / "data"), {});
+  const auto bad = run("--display 2", dir / "bad.png");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("there is no display 2: this desktop has 2 (numbered from 0)"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir / "data"), {}), before);
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
+}
+
 TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
   VirtualDisplay display(1920, 1080);
   REQUIRE_DISPLAY(display);
