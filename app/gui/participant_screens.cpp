@@ -248,38 +248,45 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   begin_column(0.04f, 1100.0f);
   centered_text(fonts.title, gui_colors::kText, title);
   ImGui::Dummy(ImVec2(0, 10));
-  // One row per statement: the statement on the left, the seven choices on the right.
+  // One row per statement: the statement on the left, the seven choices on the right. Statements
+  // written right to left mirror it all, as questionnaires in those languages do: the statement
+  // on the right, and the scale running from 1 (strongly disagree) at the right to 7 at the left.
+  // The recorded answer is the same number either way.
+  const bool mirrored = has_right_to_left(t("likert_1"));
   const float width = ImGui::GetContentRegionAvail().x;
   ImGui::PushFont(fonts.large);
   const float button = ImGui::GetFontSize() * 1.6f, gap = 8.0f;
   const float choices = 7 * button + 6 * gap;
   ImGui::PopFont();
+  const auto statement_column = [&] { ImGui::TableSetColumnIndex(mirrored ? 1 : 0); };
+  const auto choices_column = [&] { ImGui::TableSetColumnIndex(mirrored ? 0 : 1); };
   ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(8, 7));
   if (ImGui::BeginTable("##likert", 2, ImGuiTableFlags_None)) {
+    if (mirrored) ImGui::TableSetupColumn("choices", ImGuiTableColumnFlags_WidthFixed, choices);
     ImGui::TableSetupColumn("statement", ImGuiTableColumnFlags_WidthStretch);
-    ImGui::TableSetupColumn("choices", ImGuiTableColumnFlags_WidthFixed, choices);
+    if (!mirrored) ImGui::TableSetupColumn("choices", ImGuiTableColumnFlags_WidthFixed, choices);
     ImGui::TableNextRow();
-    ImGui::TableNextColumn();
-    ImGui::TableNextColumn();
+    choices_column();
     ImGui::PushFont(fonts.body);
-    const std::string agree = visual_text(t("strongly_agree"));
-    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s",
-                       visual_text(t("strongly_disagree")).c_str());
-    ImGui::SameLine(choices - ImGui::CalcTextSize(agree.c_str()).x);
-    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", agree.c_str());
+    const std::string left = visual_text(t(mirrored ? "strongly_agree" : "strongly_disagree")),
+                      right = visual_text(t(mirrored ? "strongly_disagree" : "strongly_agree"));
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", left.c_str());
+    ImGui::SameLine(choices - ImGui::CalcTextSize(right.c_str()).x);
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", right.c_str());
     ImGui::PopFont();
     for (int item = 0; item < 4; ++item) {
       ImGui::PushID(item);
       ImGui::TableNextRow(ImGuiTableRowFlags_None, button + 8);
-      ImGui::TableNextColumn();
+      statement_column();
       const std::string statement = t("likert_" + std::to_string(item + 1));
       const float text_h = wrapped_text_height(fonts.large, statement);
       ImGui::SetCursorPosY(ImGui::GetCursorPosY() + std::max(0.0f, (button - text_h) / 2));
       wrapped_text(fonts.large, gui_colors::kText, statement);
-      ImGui::TableNextColumn();
+      choices_column();
       ImGui::PushFont(fonts.large);
-      for (int v = 1; v <= 7; ++v) {
-        if (v > 1) ImGui::SameLine(0, gap);
+      for (int i = 1; i <= 7; ++i) {
+        const int v = mirrored ? 8 - i : i;
+        if (i > 1) ImGui::SameLine(0, gap);
         const bool chosen = form.likert[item] == v;
         ImGui::PushStyleColor(ImGuiCol_Button,
                               chosen ? IM_COL32(40, 110, 200, 255) : IM_COL32(50, 52, 60, 255));

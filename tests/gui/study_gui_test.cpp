@@ -12,6 +12,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <thread>
 
@@ -332,6 +333,72 @@ TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
     EXPECT_EQ(q.question(4), "Wie sind Sie vorgegangen?");
   }
   EXPECT_EQ(rec.session().config["participant_texts"]["thanks_title"], "Vielen Dank, Łukasz!");
+}
+
+// The Likert buttons of a questionnaire screenshot, a row each from the top: where the chosen
+// (blue) button is, and how many unchosen (grey) buttons lie left of it in its row.
+struct LikertRow {
+  int chosen_x = 0;
+  int grey_left = 0;
+};
+std::vector<LikertRow> likert_rows(const cv::Mat& bgr) {
+  const auto boxes = [&](int r, int g, int b) {
+    cv::Mat mask, labels, stats, centroids;
+    cv::inRange(bgr, cv::Scalar(b - 12, g - 12, r - 12), cv::Scalar(b + 12, g + 12, r + 12), mask);
+    const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids);
+    std::vector<cv::Rect> out;
+    for (int i = 1; i < n; ++i) {
+      const cv::Rect box(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                         stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+      if (box.width > 30 && box.width < 80 && std::abs(box.width - box.height) < 6)
+        out.push_back(box);  // a square button, not the Submit button or the answer field
+    }
+    std::sort(out.begin(), out.end(),
+              [](const cv::Rect& a, const cv::Rect& b) { return a.y < b.y; });
+    return out;
+  };
+  std::vector<LikertRow> rows;
+  const std::vector<cv::Rect> grey = boxes(50, 52, 60);
+  for (const cv::Rect& blue : boxes(40, 110, 200)) {
+    LikertRow row{blue.x + blue.width / 2, 0};
+    for (const cv::Rect& g : grey) row.grey_left += std::abs(g.y - blue.y) < 5 && g.x < blue.x;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Statements written right to left mirror the questionnaire: the scale on the left, running from
+// 1 at its right to 7 at its left, so the same answers sit mirrored.
+TEST(StudyGui, AQuestionnaireWrittenRightToLeftRunsItsScaleFromTheRight) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_likert_rtl");
+  std::ifstream english(std::string(MIMI_SOURCE_DIR) + "/assets/participant_texts_en.json");
+  nlohmann::json texts = nlohmann::json::parse(english);
+  texts["likert_1"] = "הייתה לי שליטה";
+  std::filesystem::create_directories(dir / "he");
+  std::ofstream(dir / "he" / "texts_he.json") << texts.dump();
+  const std::string short_protocol = R"(, "practice_episodes": 1, "episodes_per_block": 2,
+    "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 100)";
+  const auto shot = [&](const std::string& name, const std::string& extra) {
+    std::filesystem::create_directories(dir / name);
+    const std::string config = write_short_config(dir / name, short_protocol + extra);
+    return screenshot(display,
+                      "study --drive sim --config " + config + " --data-dir " +
+                          (dir / name / "data").string() +
+                          " --screenshot-screen questionnaire --after-frames 5",
+                      dir / (name + ".png"));
+  };
+  const std::vector<LikertRow> en = likert_rows(shot("en", "")),
+                               he = likert_rows(
+                                   shot("he", R"(, "participant_texts": "texts_he.json")"));
+  ASSERT_EQ(en.size(), 4u);
+  ASSERT_EQ(he.size(), 4u);
+  for (int row = 0; row < 4; ++row) {  // the simulated participant answers the same both times
+    EXPECT_GT(en[row].chosen_x, 640) << row;  // the scale right of the statements
+    EXPECT_LT(he[row].chosen_x, 640) << row;  // left of them
+    EXPECT_EQ(he[row].grey_left, 6 - en[row].grey_left) << row;
+  }
 }
 
 TEST(StudyGui, ADataFolderInAnyScriptIsDrawnOnTheSetupScreen) {
