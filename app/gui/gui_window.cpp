@@ -113,7 +113,7 @@ void GuiWindow::open(const std::string& title, int width, int height, int displa
     takes_focus_ = false;
     // A second window: on another display, or else at the top left of main's, clear of its centre.
     const int beside = main->display();
-    display = displays < 2 ? beside : beside == 0 ? 1 : 0;
+    display = display_beside(beside);
     SDL_Rect bounds{};
     SDL_GetDisplayBounds(display, &bounds);
     x = display == beside ? bounds.x : SDL_WINDOWPOS_CENTERED_DISPLAY(display);
@@ -372,6 +372,38 @@ bool GuiWindow::write_screenshot(const std::string& path) const {
 void GuiWindow::set_fullscreen(bool on) {
   fullscreen_ = on;
   SDL_SetWindowFullscreen(window_, on ? SDL_WINDOW_FULLSCREEN_DESKTOP : 0);
+}
+
+void GuiWindow::move_to_display(int display) {
+  SDL_Rect usable;
+  if (display < 0 || display >= SDL_GetNumVideoDisplays() ||
+      SDL_GetDisplayUsableBounds(display, &usable) != 0)
+    return;
+  const bool full = fullscreen_;
+  if (full) set_fullscreen(false);  // fullscreen stays on the display it started on
+  int w = 0, h = 0;
+  SDL_GetWindowSize(window_, &w, &h);
+  SDL_SetWindowSize(window_, std::min(w, usable.w), std::min(h, usable.h));
+  SDL_SetWindowPosition(window_, SDL_WINDOWPOS_CENTERED_DISPLAY(display),
+                        SDL_WINDOWPOS_CENTERED_DISPLAY(display));
+  if (full) set_fullscreen(true);
+}
+
+int display_beside(int display) {
+  return SDL_GetNumVideoDisplays() < 2 ? display : display == 0 ? 1 : 0;
+}
+
+std::vector<std::string> display_names() {
+  std::vector<std::string> names;
+  for (int d = 0; d < SDL_GetNumVideoDisplays(); ++d) {
+    SDL_Rect b{};
+    SDL_GetDisplayBounds(d, &b);
+    const char* name = SDL_GetDisplayName(d);
+    names.push_back(std::to_string(d) + ": " + (name ? name : "display") + ", " +
+                    std::to_string(b.w) + "x" + std::to_string(b.h) + " at " + std::to_string(b.x) +
+                    "," + std::to_string(b.y));
+  }
+  return names;
 }
 
 ImVec2 GuiWindow::size() const {

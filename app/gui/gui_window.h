@@ -72,6 +72,9 @@ class GuiWindow {
 
   void set_fullscreen(bool on);
   bool fullscreen() const { return fullscreen_; }
+  // Centres the window on display (a fullscreen one fills that display instead), no larger than
+  // it; nothing happens for a display the desktop does not have.
+  void move_to_display(int display);
   ImVec2 size() const;
   void show(bool on);
   SDL_Window* sdl() const { return window_; }
@@ -113,6 +116,12 @@ GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback
 std::string fallback_font_file();
 // Whether glyphs holds characters beyond Latin-1 (only then is the fallback worth loading).
 bool beyond_latin1(const ImFontGlyphRangesBuilder& glyphs);
+
+// The desktop's displays as a person tells them apart, in SDL's numbering: "1: HDMI-1, 1920x1080
+// at 1920,0". Needs SDL's video (a window open).
+std::vector<std::string> display_names();
+// The display a second window goes on beside one on display: the first other one, else the same.
+int display_beside(int display);
 
 // The distinct characters of a UTF-8 text, in code-point order.
 std::vector<ImWchar> characters_of(const std::string& text);

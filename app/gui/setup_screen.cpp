@@ -106,8 +106,11 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   ImGui::PopTextWrapPos();
   ImGui::PopStyleColor();
   ImGui::Dummy(ImVec2(0, 8));
-  ImGui::BeginChild(
-      "##fields", ImVec2(width, form.device == "webcam" || form.device == "udp" ? 410 : 330), true);
+  const bool choose_display = form.displays.size() > 1;
+  ImGui::BeginChild("##fields",
+                    ImVec2(width, (form.device == "webcam" || form.device == "udp" ? 410 : 330) +
+                                      (choose_display ? 40 : 0)),
+                    true);
   ImGui::PushItemWidth(-1);
   label("Participant ID");
   ImGui::InputInt("##participant", &form.participant);
@@ -192,6 +195,15 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
                             form.order == o))
         form.order = o;
     ImGui::EndCombo();
+  }
+  if (choose_display) {
+    label("Participant's display");
+    const int shown = std::clamp(form.display, 0, static_cast<int>(form.displays.size()) - 1);
+    if (ImGui::BeginCombo("##display", form.displays[shown].c_str())) {
+      for (int d = 0; d < static_cast<int>(form.displays.size()); ++d)
+        if (ImGui::Selectable(form.displays[d].c_str(), form.display == d)) form.display = d;
+      ImGui::EndCombo();
+    }
   }
   label("Study config");
   ImGui::InputTextWithHint(

@@ -36,8 +36,10 @@ struct SetupForm {
   std::string order = "participant";    // participant | AB | BA
   std::array<char, 512> config_path{};  // empty: the task's default protocol
   std::array<char, 512> data_dir{};
-  int seed = -1;        // -1: the participant number
-  std::string message;  // the last validation error
+  int seed = -1;                      // -1: the participant number
+  int display = 0;                    // the participant's window is on this display...
+  std::vector<std::string> displays;  // ...one of these (display_names); chosen only from two
+  std::string message;                // the last validation error
   std::vector<UnfinishedSession> unfinished;
   std::string space_warning;  // the data folder's disk is nearly full (low_space_warning)
   double scanned_at = -1e9;   // when unfinished and space_warning were last refreshed (seconds)

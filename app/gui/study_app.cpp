@@ -378,6 +378,11 @@ int run_study_app(const StudyAppOptions& o) {
   GuiWindow window("MIMI Studio", o.width, o.height, o.display);
   window.add_glyphs(o.config + o.data_dir);  // the setup screen shows both paths
   if (o.fullscreen) window.set_fullscreen(true);
+  // The participant's display, which the setup screen may change: placed_on is where the app last
+  // put the window (a window dragged elsewhere stays there until another display is chosen).
+  form.display = window.display();
+  form.displays = display_names();
+  int placed_on = form.display;
   std::unique_ptr<RunningSession> running;
   Dashboard dash;
   dash.visible = o.dashboard;
@@ -449,7 +454,8 @@ int run_study_app(const StudyAppOptions& o) {
     open = poll_events(windows, [&](const SDL_Event& e) {
       if (dash_window && e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE &&
           e.window.windowID == dash_window->id())
-        show_dashboard(false);  // F2 brings it back
+        show_dashboard(false);                                          // F2 brings it back
+      if (e.type == SDL_DISPLAYEVENT) form.displays = display_names();  // one plugged in or out
       if (e.type != SDL_KEYDOWN || e.key.repeat) return;
       // F2, F3 and Enter (the end of the calibration) are the experimenter's, in either window.
       if (e.key.keysym.sym == SDLK_F2) show_dashboard(!dash.visible);
@@ -478,6 +484,11 @@ int run_study_app(const StudyAppOptions& o) {
     std::string screen = "setup";
     if (!running) {
       const SetupChoice choice = draw_setup(form, window.fonts(), seconds());
+      if (form.display != placed_on) {
+        placed_on = form.display;
+        window.move_to_display(placed_on);
+        if (dash_window) dash_window->move_to_display(display_beside(placed_on));
+      }
       try {
         if (choice.start) running = start_new(form, o);
         if (!choice.resume_path.empty()) running = start_resume(choice.resume_path, o);

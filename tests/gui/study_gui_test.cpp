@@ -553,6 +553,34 @@ TEST(StudyGui, TheParticipantsWindowOpensOnTheDisplayAskedForAndTheDashboardOnTh
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
+// The setup screen's "Participant's display", chosen with the pointer, moves the participant's
+// window there and the dashboard's window to the other display.
+TEST(StudyGui, TheSetupScreenMovesTheParticipantsWindowToTheDisplayChosen) {
+  const auto dir = scratch_dir("gui_two_monitors_setup");
+  const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  BackgroundStudy app(display, dir, "--dashboard-window --data-dir " + (dir / "data").string());
+  const std::string dash_name = "experimenter dashboard";
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 600 308")) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::array<int, 4> main = window_geometry(app, "^MIMI Studio$");
+  std::array<int, 4> side = window_geometry(app, dash_name);
+  ASSERT_EQ(main[2], 1024) << app.output();  // as large as a monitor, no larger
+  EXPECT_LT(main[0], 1024);                  // on display 0
+  EXPECT_GE(side[0], 1024);                  // on display 1
+  // The display field's list (the fifth row of the form), then its second entry.
+  ASSERT_EQ(app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 600 308 click 1"), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  ASSERT_EQ(app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 600 368 click 1"), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  main = window_geometry(app, "^MIMI Studio$");
+  side = window_geometry(app, dash_name);
+  EXPECT_GE(main[0], 1024) << app.output();
+  EXPECT_LT(side[0], 1024) << app.output();
+  EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
+}
+
 TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
   VirtualDisplay display(1920, 1080);
   REQUIRE_DISPLAY(display);
