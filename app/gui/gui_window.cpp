@@ -419,22 +419,31 @@ void GuiWindow::show(bool on) {
     SDL_HideWindow(window_);
 }
 
+ImVec2 draw_lines(ImDrawList* list, ImFont* font, float size, ImU32 color,
+                  const std::vector<VisualLine>& lines, float left, float right, float top,
+                  bool centred) {
+  ImVec2 last(left, left);
+  for (const VisualLine& line : lines) {
+    const float w = font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str()).x;
+    const float slack = std::max(0.0f, right - left - w);
+    const float x = left + (centred ? slack / 2 : line.right_to_left ? slack : 0.0f);
+    list->AddText(font, size, ImVec2(x, top), color, line.text.c_str());
+    last = ImVec2(x, x + w);
+    top += size;
+  }
+  return last;
+}
+
 namespace {
 // Text with a right-to-left paragraph, line by line in visual order, each line centred or at its
 // paragraph's start (the right for Hebrew and Arabic); as tall as ImGui's wrapped text.
 void draw_visual_lines(ImFont* font, ImU32 color, const std::string& text, bool centred) {
   const float size = ImGui::GetFontSize(), width = ImGui::GetContentRegionAvail().x;
   const ImVec2 origin = ImGui::GetCursorScreenPos();
-  ImDrawList* list = ImGui::GetWindowDrawList();
-  float y = 0;
-  for (const VisualLine& line : visual_lines(text, font, size, width)) {
-    const float slack =
-        std::max(0.0f, width - font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str()).x);
-    const float x = centred ? slack / 2 : line.right_to_left ? slack : 0.0f;
-    list->AddText(font, size, ImVec2(origin.x + x, origin.y + y), color, line.text.c_str());
-    y += size;
-  }
-  ImGui::Dummy(ImVec2(width, y));
+  const std::vector<VisualLine> lines = visual_lines(text, font, size, width);
+  draw_lines(ImGui::GetWindowDrawList(), font, size, color, lines, origin.x, origin.x + width,
+             origin.y, centred);
+  ImGui::Dummy(ImVec2(width, size * lines.size()));
 }
 }  // namespace
 

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "app/gui/bidi_text.h"
+
 namespace mimi {
 
 struct GuiFonts {
@@ -149,6 +151,11 @@ void centered_text(ImFont* font, ImU32 color, const std::string& text);
 // paragraph written right to left. wrapped_text_height: how tall it will be.
 void wrapped_text(ImFont* font, ImU32 color, const std::string& text);
 float wrapped_text_height(ImFont* font, const std::string& text);
+// Draws lines (visual_lines' output) one under the other from top, each in [left, right]: centred,
+// or at its paragraph's start. Returns where the last line's text starts and ends, in x.
+ImVec2 draw_lines(ImDrawList* list, ImFont* font, float size, ImU32 color,
+                  const std::vector<VisualLine>& lines, float left, float right, float top,
+                  bool centred);
 // A spinning arc around centre (for "the next interface is not ready yet").
 void draw_spinner(ImDrawList* list, ImVec2 centre, float radius, ImU32 color, double seconds);
 

@@ -76,19 +76,17 @@ void answer_field(ImFont* font, std::array<char, N>& answer, float width, bool r
     const std::vector<VisualLine> lines =
         visual_lines(typed, font, size, max.x - min.x - 2 * pad.x);
     // More lines than fit: the last ones show, as ImGui scrolls to the caret.
-    float y = min.y + pad.y -
-              std::max(0.0f, static_cast<float>(lines.size()) * size - (max.y - min.y - 2 * pad.y));
+    const float y =
+        min.y + pad.y -
+        std::max(0.0f, static_cast<float>(lines.size()) * size - (max.y - min.y - 2 * pad.y));
     ImDrawList* list = ImGui::GetWindowDrawList();
     list->PushClipRect(min, max, true);
-    for (const VisualLine& line : lines) {
-      const float w = font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str()).x;
-      const float x = line.right_to_left ? max.x - pad.x - w : min.x + pad.x;
-      list->AddText(font, size, ImVec2(x, y), color, line.text.c_str());
-      if (&line == &lines.back() && cursor == static_cast<int>(typed.size())) {
-        const float caret = line.right_to_left ? x - 1 : x + w + 1;
-        list->AddLine(ImVec2(caret, y), ImVec2(caret, y + size), color);
-      }
-      y += size;
+    const ImVec2 last =
+        draw_lines(list, font, size, color, lines, min.x + pad.x, max.x - pad.x, y, false);
+    if (!lines.empty() && cursor == static_cast<int>(typed.size())) {  // typing at the end
+      const float caret = lines.back().right_to_left ? last.x - 1 : last.y + 1;
+      const float caret_y = y + size * (lines.size() - 1);
+      list->AddLine(ImVec2(caret, caret_y), ImVec2(caret, caret_y + size), color);
     }
     list->PopClipRect();
   }
