@@ -25,7 +25,7 @@ int run_texts(const TextsOptions& o) {
   print_report({{"file", o.file},
                 {"texts", texts.to_json().size()},
                 {"english", texts.is_english()},
-                {"fallback_font", beyond_latin1(glyphs_of(texts)) ? fallback_font_file() : ""},
+                {"fallback_font", needs_fallback(glyphs_of(texts)) ? fallback_font_file() : ""},
                 {"missing", missing},
                 {"right_to_left", problems.right_to_left},
                 {"shown_as_written", problems.none()}},

@@ -4,11 +4,14 @@
 #include <imgui_impl_opengl3.h>
 #include <imgui_impl_sdl.h>
 #include <spdlog/spdlog.h>
+#include <stb/stb_truetype.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numeric>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -41,10 +44,32 @@ std::string fallback_font_file() {
                      : wqy;
 }
 
-bool beyond_latin1(const ImFontGlyphRangesBuilder& glyphs) {
+namespace {
+constexpr const char* kDejaVuDir = "/usr/share/fonts/truetype/dejavu";
+
+// Whether the font file has a glyph for every character of glyphs from U+0100 on (Latin-1 is in
+// every font the app loads); false for a file it cannot read.
+bool font_has_all(const std::string& path, const ImFontGlyphRangesBuilder& glyphs) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+  stbtt_fontinfo font;
+  if (data.empty() || !stbtt_InitFont(&font, bytes, stbtt_GetFontOffsetForIndex(bytes, 0)))
+    return false;
   for (unsigned c = 0x100; c <= IM_UNICODE_CODEPOINT_MAX; ++c)
-    if (glyphs.GetBit(c)) return true;
-  return false;
+    if (glyphs.GetBit(c) && stbtt_FindGlyphIndex(&font, static_cast<int>(c)) == 0) return false;
+  return true;
+}
+}  // namespace
+
+bool needs_fallback(const ImFontGlyphRangesBuilder& glyphs) {
+  bool beyond_latin1 = false;
+  for (unsigned c = 0x100; c <= IM_UNICODE_CODEPOINT_MAX && !beyond_latin1; ++c)
+    beyond_latin1 = glyphs.GetBit(c);
+  if (!beyond_latin1) return false;
+  const std::string regular = find_font("DejaVuSans.ttf", kDejaVuDir),
+                    bold = find_font("DejaVuSans-Bold.ttf", kDejaVuDir);
+  return !font_has_all(regular, glyphs) || (!bold.empty() && !font_has_all(bold, glyphs));
 }
 
 double FrameStats::fps() const {
@@ -184,14 +209,13 @@ GuiWindow::~GuiWindow() {
 void GuiWindow::load_fonts() {
   glyph_ranges_.clear();
   glyphs_.BuildRanges(&glyph_ranges_);
-  fonts_ = add_fonts(*ImGui::GetIO().Fonts, glyph_ranges_.Data, beyond_latin1(glyphs_));
+  fonts_ = add_fonts(*ImGui::GetIO().Fonts, glyph_ranges_.Data, needs_fallback(glyphs_));
   ImGui::GetIO().FontDefault = fonts_.body;
 }
 
 GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback) {
-  const char* dejavu = "/usr/share/fonts/truetype/dejavu";
-  const std::string regular = find_font("DejaVuSans.ttf", dejavu),
-                    bold = find_font("DejaVuSans-Bold.ttf", dejavu);
+  const std::string regular = find_font("DejaVuSans.ttf", kDejaVuDir),
+                    bold = find_font("DejaVuSans-Bold.ttf", kDejaVuDir);
   const std::string fallback = with_fallback ? fallback_font_file() : "";
   const auto load = [&](const std::string& path, float size) -> ImFont* {
     ImFont* font =

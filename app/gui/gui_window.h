@@ -116,8 +116,10 @@ GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback
 // Hangul whole (Droid Sans Fallback, the second choice, lacks Hangul syllables). assets/fonts/
 // may hold either; "" when neither is found.
 std::string fallback_font_file();
-// Whether glyphs holds characters beyond Latin-1 (only then is the fallback worth loading).
-bool beyond_latin1(const ImFontGlyphRangesBuilder& glyphs);
+// Whether glyphs holds a character DejaVu Sans (Regular or Bold) lacks, as Chinese, Japanese and
+// Korean are: only then is the fallback worth loading (about 15 MB and 40 ms). Without DejaVu
+// Sans, any character beyond Latin-1 (ImGui's built-in font has no more).
+bool needs_fallback(const ImFontGlyphRangesBuilder& glyphs);
 
 // The desktop's displays as a person tells them apart, in SDL's numbering: "1: HDMI-1, 1920x1080
 // at 1920,0". Needs SDL's video (a window open).

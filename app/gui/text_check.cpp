@@ -34,7 +34,7 @@ TextProblems find_text_problems(const ParticipantTexts& texts) {
   ImFontGlyphRangesBuilder glyphs = glyphs_of(texts);  // BuildRanges is not const
   ImVector<ImWchar> ranges;
   glyphs.BuildRanges(&ranges);
-  const GuiFonts fonts = add_fonts(atlas, ranges.Data, beyond_latin1(glyphs));
+  const GuiFonts fonts = add_fonts(atlas, ranges.Data, needs_fallback(glyphs));
   atlas.Build();
   return find_text_problems(texts, *fonts.large);
 }

@@ -68,6 +68,29 @@ TEST(TextsCli, ATranslationsCharactersAreCheckedAgainstTheFonts) {
   EXPECT_EQ(fixed.err, "");
 }
 
+// Hebrew, Arabic, Greek and Cyrillic are in DejaVu Sans: the CJK fallback (about 15 MB) is not
+// loaded for them, and one Chinese character is enough to load it.
+TEST(TextsCli, TheFallbackFontIsLoadedOnlyForWhatDejaVuSansLacks) {
+  ASSERT_TRUE(std::filesystem::exists("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"))
+      << "fonts-dejavu-core is missing: run scripts/setup";
+  const auto dir = scratch_dir("texts_cli_fallback");
+  nlohmann::json texts = english();
+  texts["thanks_title"] = "שלום ומרחבא";                  // Hebrew
+  texts["thanks_text"] = "شكرا لكم. Ευχαριστώ. Спасибо";  // Arabic, Greek, Cyrillic
+  std::ofstream(dir / "texts.json") << texts.dump();
+  const auto report = [&] {
+    const CommandResult r = run_mimi("texts " + (dir / "texts.json").string() + " --json");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const nlohmann::json without = report();
+  EXPECT_EQ(without["fallback_font"], "") << without;
+  EXPECT_EQ(without["shown_as_written"], true) << without;
+  texts["get_ready"] = "準備";
+  std::ofstream(dir / "texts.json") << texts.dump();
+  EXPECT_EQ(report()["fallback_font"], "/usr/share/fonts/truetype/wqy/wqy-microhei.ttc");
+}
+
 TEST(TextsCli, BadInputIsOneLineAndStatusTwo) {
   const auto dir = scratch_dir("texts_cli_bad");
   const auto write = [&](const std::string& name, const std::string& bytes) {
