@@ -78,13 +78,13 @@ Paragraph resolve(Chars text) {
   return p;
 }
 
-// The paragraphs of text, split at '\n'.
+// The paragraphs of text, split at '\n', with the byte offset each starts at.
 template <typename Each>
 void for_each_paragraph(const std::string& utf8, Each each) {
   std::size_t start = 0;
   while (true) {
     const std::size_t end = std::min(utf8.find('\n', start), utf8.size());
-    each(utf8.substr(start, end - start));
+    each(utf8.substr(start, end - start), start);
     if (end == utf8.size()) return;
     start = end + 1;
   }
@@ -107,7 +107,7 @@ std::string shaped(const std::string& utf8) {
   if (!has_right_to_left(utf8)) return utf8;
   std::string out;
   bool first = true;
-  for_each_paragraph(utf8, [&](const std::string& paragraph) {
+  for_each_paragraph(utf8, [&](const std::string& paragraph, std::size_t) {
     if (!first) out += '\n';
     first = false;
     const Paragraph p = resolve(decode(paragraph));
@@ -139,8 +139,13 @@ std::string joining_forms(const std::string& utf8) {
 std::vector<VisualLine> visual_lines(const std::string& utf8, const ImFont* font, float size,
                                      float wrap_width) {
   std::vector<VisualLine> lines;
-  for_each_paragraph(utf8, [&](const std::string& paragraph_text) {
+  for_each_paragraph(utf8, [&](const std::string& paragraph_text, std::size_t paragraph_start) {
     Paragraph p = resolve(decode(paragraph_text));
+    // The byte offset in utf8 of each character (a character per lead byte), and one past them.
+    std::vector<std::size_t> offset;
+    for (std::size_t i = 0; i < paragraph_text.size(); ++i)
+      if ((paragraph_text[i] & 0xC0) != 0x80) offset.push_back(paragraph_start + i);
+    offset.resize(p.text.size() + 1, paragraph_start + paragraph_text.size());
     // Wrapped as ImGui wraps, on the shaped text in reading order: byte offsets of that UTF-8
     // text map back to characters through first_char.
     std::string logical;
@@ -153,7 +158,9 @@ std::vector<VisualLine> visual_lines(const std::string& utf8, const ImFont* font
     const bool right_to_left = p.direction == FRIBIDI_PAR_RTL;
     const char* const begin = logical.data();
     const char* const end = begin + logical.size();
-    Chars visual = p.text;  // each line is reordered in its own part of it
+    Chars visual = p.text;  // each line is reordered in its own part of it, and so is map
+    std::vector<FriBidiStrIndex> map(p.text.size());
+    for (std::size_t i = 0; i < map.size(); ++i) map[i] = static_cast<FriBidiStrIndex>(i);
     const char* s = begin;
     do {
       const char* eol =
@@ -169,14 +176,42 @@ std::vector<VisualLine> visual_lines(const std::string& utf8, const ImFont* font
       if (b > a &&
           fribidi_reorder_line(FRIBIDI_FLAGS_DEFAULT, p.types.data(),
                                static_cast<FriBidiStrIndex>(b - a), static_cast<FriBidiStrIndex>(a),
-                               p.direction, p.levels.data(), visual.data(), nullptr) == 0)
+                               p.direction, p.levels.data(), visual.data(), map.data()) == 0)
         throw std::bad_alloc();  // its only failure
-      lines.push_back({encode(visual.begin() + a, visual.begin() + b), right_to_left});
+      VisualLine line;
+      line.text = encode(visual.begin() + a, visual.begin() + b);
+      line.right_to_left = right_to_left;
+      line.begin = offset[a];
+      for (std::size_t v = a; v < b; ++v) {
+        if (invisible_control(visual[v])) continue;  // not drawn, as encode leaves it out
+        const auto from = static_cast<std::size_t>(map[v]);
+        line.source.push_back(offset[from]);
+        line.source_right_to_left.push_back(p.levels[from] % 2 == 1);
+      }
+      lines.push_back(std::move(line));
       s = eol;
       while (s < end && blank(*s)) ++s;
     } while (s < end);
   });
   return lines;
+}
+
+CaretPlace caret_place(const std::vector<VisualLine>& lines, std::size_t cursor) {
+  CaretPlace at;
+  for (int i = 0; i < static_cast<int>(lines.size()); ++i)
+    if (lines[i].begin <= cursor) at.line = i;  // the last line that starts at or before it
+  if (at.line < 0) return lines.empty() ? at : CaretPlace{0, 0};
+  const VisualLine& line = lines[at.line];
+  int after = -1;  // the code point of the last character before the cursor in reading order
+  for (int g = 0; g < static_cast<int>(line.source.size()); ++g) {
+    if (line.source[g] == cursor) {  // before this character: at its reading start
+      at.before = line.source_right_to_left[g] ? g + 1 : g;
+      return at;
+    }
+    if (line.source[g] < cursor && (after < 0 || line.source[g] > line.source[after])) after = g;
+  }
+  if (after >= 0) at.before = line.source_right_to_left[after] ? after : after + 1;
+  return at;
 }
 
 std::string visual_text(const std::string& utf8) {

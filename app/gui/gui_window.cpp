@@ -443,19 +443,21 @@ void GuiWindow::show(bool on) {
     SDL_HideWindow(window_);
 }
 
-ImVec2 draw_lines(ImDrawList* list, ImFont* font, float size, ImU32 color,
-                  const std::vector<VisualLine>& lines, float left, float right, float top,
-                  bool centred) {
-  ImVec2 last(left, left);
+float line_x(const ImFont* font, float size, const VisualLine& line, float left, float right,
+             bool centred) {
+  const float w = font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str()).x;
+  const float slack = std::max(0.0f, right - left - w);
+  return left + (centred ? slack / 2 : line.right_to_left ? slack : 0.0f);
+}
+
+void draw_lines(ImDrawList* list, ImFont* font, float size, ImU32 color,
+                const std::vector<VisualLine>& lines, float left, float right, float top,
+                bool centred) {
   for (const VisualLine& line : lines) {
-    const float w = font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str()).x;
-    const float slack = std::max(0.0f, right - left - w);
-    const float x = left + (centred ? slack / 2 : line.right_to_left ? slack : 0.0f);
-    list->AddText(font, size, ImVec2(x, top), color, line.text.c_str());
-    last = ImVec2(x, x + w);
+    list->AddText(font, size, ImVec2(line_x(font, size, line, left, right, centred), top), color,
+                  line.text.c_str());
     top += size;
   }
-  return last;
 }
 
 namespace {

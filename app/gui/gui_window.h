@@ -153,11 +153,15 @@ void centered_text(ImFont* font, ImU32 color, const std::string& text);
 // paragraph written right to left. wrapped_text_height: how tall it will be.
 void wrapped_text(ImFont* font, ImU32 color, const std::string& text);
 float wrapped_text_height(ImFont* font, const std::string& text);
-// Draws lines (visual_lines' output) one under the other from top, each in [left, right]: centred,
-// or at its paragraph's start. Returns where the last line's text starts and ends, in x.
-ImVec2 draw_lines(ImDrawList* list, ImFont* font, float size, ImU32 color,
-                  const std::vector<VisualLine>& lines, float left, float right, float top,
-                  bool centred);
+// Where line starts in x when drawn in [left, right]: centred, or at its paragraph's start (the
+// right for Hebrew and Arabic).
+float line_x(const ImFont* font, float size, const VisualLine& line, float left, float right,
+             bool centred);
+// Draws lines (visual_lines' output) one under the other from top, each in [left, right] at
+// line_x.
+void draw_lines(ImDrawList* list, ImFont* font, float size, ImU32 color,
+                const std::vector<VisualLine>& lines, float left, float right, float top,
+                bool centred);
 // A spinning arc around centre (for "the next interface is not ready yet").
 void draw_spinner(ImDrawList* list, ImVec2 centre, float radius, ImU32 color, double seconds);
 

@@ -52,7 +52,7 @@ int read_cursor(ImGuiInputTextCallbackData* data) {
 
 // The strategy answer's field. ImGui draws what is typed left to right, letters unjoined: an
 // answer with a right-to-left letter is drawn over the field in reading order instead (the
-// field's own text, caret and selection made invisible), with a caret when typing at its end.
+// field's own text, caret and selection made invisible), with a caret of its own while typing.
 template <std::size_t N>
 void answer_field(ImFont* font, std::array<char, N>& answer, float width, bool read_only) {
   ImGui::PushFont(font);
@@ -81,12 +81,19 @@ void answer_field(ImFont* font, std::array<char, N>& answer, float width, bool r
         std::max(0.0f, static_cast<float>(lines.size()) * size - (max.y - min.y - 2 * pad.y));
     ImDrawList* list = ImGui::GetWindowDrawList();
     list->PushClipRect(min, max, true);
-    const ImVec2 last =
-        draw_lines(list, font, size, color, lines, min.x + pad.x, max.x - pad.x, y, false);
-    if (!lines.empty() && cursor == static_cast<int>(typed.size())) {  // typing at the end
-      const float caret = lines.back().right_to_left ? last.x - 1 : last.y + 1;
-      const float caret_y = y + size * (lines.size() - 1);
-      list->AddLine(ImVec2(caret, caret_y), ImVec2(caret, caret_y + size), color);
+    const float left = min.x + pad.x, right = max.x - pad.x;
+    draw_lines(list, font, size, color, lines, left, right, y, false);
+    const CaretPlace at = cursor >= 0 ? caret_place(lines, cursor) : CaretPlace{};
+    if (at.line >= 0 && !read_only) {  // being typed in: the caret, where the next letter goes
+      const VisualLine& line = lines[at.line];
+      const char* stop = line.text.c_str();
+      for (int i = 0; i < at.before; ++i) do
+          ++stop;
+        while ((*stop & 0xC0) == 0x80);
+      const float x = line_x(font, size, line, left, right, false) +
+                      font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str(), stop).x;
+      const float top = y + size * at.line;
+      list->AddLine(ImVec2(x, top), ImVec2(x, top + size), color);
     }
     list->PopClipRect();
   }

@@ -106,5 +106,40 @@ TEST(BidiText, LinesAreWrappedInReadingOrderThenEachReordered) {
   EXPECT_EQ(all, visual_text("אבגדהוזחטי"));
 }
 
+// The caret of a typed answer: ImGui gives a byte offset in reading order; it stands where the
+// next letter will appear, counted in code points of the line as drawn.
+TEST(BidiText, TheCaretStandsWhereTheNextLetterGoes) {
+  const auto at = [](const std::string& text, std::size_t cursor, const ImFont* font = nullptr,
+                     float width = 0) {
+    const CaretPlace c = caret_place(visual_lines(text, font, 13, width), cursor);
+    return std::make_pair(c.line, c.before);
+  };
+  using Place = std::pair<int, int>;
+  // "שלום" is drawn "םולש": before its first letter is the line's right end, after its last
+  // letter its left end; before lamed (bytes 2..3), right of it.
+  EXPECT_EQ(at("שלום", 0), Place(0, 4));
+  EXPECT_EQ(at("שלום", 2), Place(0, 3));
+  EXPECT_EQ(at("שלום", 8), Place(0, 0));
+  // An English word in it reads left to right: "Start םולש".
+  EXPECT_EQ(at("שלום Start", 9), Place(0, 0));   // before the S
+  EXPECT_EQ(at("שלום Start", 14), Place(0, 5));  // after the last t
+  EXPECT_EQ(at("Start", 2), Place(0, 2));        // left to right text: as ImGui counts
+  // Paragraphs: the end of the first ('\n' at byte 4), then the start of the second.
+  EXPECT_EQ(at("אב\nגד", 4), Place(0, 0));
+  EXPECT_EQ(at("אב\nגד", 5), Place(1, 2));
+  // A wrapped line: the third word (bytes 18..25) is the second line (5 words of 4 letters, 7 px
+  // each), drawn "לכיט".
+  const DefaultFont f;
+  EXPECT_EQ(at("אבגד הוזח טיכל", 18, f.font, 70), Place(1, 4));  // before tet
+  EXPECT_EQ(at("אבגד הוזח טיכל", 20, f.font, 70), Place(1, 3));  // before yod
+  EXPECT_EQ(at("אבגד הוזח טיכל", 17, f.font, 70), Place(0, 0));  // at the blank the first ends at
+  // The lam-alef ligature is one glyph for two letters: before either letter, at its right edge;
+  // before the meem after it, at its left edge.
+  EXPECT_EQ(at("سلام", 2), Place(0, 2));
+  EXPECT_EQ(at("سلام", 4), Place(0, 2));
+  EXPECT_EQ(at("سلام", 6), Place(0, 1));
+  EXPECT_EQ(caret_place({}, 0).line, -1);
+}
+
 }  // namespace
 }  // namespace mimi
