@@ -285,12 +285,17 @@ TEST(StudyGui, EveryScreenShowsWhatItMust) {
   EXPECT_FALSE(std::filesystem::exists(never));
 }
 
+// The English participant texts, to translate some of.
+nlohmann::json english_texts() {
+  std::ifstream english(std::string(MIMI_SOURCE_DIR) + "/assets/participant_texts_en.json");
+  return nlohmann::json::parse(english);
+}
+
 TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
   const auto dir = scratch_dir("gui_translation");
-  std::ifstream english(std::string(MIMI_SOURCE_DIR) + "/assets/participant_texts_en.json");
-  nlohmann::json texts = nlohmann::json::parse(english);
+  nlohmann::json texts = english_texts();
   texts["thanks_title"] = "Vielen Dank, Łukasz!";         // Latin Extended-A
   texts["thanks_text"] = "Сессия завершена. 감사합니다";  // Cyrillic, Hangul
   texts["likert_1"] = "Ich hatte die Kontrolle";
@@ -373,8 +378,7 @@ TEST(StudyGui, AQuestionnaireWrittenRightToLeftRunsItsScaleFromTheRight) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
   const auto dir = scratch_dir("gui_likert_rtl");
-  std::ifstream english(std::string(MIMI_SOURCE_DIR) + "/assets/participant_texts_en.json");
-  nlohmann::json texts = nlohmann::json::parse(english);
+  nlohmann::json texts = english_texts();
   texts["likert_1"] = "הייתה לי שליטה";
   std::filesystem::create_directories(dir / "he");
   std::ofstream(dir / "he" / "texts_he.json") << texts.dump();
