@@ -311,8 +311,21 @@ void GuiWindow::process_event(const SDL_Event& event) {
   // What a participant types (an input method's Chinese, say) is drawn from the next frame on;
   // an Arabic letter in all its forms, as the next letters typed will join it.
   if (event.type == SDL_TEXTINPUT) add_glyphs(joining_forms(event.text.text));
+  // Left and Right swapped while mirror_arrows_; a key is released as it was pressed.
+  SDL_Event seen = event;
+  const bool key_event = event.type == SDL_KEYDOWN || event.type == SDL_KEYUP;
+  const SDL_Scancode key = key_event ? event.key.keysym.scancode : SDL_SCANCODE_UNKNOWN;
+  if (key == SDL_SCANCODE_LEFT || key == SDL_SCANCODE_RIGHT) {
+    bool& mirrored = key == SDL_SCANCODE_LEFT ? left_mirrored_ : right_mirrored_;
+    if (event.type == SDL_KEYDOWN) mirrored = mirror_arrows_;
+    if (mirrored) {
+      seen.key.keysym.scancode = key == SDL_SCANCODE_LEFT ? SDL_SCANCODE_RIGHT : SDL_SCANCODE_LEFT;
+      seen.key.keysym.sym = key == SDL_SCANCODE_LEFT ? SDLK_RIGHT : SDLK_LEFT;
+    }
+    if (event.type == SDL_KEYUP) mirrored = false;
+  }
   ImGui::SetCurrentContext(imgui_);
-  ImGui_ImplSDL2_ProcessEvent(&event);
+  ImGui_ImplSDL2_ProcessEvent(&seen);
 }
 
 void GuiWindow::begin_frame() {

@@ -61,6 +61,10 @@ class GuiWindow {
   }
   // This window's ImGui sees the event (made current for it).
   void process_event(const SDL_Event& event);
+  // While on, Left and Right reach ImGui swapped: ImGui moves a caret in reading order, so in a
+  // field written right to left the caret then goes the way the arrow points, as the participant
+  // sees it. A key pressed while on is released swapped too.
+  void mirror_arrow_keys(bool on) { mirror_arrows_ = on; }
   // Adds text's characters to the fonts, which start with ImGui's Latin-1 alone (a larger atlas
   // slows every start): a translation's participant texts, and what is typed. The fonts are
   // rebuilt at the next begin_frame when any character is new; characters DejaVu Sans lacks come
@@ -100,6 +104,8 @@ class GuiWindow {
   ImFontGlyphRangesBuilder glyphs_;  // the characters the fonts hold
   ImVector<ImWchar> glyph_ranges_;   // built from glyphs_, read by the atlas while it builds
   bool fonts_stale_ = false;         // glyphs_ has characters the fonts have not
+  bool mirror_arrows_ = false;
+  bool left_mirrored_ = false, right_mirrored_ = false;  // held down since a mirrored press
   bool fullscreen_ = false;
   std::string screenshot_path_;
   bool screenshot_failed_ = false;

@@ -53,8 +53,9 @@ int read_cursor(ImGuiInputTextCallbackData* data) {
 // The strategy answer's field. ImGui draws what is typed left to right, letters unjoined: an
 // answer with a right-to-left letter is drawn over the field in reading order instead (the
 // field's own text, caret and selection made invisible), with a caret of its own while typing.
+// Returns whether it is being typed in and reads right to left.
 template <std::size_t N>
-void answer_field(ImFont* font, std::array<char, N>& answer, float width, bool read_only) {
+bool answer_field(ImFont* font, std::array<char, N>& answer, float width, bool read_only) {
   ImGui::PushFont(font);
   const float size = ImGui::GetFontSize();
   const ImU32 color = ImGui::GetColorU32(ImGuiCol_Text);
@@ -68,6 +69,7 @@ void answer_field(ImFont* font, std::array<char, N>& answer, float width, bool r
       "##strategy", answer.data(), N, ImVec2(width, size * 2.6f),
       (read_only ? ImGuiInputTextFlags_ReadOnly : 0) | ImGuiInputTextFlags_CallbackAlways,
       read_cursor, &cursor);
+  const bool typing = ImGui::IsItemActive();
   if (right_to_left) {
     ImGui::PopStyleColor(2);
     const std::string typed = answer.data();
@@ -98,6 +100,7 @@ void answer_field(ImFont* font, std::array<char, N>& answer, float width, bool r
     list->PopClipRect();
   }
   ImGui::PopFont();
+  return typing && right_to_left && !read_only;
 }
 
 std::string device_instructions(const ParticipantTexts& t, const std::string& task,
@@ -311,7 +314,7 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   ImGui::PopStyleVar();
   ImGui::Dummy(ImVec2(0, 6));
   wrapped_text(fonts.large, gui_colors::kText, t("strategy_question"));
-  answer_field(fonts.large, form.strategy, width, simulated);
+  form.typing_right_to_left = answer_field(fonts.large, form.strategy, width, simulated);
   ImGui::Dummy(ImVec2(0, 10));
   const bool submit = big_button(fonts, t("submit_button"), form.complete() && !simulated);
   ImGui::Dummy(ImVec2(0, 2));

@@ -46,6 +46,7 @@ struct QuestionnaireForm {
   std::string phase;  // the form belongs to this phase; a new phase starts a fresh form
   std::array<int, 4> likert{0, 0, 0, 0};  // 0: not answered yet, else 1..7
   std::array<char, 2048> strategy{};
+  bool typing_right_to_left = false;  // this frame: the answer has the keyboard, written RTL
   bool complete() const;
 };
 // Returns true when the participant submits a complete form.

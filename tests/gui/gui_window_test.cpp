@@ -1,0 +1,74 @@
+// The study app's window in this process, on a private Xvfb: what its ImGui sees of the keys.
+#include "app/gui/gui_window.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "support/virtual_display.h"
+
+namespace mimi {
+namespace {
+
+// DISPLAY set for this process while it lives, then as it was.
+struct DisplayVariable {
+  explicit DisplayVariable(const std::string& name) {
+    if (const char* old = std::getenv("DISPLAY")) saved = old;
+    had = std::getenv("DISPLAY") != nullptr;
+    ::setenv("DISPLAY", name.c_str(), 1);
+  }
+  ~DisplayVariable() {
+    if (had)
+      ::setenv("DISPLAY", saved.c_str(), 1);
+    else
+      ::unsetenv("DISPLAY");
+  }
+  std::string saved;
+  bool had = false;
+};
+
+SDL_Event key(Uint32 type, SDL_Scancode code) {
+  SDL_Event e{};
+  e.type = type;
+  e.key.keysym.scancode = code;
+  e.key.keysym.sym = SDL_GetKeyFromScancode(code);
+  return e;
+}
+
+// In an answer written right to left, Left moves the caret left as drawn: ImGui, which moves it
+// in reading order, is given Right. A key pressed so is released so, whatever came between.
+TEST(GuiWindow, MirroredArrowKeysReachImGuiSwappedAndAreReleasedAsPressed) {
+  testing::VirtualDisplay display;
+  if (!display.ok()) GTEST_SKIP() << "no virtual display: " << display.problem();
+  const DisplayVariable variable(display.name());
+  GuiWindow window("keys", 640, 480);
+  const ImGuiIO& io = ImGui::GetIO();
+
+  window.process_event(key(SDL_KEYDOWN, SDL_SCANCODE_LEFT));  // not mirrored: as it is
+  EXPECT_TRUE(io.KeysDown[SDL_SCANCODE_LEFT]);
+  window.process_event(key(SDL_KEYUP, SDL_SCANCODE_LEFT));
+  EXPECT_FALSE(io.KeysDown[SDL_SCANCODE_LEFT]);
+
+  window.mirror_arrow_keys(true);
+  window.process_event(key(SDL_KEYDOWN, SDL_SCANCODE_LEFT));
+  EXPECT_TRUE(io.KeysDown[SDL_SCANCODE_RIGHT]);
+  EXPECT_FALSE(io.KeysDown[SDL_SCANCODE_LEFT]);
+  window.process_event(key(SDL_KEYDOWN, SDL_SCANCODE_RIGHT));
+  EXPECT_TRUE(io.KeysDown[SDL_SCANCODE_LEFT]);
+  window.process_event(key(SDL_KEYDOWN, SDL_SCANCODE_HOME));  // other keys as they are
+  EXPECT_TRUE(io.KeysDown[SDL_SCANCODE_HOME]);
+
+  // The field lost the keyboard while both were held: each is released as it was pressed, so
+  // neither stays down in ImGui.
+  window.mirror_arrow_keys(false);
+  window.process_event(key(SDL_KEYUP, SDL_SCANCODE_LEFT));
+  window.process_event(key(SDL_KEYUP, SDL_SCANCODE_RIGHT));
+  EXPECT_FALSE(io.KeysDown[SDL_SCANCODE_LEFT]);
+  EXPECT_FALSE(io.KeysDown[SDL_SCANCODE_RIGHT]);
+  window.process_event(key(SDL_KEYDOWN, SDL_SCANCODE_RIGHT));  // and the next press as it is
+  EXPECT_TRUE(io.KeysDown[SDL_SCANCODE_RIGHT]);
+}
+
+}  // namespace
+}  // namespace mimi
