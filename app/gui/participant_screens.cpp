@@ -45,6 +45,15 @@ bool big_button(const GuiFonts& fonts, const std::string& text, bool enabled = t
   return pressed && enabled;
 }
 
+// Past the first n code points of a UTF-8 text (or at its end).
+const char* after_code_points(const char* text, int n) {
+  for (; n > 0 && *text; --n) {
+    ++text;
+    while ((*text & 0xC0) == 0x80) ++text;  // the rest of this code point's bytes
+  }
+  return text;
+}
+
 int read_cursor(ImGuiInputTextCallbackData* data) {
   *static_cast<int*>(data->UserData) = data->CursorPos;
   return 0;
@@ -53,7 +62,7 @@ int read_cursor(ImGuiInputTextCallbackData* data) {
 // The strategy answer's field. ImGui draws what is typed left to right, letters unjoined: an
 // answer with a right-to-left letter is drawn over the field in reading order instead (the
 // field's own text, caret and selection made invisible), with a caret of its own while typing.
-// Returns whether it is being typed in and reads right to left.
+// Returns whether it is being typed in, its caret in a paragraph written right to left.
 template <std::size_t N>
 bool answer_field(ImFont* font, std::array<char, N>& answer, float width, bool read_only) {
   ImGui::PushFont(font);
@@ -70,6 +79,7 @@ bool answer_field(ImFont* font, std::array<char, N>& answer, float width, bool r
       (read_only ? ImGuiInputTextFlags_ReadOnly : 0) | ImGuiInputTextFlags_CallbackAlways,
       read_cursor, &cursor);
   const bool typing = ImGui::IsItemActive();
+  bool caret_in_right_to_left = false;
   if (right_to_left) {
     ImGui::PopStyleColor(2);
     const std::string typed = answer.data();
@@ -88,19 +98,18 @@ bool answer_field(ImFont* font, std::array<char, N>& answer, float width, bool r
     const CaretPlace at = cursor >= 0 ? caret_place(lines, cursor) : CaretPlace{};
     if (at.line >= 0 && !read_only) {  // being typed in: the caret, where the next letter goes
       const VisualLine& line = lines[at.line];
-      const char* stop = line.text.c_str();
-      for (int i = 0; i < at.before; ++i) do
-          ++stop;
-        while ((*stop & 0xC0) == 0x80);
       const float x = line_x(font, size, line, left, right, false) +
-                      font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str(), stop).x;
+                      font->CalcTextSizeA(size, FLT_MAX, 0, line.text.c_str(),
+                                          after_code_points(line.text.c_str(), at.before))
+                          .x;
       const float top = y + size * at.line;
       list->AddLine(ImVec2(x, top), ImVec2(x, top + size), color);
+      caret_in_right_to_left = typing && line.right_to_left;
     }
     list->PopClipRect();
   }
   ImGui::PopFont();
-  return typing && right_to_left && !read_only;
+  return caret_in_right_to_left;
 }
 
 std::string device_instructions(const ParticipantTexts& t, const std::string& task,
