@@ -45,7 +45,14 @@ std::string fallback_font_file() {
 }
 
 namespace {
-constexpr const char* kDejaVuDir = "/usr/share/fonts/truetype/dejavu";
+// DejaVu Sans Regular and Bold ("" for one not found).
+struct DejaVuFiles {
+  std::string regular, bold;
+};
+DejaVuFiles dejavu_files() {
+  const char* dir = "/usr/share/fonts/truetype/dejavu";
+  return {find_font("DejaVuSans.ttf", dir), find_font("DejaVuSans-Bold.ttf", dir)};
+}
 
 // Whether the font file has a glyph for every character of glyphs from U+0100 on (Latin-1 is in
 // every font the app loads); false for a file it cannot read.
@@ -67,9 +74,9 @@ bool needs_fallback(const ImFontGlyphRangesBuilder& glyphs) {
   for (unsigned c = 0x100; c <= IM_UNICODE_CODEPOINT_MAX && !beyond_latin1; ++c)
     beyond_latin1 = glyphs.GetBit(c);
   if (!beyond_latin1) return false;
-  const std::string regular = find_font("DejaVuSans.ttf", kDejaVuDir),
-                    bold = find_font("DejaVuSans-Bold.ttf", kDejaVuDir);
-  return !font_has_all(regular, glyphs) || (!bold.empty() && !font_has_all(bold, glyphs));
+  const DejaVuFiles dejavu = dejavu_files();
+  return !font_has_all(dejavu.regular, glyphs) ||
+         (!dejavu.bold.empty() && !font_has_all(dejavu.bold, glyphs));
 }
 
 double FrameStats::fps() const {
@@ -214,8 +221,7 @@ void GuiWindow::load_fonts() {
 }
 
 GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback) {
-  const std::string regular = find_font("DejaVuSans.ttf", kDejaVuDir),
-                    bold = find_font("DejaVuSans-Bold.ttf", kDejaVuDir);
+  const auto [regular, bold] = dejavu_files();
   const std::string fallback = with_fallback ? fallback_font_file() : "";
   const auto load = [&](const std::string& path, float size) -> ImFont* {
     ImFont* font =

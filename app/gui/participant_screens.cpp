@@ -73,12 +73,11 @@ bool answer_field(ImFont* font, std::array<char, N>& answer, float width, bool r
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(0, 0, 0, 0));
     ImGui::PushStyleColor(ImGuiCol_TextSelectedBg, IM_COL32(0, 0, 0, 0));
   }
-  int cursor = -1;  // set while the field is being typed in
+  int cursor = -1;  // set while the field is being typed in (ImGui calls back only then)
   ImGui::InputTextMultiline(
       "##strategy", answer.data(), N, ImVec2(width, size * 2.6f),
       (read_only ? ImGuiInputTextFlags_ReadOnly : 0) | ImGuiInputTextFlags_CallbackAlways,
       read_cursor, &cursor);
-  const bool typing = ImGui::IsItemActive();
   bool caret_in_right_to_left = false;
   if (right_to_left) {
     ImGui::PopStyleColor(2);
@@ -104,7 +103,7 @@ bool answer_field(ImFont* font, std::array<char, N>& answer, float width, bool r
                           .x;
       const float top = y + size * at.line;
       list->AddLine(ImVec2(x, top), ImVec2(x, top + size), color);
-      caret_in_right_to_left = typing && line.right_to_left;
+      caret_in_right_to_left = line.right_to_left;
     }
     list->PopClipRect();
   }

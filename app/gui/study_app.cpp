@@ -482,7 +482,6 @@ int run_study_app(const StudyAppOptions& o) {
       texts_checked = running.get();
     }
     std::string screen = "setup";
-    bool mirror_arrows = false;  // the strategy answer, written right to left, is being typed in
     if (!running) {
       const SetupChoice choice = draw_setup(form, window.fonts(), seconds());
       if (form.display != placed_on) {
@@ -558,7 +557,6 @@ int run_study_app(const StudyAppOptions& o) {
           answers.strategy = questionnaire.strategy.data();
           running->link->submit(answers);
         }
-        mirror_arrows = questionnaire.typing_right_to_left;
       } else if (screen == "task") {
         draw_task(window.fonts(), texts, view, order);
         if (webcam) draw_participant_preview(*webcam, window.fonts().body);
@@ -599,7 +597,8 @@ int run_study_app(const StudyAppOptions& o) {
         open = false;  // the session has ended: the screen cannot show again
       }
     }
-    window.mirror_arrow_keys(mirror_arrows);
+    // The strategy answer, written right to left, is being typed in.
+    window.mirror_arrow_keys(screen == "questionnaire" && questionnaire.typing_right_to_left);
     window.present();
     if (dash_window && dash.visible) {
       dash_window->begin_frame();
