@@ -9,6 +9,7 @@ add_library(engine STATIC
   recorder.cpp
   recording_export.cpp
   recording_lock.cpp
+  session_notes.cpp
   stats.cpp
   study_config.cpp
   study_session.cpp

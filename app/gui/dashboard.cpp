@@ -1,6 +1,7 @@
 #include "app/gui/dashboard.h"
 
 #include <cmath>
+#include <ctime>
 
 #include "app/gui/plot.h"
 #include "engine/stats.h"
@@ -52,6 +53,52 @@ void draw_disk_use(const SessionDiskUse& u) {
                    u.low());
 }
 
+// "14:03:12" in local time, from a note's ISO 8601 UTC stamp (as written, when it is not one).
+std::string local_clock(const std::string& utc) {
+  std::tm t{};
+  if (!strptime(utc.c_str(), "%Y-%m-%dT%H:%M:%S", &t)) return utc;
+  const std::time_t when = timegm(&t);
+  std::tm local{};
+  localtime_r(&when, &local);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%H:%M:%S", &local);
+  return buf;
+}
+
+// The line to type a note in, with its Add button; Enter adds it too and keeps the line.
+void draw_note_field(Dashboard& d, NoteWriter& notes, const LiveView& view, bool paused) {
+  ImGui::SetNextItemWidth(std::max(120.0f, ImGui::GetContentRegionAvail().x - 70));
+  const bool entered =
+      ImGui::InputTextWithHint("##note", "Note for the log (Enter adds it)", d.note.data(),
+                               d.note.size(), ImGuiInputTextFlags_EnterReturnsTrue);
+  d.typing_note = ImGui::IsItemActive();
+  if (entered) ImGui::SetKeyboardFocusHere(-1);
+  ImGui::SameLine();
+  if (!ImGui::Button("Add", ImVec2(60, 0)) && !entered) return;
+  try {
+    notes.add({utc_now(), d.note.data(), note_place(view.progress, paused)});
+    d.note.fill('\0');
+  } catch (const std::invalid_argument&) {  // nothing but spaces: nothing to add
+  }
+}
+
+// The notes so far, the newest first; one that could not be recorded in amber, with why.
+void draw_note_list(const NoteWriter& notes) {
+  const std::vector<NoteWriter::Entry> entries = notes.entries();
+  if (entries.empty()) return;
+  if (!ImGui::CollapsingHeader(fmt::format("Notes ({})###notes", entries.size()).c_str(),
+                               ImGuiTreeNodeFlags_DefaultOpen))
+    return;
+  for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
+    const nlohmann::json& where = it->note.where;
+    std::string line = local_clock(it->note.time);
+    if (where.contains("block")) line += fmt::format(", block {}", where["block"].dump());
+    line += ": " + it->note.text;
+    if (it->state == NoteWriter::State::kFailed) line = "Not recorded (" + it->error + "). " + line;
+    draw_status_line(line, it->state == NoteWriter::State::kFailed);
+  }
+}
+
 // The dashboard over the participant view: at the right, closable, movable.
 bool begin_overlay(const char* title, bool* visible) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
@@ -93,6 +140,13 @@ void watch_session(Dashboard& d, const std::string& recording, const std::string
   d.disk_low_logged = d.disk.low();
 }
 
+nlohmann::json note_place(const SessionProgress& p, bool paused) {
+  nlohmann::json where = {
+      {"stage", stage_name(p.stage)}, {"block", p.block + 1}, {"episodes_done", p.episodes_done}};
+  if (paused) where["paused"] = true;
+  return where;
+}
+
 void update_posterior_curve(Dashboard& d) {
   d.gp_theta.clear(), d.gp_mean.clear(), d.gp_lo.clear(), d.gp_hi.clear(), d.obs_theta.clear(),
       d.obs_mi.clear();
@@ -129,8 +183,10 @@ void draw_dashboard_before_session() {
 
 DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const LiveView& view,
                                const FrameStats& frames, const std::string& recording, bool paused,
-                               double now, const std::function<void()>& device_panel) {
+                               double now, NoteWriter& notes,
+                               const std::function<void()>& device_panel) {
   if (link.blocks_if_newer(d.blocks_version, d.blocks)) update_posterior_curve(d);
+  d.typing_note = false;  // until the note field is drawn, and has the keyboard
   if (!d.visible) return DashboardAction::kNone;
   DashboardAction action = DashboardAction::kNone;
   const bool open = d.own_window ? begin_own_window("##dashboard")
@@ -161,6 +217,7 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     if (ImGui::Button("Keep running", ImVec2(160, 0))) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
+  draw_note_field(d, notes, view, paused);
 
   const SessionProgress& p = view.progress;
   ImGui::TextWrapped("Recording: %s", recording.c_str());
@@ -194,6 +251,7 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   draw_status_line(d.input_status, d.input_warning);
   draw_status_line(d.output_status, d.output_warning);
   draw_disk_use(d.disk);
+  draw_note_list(notes);
   if (device_panel) device_panel();
 
   ImGui::Separator();

@@ -2,9 +2,10 @@
 // hidden unless asked for, or filling a window of its own (--dashboard-window) on the
 // experimenter's monitor. It shows the blocks' MI and ground-truth reward, for the cursor the
 // GP posterior over theta, the current interface, progress, waits, frame times and the disk's free
-// space, and holds pause, resume and abort (with a confirmation).
+// space, and holds pause, resume and abort (with a confirmation) and the experimenter's notes.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "app/gui/gui_window.h"
 #include "app/gui/session_link.h"
 #include "app/session_files.h"
+#include "engine/session_notes.h"
 
 namespace mimi {
 
@@ -35,6 +37,10 @@ struct Dashboard {
   // A line on the session streamed out (--udp-state-to), in amber once the network refused some.
   std::string output_status;
   bool output_warning = false;
+  // The note being typed, and whether its field has the keyboard: the participant's keys (Space,
+  // the keyboard device's) do not count meanwhile, nor does Enter end the calibration.
+  std::array<char, 1024> note{};
+  bool typing_note = false;
 };
 
 enum class DashboardAction { kNone, kPause, kResume, kAbort };
@@ -44,11 +50,17 @@ enum class DashboardAction { kNone, kPause, kResume, kAbort };
 // experimenter may not be looking.
 void watch_session(Dashboard& dash, const std::string& recording, const std::string& task,
                    const LiveView& view, double now);
-// Refreshes the cached blocks from the link and draws the window; device_panel, when given,
-// draws the input device's section (the camera) under the status lines.
+// Refreshes the cached blocks from the link and draws the window; a note written there goes to
+// notes, stamped with where the session is. device_panel, when given, draws the input device's
+// section (the camera) under the status lines.
 DashboardAction draw_dashboard(Dashboard& dash, const SessionLink& link, const LiveView& view,
                                const FrameStats& frames, const std::string& recording, bool paused,
-                               double now, const std::function<void()>& device_panel = {});
+                               double now, NoteWriter& notes,
+                               const std::function<void()>& device_panel = {});
+
+// Where the session is, for a note written now: {"stage", "block", "episodes_done"}, and
+// "paused" while it is.
+nlohmann::json note_place(const SessionProgress& progress, bool paused);
 // The dashboard's own window before a session starts (the setup screen is on the main window).
 void draw_dashboard_before_session();
 

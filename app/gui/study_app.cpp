@@ -22,6 +22,7 @@
 #include "app/gui/text_check.h"
 #include "app/gui/webcam_input.h"
 #include "app/session_files.h"
+#include "engine/session_notes.h"
 #include "engine/study_session.h"
 #include "engine/udp_command_stream.h"
 #include "engine/udp_state_stream.h"
@@ -60,6 +61,7 @@ struct RunningSession {
        stream_interleaving_reported = false;
   std::unique_ptr<SessionLink> link;
   std::unique_ptr<StudySession> session;
+  std::unique_ptr<NoteWriter> notes;  // the dashboard's; after session: it is written out first
   std::thread runner;
   bool paused = false;
   int frames_posted = 0;  // frame intervals already summarised into events
@@ -191,6 +193,7 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   r->link = std::make_unique<SessionLink>(
       form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0, held_gate(o));
   r->session = StudySession::create(r->path, setup, *r->source);
+  r->notes = std::make_unique<NoteWriter>(r->path, std::vector<SessionNote>{});
   spdlog::info("session {}: participant {}, task {}, device {}, order {}, seed {}", r->path,
                form.participant, form.task, form.device, setup.phase_order, setup.seed);
   start_runner(*r);
@@ -210,6 +213,7 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
   r->state_out = open_state_stream(o);
   r->log = std::make_unique<SessionLog>(path);
   r->session = StudySession::resume(path, *r->source);
+  r->notes = std::make_unique<NoteWriter>(path, notes_of(r->session->recorder()));
   warn_if_disk_is_nearly_full(
       path, s.task, r->device == "webcam" && WebcamSettings::from_json(s.source).save_video);
   if (r->device == "webcam") {
@@ -428,7 +432,7 @@ int run_study_app(const StudyAppOptions& o) {
     else if (webcam && dash.visible)
       draw_camera_panel(*webcam, *running->session);
     switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
-                           running->paused, seconds(), camera_section)) {
+                           running->paused, seconds(), *running->notes, camera_section)) {
       case DashboardAction::kPause:
       case DashboardAction::kResume:
         running->paused = !running->paused;
@@ -460,6 +464,7 @@ int run_study_app(const StudyAppOptions& o) {
       // F2, F3 and Enter (the end of the calibration) are the experimenter's, in either window.
       if (e.key.keysym.sym == SDLK_F2) show_dashboard(!dash.visible);
       if (e.key.keysym.sym == SDLK_F3) move_dashboard = true;
+      if (dash.typing_note) return;  // the keys are the note's
       if (e.key.keysym.sym == SDLK_RETURN || e.key.keysym.sym == SDLK_KP_ENTER)
         enter_pressed = true;
       if (e.key.windowID != window.id()) return;  // the rest are the participant's screen's
@@ -514,7 +519,9 @@ int run_study_app(const StudyAppOptions& o) {
       } else if (running->udp) {
         watch_stream(*running, view, dash);
       } else if (running->feed && running->device == "keyboard") {
-        running->feed->set(keyboard_command());
+        // The letters of a note being typed are not the participant's: the command rests.
+        running->feed->set(dash.typing_note ? Eigen::VectorXd(Eigen::VectorXd::Zero(4))
+                                            : keyboard_command());
       } else if (running->feed) {
         if (const std::optional<Eigen::VectorXd> command = mouse_command(window))
           running->feed->set(*command);

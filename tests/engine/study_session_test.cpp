@@ -270,8 +270,11 @@ TEST(StudySession, PostedEventsAndPausesAreRecorded) {
   EXPECT_EQ(std::count(kinds.begin(), kinds.end(), "resume"), 1);
   // Written with the first episode, but stamped when posted, 20 ms before that episode began.
   const std::string first_start = r.episodes(r.blocks()[0].id, false)[0].started_at;
-  for (const EventRecord& e : r.event_records())
-    if (e.kind == "pause" || e.kind == "frame_times") EXPECT_LT(e.time, first_start) << e.kind;
+  for (const EventRecord& e : r.event_records()) {
+    if (e.kind == "pause" || e.kind == "frame_times") {
+      EXPECT_LT(e.time, first_start) << e.kind;
+    }
+  }
 }
 
 // A simulated user whose device reports the step number with each command.

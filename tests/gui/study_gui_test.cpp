@@ -18,6 +18,7 @@
 
 #include "app/gui/setup_screen.h"
 #include "engine/recorder.h"
+#include "engine/session_notes.h"
 #include "support/loopback_udp.h"
 #include "support/run_mimi.h"
 #include "support/small_disk.h"
@@ -651,6 +652,66 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
   const StepRecord& last = practice[1].steps.back();
   EXPECT_NEAR(last.command[0], expected.x(), 1e-6) << to_pointer.transpose();
   EXPECT_NEAR(last.command[1], expected.y(), 1e-6) << to_pointer.transpose();
+}
+
+// The recording in data with at least n notes, waiting up to 10 s for them; empty if none.
+std::string wait_for_notes(const std::filesystem::path& data, std::size_t n) {
+  for (int i = 0; i < 100; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::error_code ec;
+    for (const auto& f : std::filesystem::directory_iterator(data, ec))
+      if (f.path().extension() == ".sqlite") {
+        try {
+          if (notes_of(Recorder::open(f.path().string())).size() >= n) return f.path().string();
+        } catch (const std::exception&) {
+        }
+      }
+  }
+  return "";
+}
+
+// The experimenter types notes into the dashboard over the participant's instructions: each is in
+// the recording at once (before any episode), stamped with where the session was, and its spaces
+// and Enter are the note's, not the participant's Start.
+TEST(StudyGui, NotesTypedOnTheDashboardAreRecordedAtOnceAndTheirKeysAreTheNotes) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_notes");
+  const auto data = dir / "data";
+  BackgroundStudy app(display, dir,
+                      "--start --device mouse --dashboard --config " + write_short_config(dir) +
+                          " --data-dir " + data.string());
+  // The note field, under Pause and Abort at the top of the dashboard (1280x800 window).
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 900 121 click 1")) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Enter held for a while: ImGui 1.86 misses a key pressed and released within one frame.
+  const std::string enter = "keydown Return sleep 0.15 keyup Return";
+  ASSERT_EQ(app.xdotool("type --delay 40 'sneezed, twice '"), 0);
+  ASSERT_EQ(app.xdotool(enter), 0);
+  ASSERT_FALSE(wait_for_notes(data, 1).empty()) << app.output();
+  ASSERT_EQ(app.xdotool("type --delay 40 'asked a question'"), 0);
+  ASSERT_EQ(app.xdotool(enter), 0);
+  const std::string recording = wait_for_notes(data, 2);
+  ASSERT_FALSE(recording.empty()) << app.output();
+  // Out of the field, Space is the participant's again: the practice starts.
+  ASSERT_EQ(app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 300 700 click 1"), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(app.xdotool("keydown space sleep 0.15 keyup space"), 0);
+  EXPECT_FALSE(wait_for_committed_episode(data, 1).empty()) << app.output();
+  EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
+
+  const std::vector<SessionNote> notes = notes_of(Recorder::open(recording));
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_EQ(notes[0].text, "sneezed, twice");
+  EXPECT_EQ(notes[1].text, "asked a question");
+  for (const SessionNote& n : notes) {
+    EXPECT_EQ(n.where["stage"], "instructions") << n.where;  // the spaces did not start it
+    EXPECT_EQ(n.where["block"], 1);
+    EXPECT_EQ(n.where["episodes_done"], 0);
+  }
+  const Recorder r = Recorder::open(recording);
+  EXPECT_LT(notes[1].time, r.episodes(r.blocks()[0].id, false).at(0).started_at);
 }
 
 TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {

@@ -1,0 +1,87 @@
+// mimi note: the experimenter's notes on a recording after its session (the dashboard takes them
+// during one): adds one, or lists them.
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "engine/recording_lock.h"
+#include "engine/session_notes.h"
+
+namespace mimi {
+
+namespace {
+struct NoteOptions {
+  std::string recording;
+  std::string text;
+  const CLI::Option* text_option = nullptr;  // given (if empty, an error) or not (a listing)
+  bool json = false;
+};
+
+nlohmann::json note_json(const SessionNote& n) {
+  return {{"time", n.time}, {"text", n.text}, {"where", n.where}};
+}
+
+// "block 4, after 31 episodes" or "after the session"; for the plain listing.
+std::string where_text(const nlohmann::json& where) {
+  if (where.value("stage", "") == "after") return "after the session";
+  std::string out = where.value("stage", "");
+  if (where.contains("block") && where["block"].is_number())
+    out += (out.empty() ? "" : ", ") + std::string("block ") + where["block"].dump();
+  if (where.contains("episodes_done") && where["episodes_done"].is_number())
+    out += (out.empty() ? "" : ", ") + where["episodes_done"].dump() + " episodes recorded";
+  return out;
+}
+
+int run_note(const NoteOptions& o) {
+  std::optional<SessionNote> added;
+  if (o.text_option->count() > 0) {
+    const std::string text = checked_note_text(o.text);
+    // Opened first: a recording that is not there gets no lock file beside it.
+    Recorder recorder = Recorder::open(o.recording);
+    std::optional<RecordingLock> lock;
+    try {
+      lock.emplace(o.recording);
+    } catch (const std::invalid_argument&) {
+      throw UsageError("recording " + o.recording +
+                       " is in use by a running session: write the note on its dashboard");
+    }
+    added = SessionNote{utc_now(),
+                        text,
+                        {{"stage", "after"},
+                         {"status", recorder.session().status},
+                         {"episodes_done", recorder.episode_count()}}};
+    recorder.add_event(kNoteEvent, note_detail(*added), added->time);
+  }
+  const std::vector<SessionNote> notes = notes_of(Recorder::open(o.recording));
+  if (o.json) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const SessionNote& n : notes) all.push_back(note_json(n));
+    print_report({{"recording", o.recording},
+                  {"added", added ? note_json(*added) : nlohmann::json()},
+                  {"notes", all}},
+                 true);
+    return 0;
+  }
+  if (notes.empty()) std::cout << o.recording << ": no notes\n";
+  for (const SessionNote& n : notes)
+    std::cout << n.time << "  (" << where_text(n.where) << ")  " << n.text << "\n";
+  return 0;
+}
+}  // namespace
+
+Subcommand add_note_command(CLI::App& app) {
+  auto o = std::make_shared<NoteOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "note",
+      "The experimenter's notes on a recording: add one after the session (during one, the "
+      "dashboard takes them), or list them all");
+  sub->add_option("recording", o->recording, "Recording (.sqlite)")->required();
+  o->text_option = sub->add_option("text", o->text,
+                                   "The note to add (quoted); without it, the notes are listed");
+  sub->add_flag("--json", o->json, "Print one JSON object on stdout");
+  return {sub, [o] { return run_note(*o); }};
+}
+
+}  // namespace mimi

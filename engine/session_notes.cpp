@@ -1,0 +1,108 @@
+#include "engine/session_notes.h"
+
+#include <spdlog/spdlog.h>
+
+#include <optional>
+#include <stdexcept>
+
+namespace mimi {
+
+std::string checked_note_text(const std::string& text) {
+  const char* space = " \t\r\n\f\v";
+  const std::size_t first = text.find_first_not_of(space);
+  if (first == std::string::npos) throw std::invalid_argument("the note is empty");
+  const std::string trimmed = text.substr(first, text.find_last_not_of(space) - first + 1);
+  try {
+    (void)nlohmann::json(trimmed).dump();  // nlohmann refuses to write what is not UTF-8
+  } catch (const nlohmann::json::type_error&) {
+    throw std::invalid_argument("the note is not UTF-8 text");
+  }
+  return trimmed;
+}
+
+std::string note_detail(const SessionNote& note) {
+  return nlohmann::json({{"text", note.text}, {"where", note.where}}).dump();
+}
+
+std::optional<SessionNote> note_of(const EventRecord& event) {
+  if (event.kind != kNoteEvent) return std::nullopt;
+  const nlohmann::json detail = nlohmann::json::parse(event.detail, nullptr, false);
+  if (!detail.is_object() || !detail.contains("text") || !detail["text"].is_string())
+    return std::nullopt;
+  SessionNote note{event.time, detail["text"].get<std::string>(), nlohmann::json::object()};
+  if (detail.contains("where") && detail["where"].is_object()) note.where = detail["where"];
+  return note;
+}
+
+std::vector<SessionNote> notes_of(const Recorder& recorder) {
+  std::vector<SessionNote> notes;
+  for (const EventRecord& e : recorder.event_records())
+    if (std::optional<SessionNote> note = note_of(e)) notes.push_back(std::move(*note));
+  return notes;
+}
+
+NoteWriter::NoteWriter(std::string recording, std::vector<SessionNote> earlier)
+    : recording_(std::move(recording)) {
+  for (SessionNote& note : earlier) entries_.push_back({std::move(note), State::kWritten, ""});
+  thread_ = std::thread([this] { write_queued(); });
+}
+
+NoteWriter::~NoteWriter() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  thread_.join();
+}
+
+void NoteWriter::add(SessionNote note) {
+  note.text = checked_note_text(note.text);
+  {
+    std::lock_guard lock(mutex_);
+    entries_.push_back({std::move(note), State::kPending, ""});
+    queue_.push_back(entries_.size() - 1);
+  }
+  wake_.notify_one();
+}
+
+std::vector<NoteWriter::Entry> NoteWriter::entries() const {
+  std::lock_guard lock(mutex_);
+  return entries_;
+}
+
+void NoteWriter::flush() {
+  std::unique_lock lock(mutex_);
+  idle_.wait(lock, [this] { return queue_.empty() && !writing_; });
+}
+
+void NoteWriter::write_queued() {
+  // The connection opens with the first note: a session without notes never opens a second one.
+  std::optional<Recorder> recorder;
+  std::unique_lock lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // stopping, and everything queued is written
+    const std::size_t i = queue_.front();
+    queue_.pop_front();
+    const SessionNote note = entries_[i].note;
+    writing_ = true;
+    lock.unlock();
+    std::string error;
+    try {
+      if (!recorder) recorder.emplace(Recorder::open(recording_));
+      recorder->add_event(kNoteEvent, note_detail(note), note.time);
+      spdlog::info("note: {}", note.text);
+    } catch (const std::exception& e) {
+      error = e.what();
+      spdlog::error("the note \"{}\" was not recorded: {}", note.text, error);
+    }
+    lock.lock();
+    entries_[i].state = error.empty() ? State::kWritten : State::kFailed;
+    entries_[i].error = error;
+    writing_ = false;
+    if (queue_.empty()) idle_.notify_all();
+  }
+}
+
+}  // namespace mimi

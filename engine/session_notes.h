@@ -1,0 +1,79 @@
+// The experimenter's notes on a session, what a lab's log book holds ("the participant sneezed",
+// "asked whether the dot could go faster", "fire alarm, paused 4 minutes"): free text, stamped
+// when written and kept in the recording as `note` events, so that they line up with the
+// episodes. The dashboard writes them during a session (NoteWriter) and `mimi note` afterwards.
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/recorder.h"
+
+namespace mimi {
+
+inline constexpr const char* kNoteEvent = "note";
+
+struct SessionNote {
+  std::string time;  // ISO 8601 UTC (utc_now()), when it was written
+  std::string text;
+  // Where the session was: {"stage", "block", "episodes_done"} while it runs (block numbered from
+  // 1 as the recording numbers them, episodes_done the episodes recorded before the note), or
+  // {"stage": "after"} for a note added once it had ended.
+  nlohmann::json where = nlohmann::json::object();
+};
+
+// The text with the white space at its ends removed. Throws std::invalid_argument when nothing is
+// left or the text is not UTF-8 (a note must be readable wherever the recording goes).
+std::string checked_note_text(const std::string& text);
+
+// The note as its event's detail, and back (nullopt for an event that is not a readable note).
+std::string note_detail(const SessionNote& note);
+std::optional<SessionNote> note_of(const EventRecord& event);
+// The recording's notes, in the order written.
+std::vector<SessionNote> notes_of(const Recorder& recorder);
+
+// Records notes on a thread of its own, through its own connection to the recording, so that the
+// one typing never waits on the disk or on the runner's transaction (SQLite serialises the two
+// writers). The notes of earlier runs of the session are listed too.
+class NoteWriter {
+ public:
+  enum class State { kWritten, kPending, kFailed };
+  struct Entry {
+    SessionNote note;
+    State state = State::kPending;
+    std::string error;  // why it could not be written (kFailed)
+  };
+
+  // earlier: the recording's notes already written (notes_of), listed first.
+  NoteWriter(std::string recording, std::vector<SessionNote> earlier);
+  // Writes what is still queued, then stops.
+  ~NoteWriter();
+  NoteWriter(const NoteWriter&) = delete;
+  NoteWriter& operator=(const NoteWriter&) = delete;
+
+  // Queues the note and returns at once; text as checked_note_text wants it.
+  void add(SessionNote note);
+  // Every note, in the order written, with its state now.
+  std::vector<Entry> entries() const;
+  // Blocks until every queued note is written or has failed (for tests and the app's exit).
+  void flush();
+
+ private:
+  void write_queued();
+
+  std::string recording_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::vector<Entry> entries_;
+  std::deque<std::size_t> queue_;  // indexes into entries_
+  bool writing_ = false, stop_ = false;
+  std::thread thread_;  // last: it starts once the rest is ready
+};
+
+}  // namespace mimi

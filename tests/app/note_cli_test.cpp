@@ -1,0 +1,95 @@
+// mimi note: the experimenter's notes added to a recording after its session, and listed.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/recorder.h"
+#include "engine/recording_lock.h"
+#include "engine/session_notes.h"
+#include "support/run_mimi.h"
+#include "support/short_session.h"
+
+namespace mimi {
+namespace {
+
+using testing::CommandResult;
+using testing::run_mimi;
+using testing::scratch_dir;
+
+// One line on stderr naming the problem, status 2, nothing on stdout.
+void expect_refused(const CommandResult& r, const std::string& message) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(NoteCli, AddsNotesAfterTheSessionAndListsThemAll) {
+  const auto dir = scratch_dir("note_cli");
+  const std::string rec = testing::simulate_short_session(dir, "s", 3);
+  {
+    Recorder r = Recorder::open(rec);  // one written during the session, by the dashboard
+    r.add_event(kNoteEvent,
+                note_detail({utc_now(),
+                             "participant sneezed",
+                             {{"stage", "episode"}, {"block", 2}, {"episodes_done", 4}}}));
+  }
+  const CommandResult added =
+      run_mimi("note " + rec + " '  debrief: block 3 felt \"wrong\"  ' --json");
+  ASSERT_EQ(added.status, 0) << added.err;
+  const nlohmann::json report = nlohmann::json::parse(added.out);
+  EXPECT_EQ(report["added"]["text"], "debrief: block 3 felt \"wrong\"");
+  EXPECT_EQ(report["added"]["where"]["stage"], "after");
+  EXPECT_EQ(report["added"]["where"]["status"], "finished");
+  EXPECT_EQ(report["added"]["where"]["episodes_done"], Recorder::open(rec).episode_count());
+  ASSERT_EQ(report["notes"].size(), 2u);
+  EXPECT_EQ(report["notes"][0]["text"], "participant sneezed");
+  EXPECT_EQ(report["notes"][1], report["added"]);
+
+  const CommandResult listed = run_mimi("note " + rec);
+  ASSERT_EQ(listed.status, 0) << listed.err;
+  EXPECT_EQ(testing::count_lines(listed.out), 2) << listed.out;
+  EXPECT_NE(listed.out.find("(episode, block 2, 4 episodes recorded)  participant sneezed"),
+            std::string::npos)
+      << listed.out;
+  EXPECT_NE(listed.out.find("(after the session)  debrief"), std::string::npos) << listed.out;
+
+  // The export's events table has them, as every event.
+  const CommandResult exported = run_mimi("export " + rec + " --out " + (dir / "csv").string());
+  ASSERT_EQ(exported.status, 0) << exported.err;
+  const std::string events = testing::read_text(dir / "csv" / "events.csv");
+  EXPECT_NE(events.find(",note,"), std::string::npos) << events;
+}
+
+TEST(NoteCli, BadNotesAndRecordingsAreOneLineAndStatusTwo) {
+  const auto dir = scratch_dir("note_cli_bad");
+  const std::string rec = testing::simulate_short_session(dir, "s", 4);
+  const auto events_before = Recorder::open(rec).event_records().size();
+  expect_refused(run_mimi("note " + rec + " ''"), "the note is empty");
+  expect_refused(run_mimi("note " + rec + " '  \t '"), "the note is empty");
+  // Latin-1, not UTF-8 (the shell is sh: printf writes the byte).
+  expect_refused(run_mimi("note " + rec + " \"$(printf 'caf\\351')\""), "not UTF-8");
+  EXPECT_EQ(Recorder::open(rec).event_records().size(), events_before);
+
+  const std::string missing = (dir / "missing.sqlite").string();
+  expect_refused(run_mimi("note " + missing + " 'x'"), "does not exist");
+  EXPECT_FALSE(std::filesystem::exists(lock_path_for(missing)));
+  std::ofstream(dir / "junk.sqlite") << "not a database";
+  expect_refused(run_mimi("note " + (dir / "junk.sqlite").string() + " 'x'"),
+                 "damaged or not a MIMI recording");
+  expect_refused(run_mimi("note " + (dir / "junk.sqlite").string()),
+                 "damaged or not a MIMI recording");
+
+  // A session that is still running writes its own notes (its dashboard): refused, and nothing
+  // is written beside it.
+  {
+    RecordingLock running(rec);
+    expect_refused(run_mimi("note " + rec + " 'x'"), "is in use by a running session");
+  }
+  EXPECT_EQ(Recorder::open(rec).event_records().size(), events_before);
+}
+
+}  // namespace
+}  // namespace mimi

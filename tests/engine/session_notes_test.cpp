@@ -1,0 +1,126 @@
+#include "engine/session_notes.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "support/run_mimi.h"
+
+namespace mimi {
+namespace {
+
+std::string new_recording(const std::string& name) {
+  const auto dir = testing::scratch_dir(name);
+  const std::string path = (dir / "r.sqlite").string();
+  SessionRecord s;
+  s.task = "cursor";
+  s.config = {{"task", "cursor"}};
+  s.phase_order = "AB";
+  s.source = {{"kind", "sim"}};
+  s.app_version = "test";
+  Recorder::create(path, s);
+  return path;
+}
+
+SessionNote note(const std::string& text, int block) {
+  return {utc_now(), text, {{"stage", "episode"}, {"block", block}, {"episodes_done", 3 * block}}};
+}
+
+TEST(SessionNotes, TextIsTrimmedAndMustBeUtf8) {
+  EXPECT_EQ(checked_note_text("  sneezed in block 7\n"), "sneezed in block 7");
+  EXPECT_EQ(checked_note_text("two\nlines"), "two\nlines");
+  EXPECT_EQ(checked_note_text("נבדק עייף"), "נבדק עייף");
+  EXPECT_THROW(checked_note_text(""), std::invalid_argument);
+  EXPECT_THROW(checked_note_text(" \t\n "), std::invalid_argument);
+  EXPECT_THROW(checked_note_text("caf\xe9"), std::invalid_argument);  // Latin-1, not UTF-8
+}
+
+TEST(SessionNotes, DetailRoundTripsAndOtherEventsAreNotNotes) {
+  const SessionNote n = note("asked to go faster", 4);
+  const std::optional<SessionNote> back = note_of({n.time, kNoteEvent, note_detail(n)});
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->time, n.time);
+  EXPECT_EQ(back->text, n.text);
+  EXPECT_EQ(back->where, n.where);
+  EXPECT_FALSE(note_of({n.time, "pause", "by the experimenter"}));
+  EXPECT_FALSE(note_of({n.time, kNoteEvent, "not json"}));
+  EXPECT_FALSE(note_of({n.time, kNoteEvent, R"({"text": 3})"}));
+  const std::optional<SessionNote> bare = note_of({n.time, kNoteEvent, R"({"text": "x"})"});
+  ASSERT_TRUE(bare);
+  EXPECT_TRUE(bare->where.is_object());
+}
+
+TEST(NoteWriter, WritesEachNoteAndListsTheEarlierOnesFirst) {
+  const std::string path = new_recording("notes_write");
+  {
+    Recorder r = Recorder::open(path);
+    r.add_event(kNoteEvent, note_detail(note("from the first run", 1)));
+    r.add_event("pause", "by the experimenter");
+  }
+  NoteWriter writer(path, notes_of(Recorder::open(path)));
+  writer.add(note("  participant sneezed  ", 2));
+  writer.add(note("fire alarm", 3));
+  EXPECT_THROW(writer.add(note("   ", 3)), std::invalid_argument);
+  writer.flush();
+  const std::vector<NoteWriter::Entry> entries = writer.entries();
+  ASSERT_EQ(entries.size(), 3u);
+  EXPECT_EQ(entries[0].note.text, "from the first run");
+  EXPECT_EQ(entries[1].note.text, "participant sneezed");
+  for (const NoteWriter::Entry& e : entries) EXPECT_EQ(e.state, NoteWriter::State::kWritten);
+
+  const std::vector<SessionNote> recorded = notes_of(Recorder::open(path));
+  ASSERT_EQ(recorded.size(), 3u);
+  EXPECT_EQ(recorded[1].text, "participant sneezed");
+  EXPECT_EQ(recorded[1].time, entries[1].note.time);
+  EXPECT_EQ(recorded[2].where["block"], 3);
+}
+
+TEST(NoteWriter, ANoteThatCannotBeWrittenIsKeptAndSaysWhy) {
+  const auto dir = testing::scratch_dir("notes_missing");
+  NoteWriter writer((dir / "gone.sqlite").string(), {});
+  writer.add(note("kept on the dashboard", 1));
+  writer.flush();
+  const std::vector<NoteWriter::Entry> entries = writer.entries();
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_EQ(entries[0].state, NoteWriter::State::kFailed);
+  EXPECT_NE(entries[0].error.find("does not exist"), std::string::npos) << entries[0].error;
+  EXPECT_EQ(entries[0].note.text, "kept on the dashboard");
+}
+
+// The runner commits episodes on its own connection while the notes are written: both get in.
+TEST(NoteWriter, WritesBesideARunnerCommittingEpisodes) {
+  const std::string path = new_recording("notes_beside_runner");
+  constexpr int kEpisodes = 40, kNotes = 25;
+  std::thread runner([&] {
+    Recorder r = Recorder::open(path);
+    BlockRecord b;
+    b.phase = "A";
+    b.params = Eigen::VectorXd::Zero(1);
+    b.acquisition = "random";
+    const int id = r.add_block(b);
+    for (int i = 0; i < kEpisodes; ++i) {
+      EpisodeRecord e;
+      e.block_id = id;
+      e.index = i;
+      e.goal = e.final_state = Eigen::Vector2d(0.5, 0.5);
+      e.started_at = e.ended_at = utc_now();
+      for (int t = 0; t < 50; ++t) e.steps.push_back({t, 0.0, e.goal, e.goal, e.goal, {}});
+      r.add_episode(e);
+    }
+  });
+  {
+    NoteWriter writer(path, {});
+    for (int i = 0; i < kNotes; ++i) writer.add(note("note " + std::to_string(i), 1));
+    // Destroyed here: what is still queued is written first.
+  }
+  runner.join();
+  const Recorder r = Recorder::open(path);
+  EXPECT_EQ(r.episode_count(), kEpisodes);
+  const std::vector<SessionNote> notes = notes_of(r);
+  ASSERT_EQ(notes.size(), static_cast<std::size_t>(kNotes));
+  EXPECT_EQ(notes.back().text, "note 24");
+}
+
+}  // namespace
+}  // namespace mimi
