@@ -4,6 +4,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/gui/study_app.h"
+#include "engine/study_config.h"
 #include "engine/udp_address.h"
 
 namespace mimi {
@@ -84,6 +85,10 @@ Subcommand add_study_command(CLI::App& app) {
                   "The participant's display, numbered from 0 (default 0): the window opens, and "
                   "goes fullscreen, there")
       ->check(CLI::Range(0, 63));
+  sub->add_option("--text-scale", o->text_scale,
+                  "The participant screens' text at this many times its usual size, 0.5 to 3 "
+                  "(default: the config's text_scale, 1)")
+      ->check(CLI::Range(kMinTextScale, kMaxTextScale));
   sub->add_flag("--exit-when-done", o->exit_when_done,
                 "Close the window once the session has ended");
   sub->add_option("--width", o->width, "Window width (default 1280)")->check(CLI::Range(640, 8192));

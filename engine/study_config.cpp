@@ -97,6 +97,13 @@ const std::map<std::string, Setter>& setters() {
            throw std::invalid_argument("must be in 0..3600, got " + v.dump());
          c.between_block_seconds = x;
        }},
+      {"text_scale",
+       [](StudyConfig& c, const nlohmann::json& v) {
+         const double x = get<double>(v, "a number");
+         if (!(x >= kMinTextScale && x <= kMaxTextScale))
+           throw std::invalid_argument("must be in 0.5..3, got " + v.dump());
+         c.text_scale = x;
+       }},
       {"questionnaire",
        [](StudyConfig& c, const nlohmann::json& v) {
          c.questionnaire = get<bool>(v, "true or false");
@@ -189,6 +196,7 @@ nlohmann::json to_json(const StudyConfig& c) {
       {"between_block_seconds", c.between_block_seconds},
       {"step_period_ms", c.step_period_ms},
       {"questionnaire", c.questionnaire},
+      {"text_scale", c.text_scale},
       {"estimator_seeds", c.estimator_seeds},
       {"estimator_steps", c.estimator_steps},
       {"delta", c.delta},

@@ -10,6 +10,8 @@
 
 namespace mimi {
 
+inline constexpr double kMinTextScale = 0.5, kMaxTextScale = 3.0;  // text_scale's range
+
 struct StudyConfig {
   std::string task = "cursor";
   int practice_episodes = 10;
@@ -26,6 +28,9 @@ struct StudyConfig {
   // What the participant reads: "participant_texts" is a translation's file (relative to the
   // config's folder) or the object itself; the recording keeps the texts themselves.
   ParticipantTexts texts;
+  // The participant screens' text (and layout) at this many times its usual size: for a large
+  // or distant monitor, or a participant who needs larger type.
+  double text_scale = 1.0;
   // Online scoring of each block.
   int estimator_seeds = 2;
   int estimator_steps = 1000;

@@ -216,11 +216,13 @@ GuiWindow::~GuiWindow() {
 void GuiWindow::load_fonts() {
   glyph_ranges_.clear();
   glyphs_.BuildRanges(&glyph_ranges_);
-  fonts_ = add_fonts(*ImGui::GetIO().Fonts, glyph_ranges_.Data, needs_fallback(glyphs_));
+  fonts_ =
+      add_fonts(*ImGui::GetIO().Fonts, glyph_ranges_.Data, needs_fallback(glyphs_), text_scale_);
   ImGui::GetIO().FontDefault = fonts_.body;
 }
 
-GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback) {
+GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback,
+                   float text_scale) {
   const auto [regular, bold] = dejavu_files();
   const std::string fallback = with_fallback ? fallback_font_file() : "";
   const auto load = [&](const std::string& path, float size) -> ImFont* {
@@ -239,9 +241,11 @@ GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback
     return font;
   };
   GuiFonts fonts;
+  fonts.scale = text_scale;
   fonts.body = load(regular, 20.0f);
-  fonts.large = load(regular, 32.0f);
-  fonts.title = load(bold.empty() ? regular : bold, 52.0f);
+  fonts.small = text_scale == 1.0f ? fonts.body : load(regular, 20.0f * text_scale);
+  fonts.large = load(regular, 32.0f * text_scale);
+  fonts.title = load(bold.empty() ? regular : bold, 52.0f * text_scale);
   return fonts;
 }
 
@@ -311,6 +315,12 @@ void GuiWindow::add_glyphs(const std::string& text) {
       glyphs_.AddChar(c);
       fonts_stale_ = true;
     }
+}
+
+void GuiWindow::set_text_scale(float scale) {
+  if (scale == text_scale_) return;
+  text_scale_ = scale;
+  fonts_stale_ = true;
 }
 
 void GuiWindow::process_event(const SDL_Event& event) {

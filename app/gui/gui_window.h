@@ -16,10 +16,14 @@
 
 namespace mimi {
 
+// The experimenter's controls use body; the participant's screens small, large and title, which
+// are scale times their usual size (the study's text_scale), and so is the screens' layout.
 struct GuiFonts {
   ImFont* body = nullptr;   // controls and running text
+  ImFont* small = nullptr;  // the participant screens' hints
   ImFont* large = nullptr;  // participant-facing text, readable at a distance
   ImFont* title = nullptr;  // headings of the participant screens
+  float scale = 1.0f;
 };
 
 // Frame intervals (start to start) in milliseconds, for the "never freezes" figures.
@@ -70,6 +74,8 @@ class GuiWindow {
   // rebuilt at the next begin_frame when any character is new; characters DejaVu Sans lacks come
   // from a CJK fallback font when one is installed (fonts-wqy-microhei).
   void add_glyphs(const std::string& text);
+  // The participant fonts' scale (GuiFonts), from the next begin_frame on.
+  void set_text_scale(float scale);
 
   // Written at the end of the current frame; false afterwards if it could not be written.
   void request_screenshot(const std::string& path) { screenshot_path_ = path; }
@@ -103,7 +109,8 @@ class GuiWindow {
   GuiFonts fonts_;
   ImFontGlyphRangesBuilder glyphs_;  // the characters the fonts hold
   ImVector<ImWchar> glyph_ranges_;   // built from glyphs_, read by the atlas while it builds
-  bool fonts_stale_ = false;         // glyphs_ has characters the fonts have not
+  float text_scale_ = 1.0f;
+  bool fonts_stale_ = false;  // glyphs_ has characters the fonts have not, or the scale changed
   bool mirror_arrows_ = false;
   bool left_mirrored_ = false, right_mirrored_ = false;  // held down since a mirrored press
   bool fullscreen_ = false;
@@ -114,10 +121,11 @@ class GuiWindow {
   std::chrono::steady_clock::time_point frame_start_, next_frame_;
 };
 
-// Adds the app's three fonts to atlas, holding the characters of ranges (a zero-ended list of
-// pairs): DejaVu Sans, else ImGui's built-in font, with the CJK fallback merged in for what it
-// lacks when with_fallback (and one is installed).
-GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback);
+// Adds the app's fonts to atlas, holding the characters of ranges (a zero-ended list of pairs):
+// DejaVu Sans, else ImGui's built-in font, with the CJK fallback merged in for what it lacks when
+// with_fallback (and one is installed); the participant's at text_scale times their size.
+GuiFonts add_fonts(ImFontAtlas& atlas, const ImWchar* ranges, bool with_fallback,
+                   float text_scale = 1.0f);
 // The font for what DejaVu Sans lacks: WenQuanYi Micro Hei has Chinese, Japanese kana and Korean
 // Hangul whole (Droid Sans Fallback, the second choice, lacks Hangul syllables). assets/fonts/
 // may hold either; "" when neither is found.

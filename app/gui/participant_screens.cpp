@@ -14,14 +14,20 @@ constexpr ImGuiWindowFlags kFullWindow = ImGuiWindowFlags_NoDecoration | ImGuiWi
                                          ImGuiWindowFlags_NoSavedSettings |
                                          ImGuiWindowFlags_NoBringToFrontOnFocus;
 
-// A centred column of readable width, from a fraction of the window height down; a child window,
-// so that wrapping and centring measure the column, not the window.
-void begin_column(float top_fraction, float max_width = 900.0f) {
+// A centred column of readable width (max_width at the usual text size, scaled with the text),
+// from a fraction of the window height down; a child window, so that wrapping and centring
+// measure the column, not the window. What does not fit scrolls (large text in a small window).
+void begin_column(const GuiFonts& fonts, float top_fraction, float max_width = 900.0f) {
   const ImVec2 size = ImGui::GetWindowSize();
-  const float width = std::min(max_width, size.x - 80.0f);
+  const float width = std::min(max_width * fonts.scale, size.x - 80.0f);
   ImGui::SetCursorPos(ImVec2((size.x - width) / 2, size.y * top_fraction));
   ImGui::BeginChild("##column", ImVec2(width, size.y * (1 - top_fraction) - 20), false,
-                    ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoScrollbar);
+                    ImGuiWindowFlags_NoBackground);
+}
+
+// Vertical space, scaled with the text.
+void space(const GuiFonts& fonts, float height) {
+  ImGui::Dummy(ImVec2(0, height * fonts.scale));
 }
 void end_column() {
   ImGui::EndChild();
@@ -32,7 +38,7 @@ bool big_button(const GuiFonts& fonts, const std::string& text, bool enabled = t
   const std::string shown = visual_text(text);
   const char* label = shown.c_str();
   ImGui::PushFont(fonts.large);
-  const ImVec2 size(std::max(260.0f, ImGui::CalcTextSize(label).x + 60),
+  const ImVec2 size(std::max(260.0f * fonts.scale, ImGui::CalcTextSize(label).x + 60 * fonts.scale),
                     ImGui::GetFontSize() * 2.0f);
   ImGui::SetCursorPosX(ImGui::GetCursorPosX() + (ImGui::GetContentRegionAvail().x - size.x) / 2);
   if (!enabled) ImGui::BeginDisabled();
@@ -147,9 +153,9 @@ bool draw_instructions(const GuiFonts& fonts, const ParticipantTexts& t, const s
                        const std::string& order, int episodes_per_block, bool simulated,
                        bool space_pressed) {
   begin_participant_window("##instructions");
-  begin_column(0.16f);
+  begin_column(fonts, 0.16f);
   centered_text(fonts.title, gui_colors::kText, phase_title(t, phase, order));
-  ImGui::Dummy(ImVec2(0, 24));
+  space(fonts, 24);
   const std::string instructions = device_instructions(t, task, device);
   if (phase == "practice")
     wrapped_text(fonts.large, gui_colors::kText,
@@ -158,13 +164,13 @@ bool draw_instructions(const GuiFonts& fonts, const ParticipantTexts& t, const s
     wrapped_text(fonts.large, gui_colors::kText,
                  t("phase_intro", {{"instructions", instructions},
                                    {"episodes", std::to_string(episodes_per_block)}}));
-  ImGui::Dummy(ImVec2(0, 16));
+  space(fonts, 16);
   wrapped_text(fonts.large, gui_colors::kMuted,
                t(task == "lander" ? "goal_lander" : "goal_cursor"));
-  ImGui::Dummy(ImVec2(0, 40));
+  space(fonts, 40);
   bool start = big_button(fonts, t("start_button"));
-  ImGui::Dummy(ImVec2(0, 12));
-  centered_text(fonts.body, gui_colors::kMuted,
+  space(fonts, 12);
+  centered_text(fonts.small, gui_colors::kMuted,
                 simulated ? "Simulated participant: starts by itself" : t("start_hint"));
   if (!simulated && space_pressed) start = true;
   end_column();
@@ -175,23 +181,23 @@ bool draw_instructions(const GuiFonts& fonts, const ParticipantTexts& t, const s
 bool draw_calibration(const GuiFonts& fonts, const ParticipantTexts& t, ImTextureID preview,
                       float aspect, const std::string& status, bool enter_pressed) {
   begin_participant_window("##calibration");
-  begin_column(0.06f, 1000.0f);
+  begin_column(fonts, 0.06f, 1000.0f);
   centered_text(fonts.title, gui_colors::kText, t("calibration_title"));
-  ImGui::Dummy(ImVec2(0, 12));
+  space(fonts, 12);
   wrapped_text(fonts.large, gui_colors::kText, t("calibration_text"));
-  ImGui::Dummy(ImVec2(0, 12));
+  space(fonts, 12);
   const float h = ImGui::GetIO().DisplaySize.y * 0.4f, w = h * aspect;
   ImGui::SetCursorPosX(ImGui::GetCursorPosX() + (ImGui::GetContentRegionAvail().x - w) / 2);
   if (preview)
     ImGui::Image(preview, ImVec2(w, h));
   else
     ImGui::Dummy(ImVec2(w, h));
-  ImGui::Dummy(ImVec2(0, 8));
-  centered_text(fonts.body, gui_colors::kMuted, status);
-  ImGui::Dummy(ImVec2(0, 12));
+  space(fonts, 8);
+  centered_text(fonts.small, gui_colors::kMuted, status);
+  space(fonts, 12);
   const bool done = big_button(fonts, t("calibration_done_button")) || enter_pressed;
-  ImGui::Dummy(ImVec2(0, 8));
-  centered_text(fonts.body, gui_colors::kMuted, t("calibration_hint"));
+  space(fonts, 8);
+  centered_text(fonts.small, gui_colors::kMuted, t("calibration_hint"));
   end_column();
   end_participant_window();
   return done;
@@ -210,7 +216,7 @@ void draw_task(const GuiFonts& fonts, const ParticipantTexts& t, const LiveView&
   ImGui::SetCursorPos(ImVec2(0, 14));
   centered_text(fonts.large, gui_colors::kMuted, status);
   // The task area: as large as fits under the status line, centred on the window's centre.
-  const float top = 70.0f;
+  const float top = 38.0f + fonts.large->FontSize;  // under the status line
   const float half_h = std::min(size.y / 2 - top, size.y / 2 - 20.0f);
   const float aspect = view.scene.items.empty()
                            ? 1.0f
@@ -233,22 +239,22 @@ void draw_between_blocks(const GuiFonts& fonts, const ParticipantTexts& t, const
                          double seconds) {
   ImDrawList* list = begin_participant_window("##between");
   const SessionProgress& p = view.progress;
-  begin_column(0.30f);
+  begin_column(fonts, 0.30f);
   centered_text(fonts.title, gui_colors::kText,
                 t("block_done", {{"block", std::to_string(p.phase_block + 1)},
                                  {"blocks", std::to_string(p.phase_blocks)}}));
-  ImGui::Dummy(ImVec2(0, 28));
+  space(fonts, 28);
   const bool last = p.phase_block + 1 == p.phase_blocks;
   if (view.progress.next_ready) {
     centered_text(fonts.large, gui_colors::kMuted,
                   t(last ? "questions_follow" : "next_block_soon"));
   } else {
     centered_text(fonts.large, gui_colors::kMuted, t("preparing_next_block"));
-    ImGui::Dummy(ImVec2(0, 30));
+    space(fonts, 30);
     const ImVec2 at = ImGui::GetCursorScreenPos();
-    draw_spinner(list, ImVec2(at.x + ImGui::GetContentRegionAvail().x / 2, at.y + 30), 26.0f,
-                 gui_colors::kAccent, seconds);
-    ImGui::Dummy(ImVec2(0, 60));
+    draw_spinner(list, ImVec2(at.x + ImGui::GetContentRegionAvail().x / 2, at.y + 30 * fonts.scale),
+                 26.0f * fonts.scale, gui_colors::kAccent, seconds);
+    space(fonts, 60);
   }
   end_column();
   end_participant_window();
@@ -261,9 +267,9 @@ bool QuestionnaireForm::complete() const {
 bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, QuestionnaireForm& form,
                         const std::string& title, bool simulated) {
   begin_participant_window("##questionnaire");
-  begin_column(0.04f, 1100.0f);
+  begin_column(fonts, 0.04f, 1100.0f);
   centered_text(fonts.title, gui_colors::kText, title);
-  ImGui::Dummy(ImVec2(0, 10));
+  space(fonts, 10);
   // One row per statement: the statement on the left, the seven choices on the right. Statements
   // written right to left mirror it all, as questionnaires in those languages do: the statement
   // on the right, and the scale running from 1 (strongly disagree) at the right to 7 at the left.
@@ -271,19 +277,19 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   const bool mirrored = has_right_to_left(t("likert_1"));
   const float width = ImGui::GetContentRegionAvail().x;
   ImGui::PushFont(fonts.large);
-  const float button = ImGui::GetFontSize() * 1.6f, gap = 8.0f;
+  const float button = ImGui::GetFontSize() * 1.6f, gap = 8.0f * fonts.scale;
   const float choices = 7 * button + 6 * gap;
   ImGui::PopFont();
   const auto statement_column = [&] { ImGui::TableSetColumnIndex(mirrored ? 1 : 0); };
   const auto choices_column = [&] { ImGui::TableSetColumnIndex(mirrored ? 0 : 1); };
-  ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(8, 7));
+  ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(8 * fonts.scale, 7 * fonts.scale));
   if (ImGui::BeginTable("##likert", 2, ImGuiTableFlags_None)) {
     if (mirrored) ImGui::TableSetupColumn("choices", ImGuiTableColumnFlags_WidthFixed, choices);
     ImGui::TableSetupColumn("statement", ImGuiTableColumnFlags_WidthStretch);
     if (!mirrored) ImGui::TableSetupColumn("choices", ImGuiTableColumnFlags_WidthFixed, choices);
     ImGui::TableNextRow();
     choices_column();
-    ImGui::PushFont(fonts.body);
+    ImGui::PushFont(fonts.small);
     const std::string left = visual_text(t(mirrored ? "strongly_agree" : "strongly_disagree")),
                       right = visual_text(t(mirrored ? "strongly_disagree" : "strongly_agree"));
     ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", left.c_str());
@@ -292,7 +298,7 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
     ImGui::PopFont();
     for (int item = 0; item < 4; ++item) {
       ImGui::PushID(item);
-      ImGui::TableNextRow(ImGuiTableRowFlags_None, button + 8);
+      ImGui::TableNextRow(ImGuiTableRowFlags_None, button + 8 * fonts.scale);
       statement_column();
       const std::string statement = t("likert_" + std::to_string(item + 1));
       const float text_h = wrapped_text_height(fonts.large, statement);
@@ -320,16 +326,16 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
     ImGui::EndTable();
   }
   ImGui::PopStyleVar();
-  ImGui::Dummy(ImVec2(0, 6));
+  space(fonts, 6);
   wrapped_text(fonts.large, gui_colors::kText, t("strategy_question"));
   form.typing_right_to_left = answer_field(fonts.large, form.strategy, width, simulated);
-  ImGui::Dummy(ImVec2(0, 10));
+  space(fonts, 10);
   const bool submit = big_button(fonts, t("submit_button"), form.complete() && !simulated);
-  ImGui::Dummy(ImVec2(0, 2));
+  space(fonts, 2);
   if (!form.complete())
-    centered_text(fonts.body, gui_colors::kMuted, t("answer_all"));
+    centered_text(fonts.small, gui_colors::kMuted, t("answer_all"));
   else if (simulated)
-    centered_text(fonts.body, gui_colors::kMuted, "Simulated participant: submits by itself");
+    centered_text(fonts.small, gui_colors::kMuted, "Simulated participant: submits by itself");
   end_column();
   end_participant_window();
   return submit;
@@ -337,9 +343,9 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
 
 void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& t) {
   begin_participant_window("##thanks");
-  begin_column(0.32f);
+  begin_column(fonts, 0.32f);
   centered_text(fonts.title, gui_colors::kText, t("thanks_title"));
-  ImGui::Dummy(ImVec2(0, 28));
+  space(fonts, 28);
   centered_text(fonts.large, gui_colors::kMuted, t("thanks_text"));
   end_column();
   end_participant_window();
@@ -348,15 +354,15 @@ void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& t) {
 void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& t, const std::string& why,
                   const std::string& recording) {
   begin_participant_window("##stopped");
-  begin_column(0.30f);
+  begin_column(fonts, 0.30f);
   centered_text(fonts.title, gui_colors::kWarn, t("stopped_title"));
-  ImGui::Dummy(ImVec2(0, 24));
+  space(fonts, 24);
   wrapped_text(fonts.large, gui_colors::kText, why);
-  ImGui::Dummy(ImVec2(0, 16));
+  space(fonts, 16);
   std::string text = t("stopped_text", {{"recording", recording}});
   // In a sentence written right to left, the path would have its leading '/' moved to its end.
   if (has_right_to_left(text)) text = t("stopped_text", {{"recording", isolated(recording)}});
-  wrapped_text(fonts.body, gui_colors::kMuted, text);
+  wrapped_text(fonts.small, gui_colors::kMuted, text);
   end_column();
   end_participant_window();
 }

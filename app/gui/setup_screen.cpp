@@ -1,5 +1,7 @@
 #include "app/gui/setup_screen.h"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -67,12 +69,18 @@ std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir) 
   return out;
 }
 
-StudyConfig form_config(const SetupForm& form) {
+StudyConfig form_file_config(const SetupForm& form) {
   const std::string path = text_of(form.config_path);
   StudyConfig config = path.empty() ? default_study_config(form.task) : load_study_config(path);
   if (config.task != form.task)
     throw std::invalid_argument("the config " + path + " is for the " + config.task +
                                 " task, not " + form.task);
+  return config;
+}
+
+StudyConfig form_config(const SetupForm& form) {
+  StudyConfig config = form_file_config(form);
+  if (form.text_scale > 0) config.text_scale = form.text_scale;
   return config;
 }
 
@@ -108,7 +116,7 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   ImGui::Dummy(ImVec2(0, 8));
   const bool choose_display = form.displays.size() > 1;
   ImGui::BeginChild("##fields",
-                    ImVec2(width, (form.device == "webcam" || form.device == "udp" ? 410 : 330) +
+                    ImVec2(width, (form.device == "webcam" || form.device == "udp" ? 450 : 370) +
                                       (choose_display ? 40 : 0)),
                     true);
   ImGui::PushItemWidth(-1);
@@ -180,7 +188,7 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   std::string config_error;
   StudyConfig config;
   try {
-    config = form_config(form);
+    config = form_file_config(form);
   } catch (const std::exception& e) {
     config_error = e.what();
   }
@@ -202,6 +210,19 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     if (ImGui::BeginCombo("##display", form.displays[shown].c_str())) {
       for (int d = 0; d < static_cast<int>(form.displays.size()); ++d)
         if (ImGui::Selectable(form.displays[d].c_str(), form.display == d)) form.display = d;
+      ImGui::EndCombo();
+    }
+  }
+  label("Participant's text size");
+  {
+    const auto percent = [](double scale) { return fmt::format("{:.0f}%", 100 * scale); };
+    const std::string from_config = "From the study config: " + percent(config.text_scale);
+    if (ImGui::BeginCombo("##text_scale", form.text_scale > 0 ? percent(form.text_scale).c_str()
+                                                              : from_config.c_str())) {
+      if (ImGui::Selectable(from_config.c_str(), form.text_scale <= 0)) form.text_scale = 0;
+      for (const double scale : kTextScales)
+        if (ImGui::Selectable(percent(scale).c_str(), form.text_scale == scale))
+          form.text_scale = scale;
       ImGui::EndCombo();
     }
   }

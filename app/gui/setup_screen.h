@@ -37,6 +37,7 @@ struct SetupForm {
   std::array<char, 512> config_path{};  // empty: the task's default protocol
   std::array<char, 512> data_dir{};
   int seed = -1;                      // -1: the participant number
+  double text_scale = 0;              // the participant screens' text size; 0: the config's
   int display = 0;                    // the participant's window is on this display...
   std::vector<std::string> displays;  // ...one of these (display_names); chosen only from two
   std::string message;                // the last validation error
@@ -64,8 +65,13 @@ struct SetupChoice {
 };
 SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now_seconds);
 
+// The text sizes the setup screen offers, besides the config's own.
+inline constexpr double kTextScales[] = {0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5};
+
 // The config the form names (its file, or the task's default), checked against the task; throws
-// std::invalid_argument with the message for the window.
+// std::invalid_argument with the message for the window. form_config: with the form's text size
+// if it chose one, the config a session starts with.
+StudyConfig form_file_config(const SetupForm& form);
 StudyConfig form_config(const SetupForm& form);
 // The A/B order the form gives for its participant.
 std::string form_order(const SetupForm& form, const StudyConfig& config);

@@ -352,6 +352,7 @@ int run_study_app(const StudyAppOptions& o) {
   form.task = o.task;
   form.participant = o.participant.value_or(0);
   form.seed = o.seed ? static_cast<int>(*o.seed) : -1;
+  form.text_scale = o.text_scale;
   std::snprintf(form.config_path.data(), form.config_path.size(), "%s", o.config.c_str());
   std::snprintf(form.data_dir.data(), form.data_dir.size(), "%s", o.data_dir.c_str());
   if (!o.config.empty()) {
@@ -479,6 +480,7 @@ int run_study_app(const StudyAppOptions& o) {
       const nlohmann::json texts = running->session->setup().config.texts.to_json();
       for (const auto& [key, text] : texts.items()) window.add_glyphs(text.get<std::string>());
       window.add_glyphs(running->path);  // the stopped screen names the recording
+      window.set_text_scale(static_cast<float>(running->session->setup().config.text_scale));
     }
     window.begin_frame();
     if (new_texts) {  // the fonts hold the texts' characters now, as far as they have them
@@ -566,7 +568,7 @@ int run_study_app(const StudyAppOptions& o) {
         }
       } else if (screen == "task") {
         draw_task(window.fonts(), texts, view, order);
-        if (webcam) draw_participant_preview(*webcam, window.fonts().body);
+        if (webcam) draw_participant_preview(*webcam, window.fonts().small);
       } else if (screen == "between_blocks") {
         draw_between_blocks(window.fonts(), texts, view, seconds());
       } else if (screen == "thanks") {

@@ -42,7 +42,8 @@ struct StudyAppOptions {
   bool dashboard_window = false;
   std::string dashboard_screenshot;
   bool fullscreen = false;
-  int display = 0;  // the participant's window goes on this display (SDL's numbering, from 0)
+  int display = 0;        // the participant's window goes on this display (SDL's numbering, from 0)
+  double text_scale = 0;  // the participant screens' text size; 0: the config's text_scale
   bool exit_when_done = false;  // close once the session has ended (for scripts and tests)
   bool json = false;            // print a JSON report at exit
   int width = 1280, height = 800;

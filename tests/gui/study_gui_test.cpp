@@ -292,6 +292,46 @@ nlohmann::json english_texts() {
   return nlohmann::json::parse(english);
 }
 
+// The session's config, as its recording in data keeps it.
+nlohmann::json recorded_config(const std::filesystem::path& data) {
+  for (const auto& f : std::filesystem::directory_iterator(data))
+    if (f.path().extension() == ".sqlite")
+      return Recorder::open(f.path().string()).session().config;
+  return nullptr;
+}
+
+// A participant who needs larger type, or a monitor far away: the participant's text and its
+// layout grow with the config's text_scale (or --text-scale), and the recording keeps the size.
+TEST(StudyGui, TheParticipantsTextGrowsWithItsScaleAndTheRecordingKeepsIt) {
+  VirtualDisplay display(1920, 1200);
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_text_scale");
+  const std::string config = write_short_config(dir, R"(, "text_scale": 1.5)");
+  const auto shot = [&](const std::string& name, const std::string& extra) {
+    return screenshot(display,
+                      "study --drive sim --config " + config + " --data-dir " +
+                          (dir / name).string() + " --width 1920 --height 1200" + extra +
+                          " --screenshot-screen instructions --after-frames 3",
+                      dir / (name + ".png"));
+  };
+  const cv::Mat usual = shot("usual", " --text-scale 1"), from_config = shot("config", ""),
+                twice = shot("twice", " --text-scale 2");
+  ASSERT_FALSE(usual.empty() || from_config.empty() || twice.empty());
+  // Text and the Start button cover about scale^2 times the pixels (the button in either colour:
+  // the pointer, at the display's centre, may be over it).
+  const auto start_button = [](const cv::Mat& shot) {
+    return count_color(shot, 40, 110, 200) + count_color(shot, 60, 135, 230);
+  };
+  const double text = count_bright(usual), button = start_button(usual);
+  EXPECT_GT(count_bright(from_config), 1.8 * text);
+  EXPECT_LT(count_bright(from_config), 2.7 * text);
+  EXPECT_GT(count_bright(twice), 3.2 * text);
+  EXPECT_GT(start_button(twice), 3.2 * button);
+  EXPECT_EQ(recorded_config(dir / "usual")["text_scale"], 1.0);
+  EXPECT_EQ(recorded_config(dir / "config")["text_scale"], 1.5);
+  EXPECT_EQ(recorded_config(dir / "twice")["text_scale"], 2.0);
+}
+
 TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
@@ -990,7 +1030,8 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
         std::string("study --after-frames 0"), std::string("study --device udp --udp-port 0"),
         std::string("study --task lander --device udp --udp-port 70000"),
         std::string("study --device udp --udp-from lab-pc"),
-        std::string("study --udp-state-to 127.0.0.1"),
+        std::string("study --udp-state-to 127.0.0.1"), std::string("study --text-scale 4"),
+        std::string("study --text-scale 0.2"),
         std::string("replay ") + (dir / "missing.sqlite").string()}) {
     const auto r = run_mimi(args, "DISPLAY= ");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
