@@ -1,5 +1,6 @@
 #include "app/episode_replay.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "app/cli_util.h"
@@ -18,7 +19,15 @@ ReplayIndex load_replay_index(const std::string& path) {
   for (const BlockRecord& b : recorder.blocks())
     for (EpisodeRecord& e : recorder.episodes(b.id, false))
       index.items.push_back({++number, b, std::move(e)});
+  index.notes = notes_of(recorder);
   return index;
+}
+
+int episode_of_note(const SessionNote& note, int episodes) {
+  const nlohmann::json& done =
+      note.where.contains("episodes_done") ? note.where["episodes_done"] : nlohmann::json();
+  const int before = done.is_number_integer() ? done.get<int>() : episodes;
+  return std::clamp(before + 1, 1, std::max(1, episodes));
 }
 
 ReplayFrames replay_episode(const std::string& task_name, const EpisodeRecord& e) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/recorder.h"
+#include "engine/session_notes.h"
 #include "envs/scene.h"
 
 namespace mimi {
@@ -24,7 +25,11 @@ struct ReplayIndex {
   SessionRecord session;
   double step_period_ms = 75;
   std::vector<ReplayItem> items;
+  std::vector<SessionNote> notes;  // the experimenter's, in the order written
 };
+// The number of the episode a note was written during (or, between episodes, just before): the
+// one after those recorded before it, the last one for a note written after the session.
+int episode_of_note(const SessionNote& note, int episodes);
 ReplayIndex load_replay_index(const std::string& path);
 
 // Frame t < length shows the state before step t with that step's command and action; the last

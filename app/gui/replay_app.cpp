@@ -52,6 +52,23 @@ void draw_vector_bars(const char* label, const Eigen::VectorXd& v, ImU32 color) 
   }
 }
 
+// The experimenter's notes under the episodes; clicking one shows the episode it was written in.
+void draw_note_list(ReplayState& s, const Recorder& recorder) {
+  if (s.index.notes.empty()) return;
+  ImGui::Separator();
+  ImGui::TextUnformatted("Notes");
+  const int episodes = static_cast<int>(s.index.items.size());
+  for (std::size_t i = 0; i < s.index.notes.size(); ++i) {
+    const SessionNote& note = s.index.notes[i];
+    const int episode = episode_of_note(note, episodes);
+    const bool after = note.where.value("stage", "") == "after";
+    const std::string label = (after ? std::string("after") : "#" + std::to_string(episode)) +
+                              "  " + note.text + "###note" + std::to_string(i);
+    if (ImGui::Selectable(label.c_str(), false)) load_episode(s, recorder, episode - 1);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s  %s", note.time.c_str(), note.text.c_str());
+  }
+}
+
 void draw_episode_list(ReplayState& s, const Recorder& recorder) {
   ImGui::BeginChild("##episodes", ImVec2(360, 0), true);
   int shown_block = -1;
@@ -85,6 +102,7 @@ void draw_episode_list(ReplayState& s, const Recorder& recorder) {
       load_episode(s, recorder, static_cast<int>(i));
   }
   if (open) ImGui::TreePop();
+  draw_note_list(s, recorder);
   ImGui::EndChild();
 }
 

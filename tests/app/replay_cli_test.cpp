@@ -47,6 +47,25 @@ TEST(EpisodeReplay, EpisodeListsAreParsedOrRefused) {
     EXPECT_THROW(parse_episode_list(bad, 10), UsageError) << bad;
 }
 
+TEST(EpisodeReplay, NotesPointAtTheEpisodeTheyWereWrittenIn) {
+  const auto dir = scratch_dir("replay_notes");
+  const std::string rec = short_recording(dir);
+  ASSERT_EQ(run_mimi("note " + rec + " 'debrief'").status, 0);
+  {
+    Recorder r = Recorder::open(rec);
+    r.add_event(kNoteEvent, note_detail({utc_now(), "sneezed", {{"episodes_done", 2}}}));
+  }
+  const ReplayIndex index = load_replay_index(rec);
+  ASSERT_EQ(index.notes.size(), 2u);
+  EXPECT_EQ(index.notes[0].text, "debrief");
+  const int n = static_cast<int>(index.items.size());
+  EXPECT_EQ(episode_of_note(index.notes[0], n), n);  // after the session: the last episode
+  EXPECT_EQ(episode_of_note(index.notes[1], n), 3);  // during the third
+  EXPECT_EQ(episode_of_note({"", "x", {{"episodes_done", 0}}}, n), 1);
+  EXPECT_EQ(episode_of_note({"", "x", {{"episodes_done", 99}}}, n), n);
+  EXPECT_EQ(episode_of_note({"", "x", nlohmann::json::object()}, n), n);
+}
+
 TEST(ReplayCli, ExportsTheChosenEpisodesAsAVideo) {
   const auto dir = scratch_dir("replay_video");
   const std::string recording = short_recording(dir);
