@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -125,22 +126,26 @@ bool calibrate_and_start(const BackgroundStudy& app, std::chrono::milliseconds c
   return app.xdotool("key space") == 0;
 }
 
-// The recording in data that has `episodes` committed episodes, waiting up to 10 s for them; empty
-// if none.
-std::string wait_for_committed_episode(const std::filesystem::path& data, int episodes = 1) {
+// The recording in data for which ready(recording) holds, waiting up to 10 s for it; empty if none.
+std::string wait_for_recording(const std::filesystem::path& data,
+                               const std::function<bool(const Recorder&)>& ready) {
   for (int i = 0; i < 100; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     std::error_code ec;
     for (const auto& f : std::filesystem::directory_iterator(data, ec))
       if (f.path().extension() == ".sqlite") {
         try {
-          if (Recorder::open(f.path().string()).episode_count() >= episodes)
-            return f.path().string();
+          if (ready(Recorder::open(f.path().string()))) return f.path().string();
         } catch (const std::exception&) {
         }
       }
   }
   return "";
+}
+
+// The recording in data that has `episodes` committed episodes; empty if none within 10 s.
+std::string wait_for_committed_episode(const std::filesystem::path& data, int episodes = 1) {
+  return wait_for_recording(data, [&](const Recorder& r) { return r.episode_count() >= episodes; });
 }
 
 // Pixels of img within tolerance of an RGB colour.
@@ -694,20 +699,9 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
   EXPECT_NEAR(last.command[1], expected.y(), 1e-6) << to_pointer.transpose();
 }
 
-// The recording in data with at least n notes, waiting up to 10 s for them; empty if none.
+// The recording in data with at least n notes; empty if none within 10 s.
 std::string wait_for_notes(const std::filesystem::path& data, std::size_t n) {
-  for (int i = 0; i < 100; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    std::error_code ec;
-    for (const auto& f : std::filesystem::directory_iterator(data, ec))
-      if (f.path().extension() == ".sqlite") {
-        try {
-          if (notes_of(Recorder::open(f.path().string())).size() >= n) return f.path().string();
-        } catch (const std::exception&) {
-        }
-      }
-  }
-  return "";
+  return wait_for_recording(data, [&](const Recorder& r) { return notes_of(r).size() >= n; });
 }
 
 // The experimenter types notes into the dashboard over the participant's instructions: each is in
