@@ -1,5 +1,6 @@
 // mimi export: a recording's tables as CSV files (session, blocks, episodes, steps,
-// questionnaire) for pandas, R or a spreadsheet. README.md ("mimi export") documents the columns.
+// questionnaire, events, notes) for pandas, R or a spreadsheet. README.md ("mimi export") documents
+// the columns.
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -22,7 +23,8 @@ struct ExportOptions {
 };
 
 constexpr const char* kTableFiles[] = {"session.csv", "blocks.csv",        "episodes.csv",
-                                       "steps.csv",   "questionnaire.csv", "events.csv"};
+                                       "steps.csv",   "questionnaire.csv", "events.csv",
+                                       "notes.csv"};
 
 // Refuses before anything is written, so a refusal leaves DIR as it was.
 void check_destination(const std::filesystem::path& dir, bool force) {
@@ -65,7 +67,7 @@ Subcommand add_export_command(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* sub = app.add_subcommand("export",
                                      "Write a recording's tables as CSV files: session, blocks, "
-                                     "episodes, steps, questionnaire, events");
+                                     "episodes, steps, questionnaire, events, notes");
   sub->add_option("recording", o->recording, "Recording (.sqlite)")->required();
   sub->add_option("--out", o->out, "Folder for the CSV files (created if missing)")->required();
   sub->add_flag("--force", o->force, "Replace tables already in the folder");

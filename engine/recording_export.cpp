@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "engine/questionnaire.h"
+#include "engine/session_notes.h"
 
 namespace mimi {
 
@@ -255,6 +256,21 @@ CsvTable events_table(const std::vector<EventRecord>& events) {
   for (const EventRecord& e : events) t.add({e.time, e.kind, e.detail});
   return t.done();
 }
+// The experimenter's notes, one a row, where the session was spelled out in columns: stage (or
+// "after" the session), block (from 1) and episodes_done (recorded before the note), paused 0/1.
+CsvTable notes_table(const std::vector<SessionNote>& notes) {
+  Table t("notes.csv");
+  t.header({"time", "text", "stage", "block", "episodes_done", "paused"});
+  const auto cell = [](const nlohmann::json& where, const char* key) {
+    if (!where.contains(key)) return std::string();
+    const nlohmann::json& v = where[key];
+    return v.is_string() ? v.get<std::string>() : v.dump();
+  };
+  for (const SessionNote& n : notes)
+    t.add({n.time, n.text, cell(n.where, "stage"), cell(n.where, "block"),
+           cell(n.where, "episodes_done"), n.where.value("paused", false) ? "1" : "0"});
+  return t.done();
+}
 }  // namespace
 
 std::string csv_number(double v) {
@@ -297,6 +313,7 @@ std::vector<CsvTable> export_tables(const Recorder& recorder) {
   out.push_back(steps_table(data));
   out.push_back(questionnaire_table(recorder.questionnaires()));
   out.push_back(events_table(recorder.event_records()));
+  out.push_back(notes_table(notes_of(recorder)));
   return out;
 }
 

@@ -1,8 +1,8 @@
-// A recording as plain CSV tables (session, blocks, episodes, steps, questionnaire, events) that
-// pandas, R and spreadsheets read as they are: a header line, comma-separated, RFC 4180 quoting,
-// numbers that read back to the same doubles, empty cells for missing values, 0/1 for booleans, and
-// vectors flattened into numbered columns (state_0, state_1, ...). README.md ("mimi export")
-// documents every column.
+// A recording as plain CSV tables (session, blocks, episodes, steps, questionnaire, events, notes)
+// that pandas, R and spreadsheets read as they are: a header line, comma-separated, RFC 4180
+// quoting, numbers that read back to the same doubles, empty cells for missing values, 0/1 for
+// booleans, and vectors flattened into numbered columns (state_0, state_1, ...). README.md
+// ("mimi export") documents every column.
 #pragma once
 
 #include <string>
@@ -18,7 +18,7 @@ struct CsvTable {
   long rows = 0;     // data rows
 };
 
-// The six tables, in the order session, blocks, episodes, steps, questionnaire, events.
+// The seven tables, in the order session, blocks, episodes, steps, questionnaire, events, notes.
 std::vector<CsvTable> export_tables(const Recorder& recorder);
 
 // One CSV line (with its newline), cells quoted where they hold a comma, a quote or a line break.

@@ -60,6 +60,12 @@ void NoteWriter::add(SessionNote note) {
   note.text = checked_note_text(note.text);
   {
     std::lock_guard lock(mutex_);
+    // The notes that could not be written (a full disk, say) are tried again first, in order.
+    for (std::size_t i = 0; i < entries_.size(); ++i)
+      if (entries_[i].state == State::kFailed) {
+        entries_[i].state = State::kPending;
+        queue_.push_back(i);
+      }
     entries_.push_back({std::move(note), State::kPending, ""});
     queue_.push_back(entries_.size() - 1);
   }

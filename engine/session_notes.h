@@ -57,7 +57,8 @@ class NoteWriter {
   NoteWriter(const NoteWriter&) = delete;
   NoteWriter& operator=(const NoteWriter&) = delete;
 
-  // Queues the note and returns at once; text as checked_note_text wants it.
+  // Queues the note and returns at once; text as checked_note_text wants it. The notes that
+  // could not be written are queued again before it.
   void add(SessionNote note);
   // Every note, in the order written, with its state now.
   std::vector<Entry> entries() const;

@@ -61,7 +61,9 @@ struct RunningSession {
        stream_interleaving_reported = false;
   std::unique_ptr<SessionLink> link;
   std::unique_ptr<StudySession> session;
-  std::unique_ptr<NoteWriter> notes;  // the dashboard's; after session: it is written out first
+  // The dashboard's notes; declared after session, so destroyed first: what is still queued is
+  // written while the session holds the recording.
+  std::unique_ptr<NoteWriter> notes;
   std::thread runner;
   bool paused = false;
   int frames_posted = 0;  // frame intervals already summarised into events

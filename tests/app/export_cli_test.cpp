@@ -20,8 +20,8 @@ using testing::CsvTable;
 using testing::read_csv;
 using testing::run_mimi;
 
-constexpr const char* kTables[] = {"session.csv", "blocks.csv",        "episodes.csv",
-                                   "steps.csv",   "questionnaire.csv", "events.csv"};
+constexpr const char* kTables[] = {"session.csv",       "blocks.csv", "episodes.csv", "steps.csv",
+                                   "questionnaire.csv", "events.csv", "notes.csv"};
 
 // The cell as the double it was written from; an empty cell is a missing value.
 std::optional<double> number(const std::string& cell) {

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <limits>
 
+#include "engine/session_notes.h"
 #include "support/csv_table.h"
 #include "support/run_mimi.h"
 
@@ -44,9 +45,15 @@ TEST(RecordingExport, AwkwardValuesSurviveTheTables) {
   r.add_questionnaire({"B", {1, 7, 4, 2}, text, {}});  // no questions given: the English ones
   r.add_event("pause", "");
   r.add_event("stream_ignored", R"({"problem":"'left, right' is not 2 numbers"})");
+  const SessionNote during{
+      "2026-12-16T08:20:15.193Z",
+      "asked, \"faster?\"",
+      {{"stage", "episode"}, {"block", 4}, {"episodes_done", 31}, {"paused", true}}},
+      after{"2026-12-16T09:00:00.000Z", "debrief", {{"stage", "after"}}};
+  for (const SessionNote& n : {during, after}) r.add_event(kNoteEvent, note_detail(n), n.time);
 
   const std::vector<CsvTable> tables = export_tables(r);
-  ASSERT_EQ(tables.size(), 6u);
+  ASSERT_EQ(tables.size(), 7u);
   EXPECT_EQ(tables[0].file, "session.csv");
   const testing::CsvTable session = testing::parse_csv(tables[0].text);
   ASSERT_EQ(session.rows.size(), 1u);
@@ -70,13 +77,28 @@ TEST(RecordingExport, AwkwardValuesSurviveTheTables) {
 
   EXPECT_EQ(tables[5].file, "events.csv");
   const testing::CsvTable events = testing::parse_csv(tables[5].text);
-  ASSERT_EQ(events.rows.size(), 2u);
+  ASSERT_EQ(events.rows.size(), 4u);
   EXPECT_EQ(events.header, (std::vector<std::string>{"time", "kind", "detail"}));
   EXPECT_EQ(events.at(0, "kind"), "pause");
   EXPECT_EQ(events.at(0, "detail"), "");
   EXPECT_EQ(events.at(1, "detail"), R"({"problem":"'left, right' is not 2 numbers"})");
   EXPECT_EQ(events.at(1, "time"), r.event_records()[1].time);
   EXPECT_EQ(events.at(1, "time").back(), 'Z');
+
+  EXPECT_EQ(tables[6].file, "notes.csv");
+  const testing::CsvTable notes = testing::parse_csv(tables[6].text);
+  EXPECT_EQ(notes.header, (std::vector<std::string>{"time", "text", "stage", "block",
+                                                    "episodes_done", "paused"}));
+  ASSERT_EQ(notes.rows.size(), 2u);
+  EXPECT_EQ(notes.at(0, "time"), "2026-12-16T08:20:15.193Z");
+  EXPECT_EQ(notes.at(0, "text"), "asked, \"faster?\"");
+  EXPECT_EQ(notes.at(0, "stage"), "episode");
+  EXPECT_EQ(notes.at(0, "block"), "4");
+  EXPECT_EQ(notes.at(0, "episodes_done"), "31");
+  EXPECT_EQ(notes.at(0, "paused"), "1");
+  EXPECT_EQ(notes.at(1, "stage"), "after");
+  EXPECT_EQ(notes.at(1, "block"), "");
+  EXPECT_EQ(notes.at(1, "paused"), "0");
 }
 
 // A webcam's reading (here two fields of it) becomes columns of steps.csv; a step without one

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "support/run_mimi.h"
+#include "support/small_disk.h"
 
 namespace mimi {
 namespace {
@@ -86,6 +88,49 @@ TEST(NoteWriter, ANoteThatCannotBeWrittenIsKeptAndSaysWhy) {
   EXPECT_EQ(entries[0].state, NoteWriter::State::kFailed);
   EXPECT_NE(entries[0].error.find("does not exist"), std::string::npos) << entries[0].error;
   EXPECT_EQ(entries[0].note.text, "kept on the dashboard");
+}
+
+// A full disk: the note stays listed, failed with why, and is written with the next note once
+// there is room again.
+TEST(NoteWriter, ANoteThatFoundTheDiskFullIsWrittenWithTheNextOne) {
+  const auto dir = testing::small_disk_scratch_dir("notes_full_disk");
+  const testing::SmallDisk disk(dir / "small", "400k");
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a small tmpfs here (needs root)";
+  const std::string path = (disk.dir / "r.sqlite").string();
+  {
+    SessionRecord s;
+    s.task = "cursor";
+    s.config = {{"task", "cursor"}};
+    s.phase_order = "AB";
+    s.source = {{"kind", "sim"}};
+    Recorder::create(path, s);
+  }
+  NoteWriter writer(path, {});
+  writer.add(note("written while there is room", 1));
+  writer.flush();
+  const auto filler = disk.dir / "filler";
+  {
+    std::ofstream out(filler, std::ios::binary);
+    const std::string block(4096, 'x');
+    for (int i = 0; i < 200 && out; ++i) out.write(block.data(), block.size()), out.flush();
+  }
+  writer.add(note("the disk is full " + std::string(3000, '.'), 2));
+  writer.flush();
+  std::vector<NoteWriter::Entry> entries = writer.entries();
+  ASSERT_EQ(entries.size(), 2u);
+  EXPECT_EQ(entries[0].state, NoteWriter::State::kWritten);
+  EXPECT_EQ(entries[1].state, NoteWriter::State::kFailed);
+  EXPECT_FALSE(entries[1].error.empty());
+
+  std::filesystem::remove(filler);
+  writer.add(note("room again", 3));
+  writer.flush();
+  entries = writer.entries();
+  for (const NoteWriter::Entry& e : entries) EXPECT_EQ(e.state, NoteWriter::State::kWritten);
+  const std::vector<SessionNote> recorded = notes_of(Recorder::open(path));
+  ASSERT_EQ(recorded.size(), 3u);
+  EXPECT_EQ(recorded[1].where["block"], 2);  // in the order written
+  EXPECT_EQ(recorded[2].text, "room again");
 }
 
 // The runner commits episodes on its own connection while the notes are written: both get in.

@@ -716,8 +716,12 @@ TEST(StudyGui, NotesTypedOnTheDashboardAreRecordedAtOnceAndTheirKeysAreTheNotes)
   BackgroundStudy app(display, dir,
                       "--start --device mouse --dashboard --config " + write_short_config(dir) +
                           " --data-dir " + data.string());
-  // The note field, under Pause and Abort at the top of the dashboard (1280x800 window).
-  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 900 121 click 1")) << app.output();
+  // The note field, under Pause and Abort at the top of the dashboard (1280x800 window), clicked
+  // once the app draws at its pace: ImGui shows a new window from its second frame, and the first
+  // frames take a quarter of a second each under ASan, so a click at once can find no field.
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 900 121")) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(app.xdotool("click 1"), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   // Enter held for a while: ImGui 1.86 misses a key pressed and released within one frame.
   const std::string enter = "keydown Return sleep 0.15 keyup Return";
