@@ -47,11 +47,7 @@ int run_note(const NoteOptions& o) {
       throw UsageError("recording " + o.recording +
                        " is in use by a running session: write the note on its dashboard");
     }
-    added = SessionNote{utc_now(),
-                        text,
-                        {{"stage", "after"},
-                         {"status", recorder.session().status},
-                         {"episodes_done", recorder.episode_count()}}};
+    added = SessionNote{utc_now(), text, note_where_after(recorder)};
     recorder.add_event(kNoteEvent, note_detail(*added), added->time);
   }
   const std::vector<SessionNote> notes = notes_of(Recorder::open(o.recording));

@@ -24,8 +24,7 @@ ReplayIndex load_replay_index(const std::string& path) {
 }
 
 int episode_of_note(const SessionNote& note, int episodes) {
-  const nlohmann::json& done =
-      note.where.contains("episodes_done") ? note.where["episodes_done"] : nlohmann::json();
+  const nlohmann::json done = note.where.value("episodes_done", nlohmann::json());
   const int before = done.is_number_integer() ? done.get<int>() : episodes;
   return std::clamp(before + 1, 1, std::max(1, episodes));
 }

@@ -20,6 +20,19 @@ std::string checked_note_text(const std::string& text) {
   return trimmed;
 }
 
+nlohmann::json note_where(const SessionProgress& p, bool paused) {
+  nlohmann::json where = {
+      {"stage", stage_name(p.stage)}, {"block", p.block + 1}, {"episodes_done", p.episodes_done}};
+  if (paused) where["paused"] = true;
+  return where;
+}
+
+nlohmann::json note_where_after(const Recorder& recorder) {
+  return {{"stage", "after"},
+          {"status", recorder.session().status},
+          {"episodes_done", recorder.episode_count()}};
+}
+
 std::string note_detail(const SessionNote& note) {
   return nlohmann::json({{"text", note.text}, {"where", note.where}}).dump();
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/recorder.h"
+#include "engine/study_session.h"
 
 namespace mimi {
 
@@ -22,11 +23,17 @@ inline constexpr const char* kNoteEvent = "note";
 struct SessionNote {
   std::string time;  // ISO 8601 UTC (utc_now()), when it was written
   std::string text;
-  // Where the session was: {"stage", "block", "episodes_done"} while it runs (block numbered from
-  // 1 as the recording numbers them, episodes_done the episodes recorded before the note), or
-  // {"stage": "after"} for a note added once it had ended.
+  // Where the session was (note_where): {"stage", "block", "episodes_done", "paused" if so} while
+  // it runs (block numbered from 1 as the recording numbers them, episodes_done the episodes
+  // recorded before the note), or {"stage": "after", "status", "episodes_done"} for a note added
+  // once it had ended (note_where_after).
   nlohmann::json where = nlohmann::json::object();
 };
+
+// Where the session is, for a note written now: while it runs (paused or not), and once it has
+// ended (with the recording's status and its episodes).
+nlohmann::json note_where(const SessionProgress& progress, bool paused);
+nlohmann::json note_where_after(const Recorder& recorder);
 
 // The text with the white space at its ends removed. Throws std::invalid_argument when nothing is
 // left or the text is not UTF-8 (a note must be readable wherever the recording goes).

@@ -76,7 +76,7 @@ void draw_note_field(Dashboard& d, NoteWriter& notes, const LiveView& view, bool
   ImGui::SameLine();
   if (!ImGui::Button("Add", ImVec2(60, 0)) && !entered) return;
   try {
-    notes.add({utc_now(), d.note.data(), note_place(view.progress, paused)});
+    notes.add({utc_now(), d.note.data(), note_where(view.progress, paused)});
     d.note.fill('\0');
   } catch (const std::invalid_argument&) {  // nothing but spaces: nothing to add
   }
@@ -138,13 +138,6 @@ void watch_session(Dashboard& d, const std::string& recording, const std::string
         "about {:.1f} MB",
         d.disk.free_mb, d.disk.remaining_mb);
   d.disk_low_logged = d.disk.low();
-}
-
-nlohmann::json note_place(const SessionProgress& p, bool paused) {
-  nlohmann::json where = {
-      {"stage", stage_name(p.stage)}, {"block", p.block + 1}, {"episodes_done", p.episodes_done}};
-  if (paused) where["paused"] = true;
-  return where;
 }
 
 void update_posterior_curve(Dashboard& d) {

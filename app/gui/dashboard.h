@@ -57,10 +57,6 @@ DashboardAction draw_dashboard(Dashboard& dash, const SessionLink& link, const L
                                const FrameStats& frames, const std::string& recording, bool paused,
                                double now, NoteWriter& notes,
                                const std::function<void()>& device_panel = {});
-
-// Where the session is, for a note written now: {"stage", "block", "episodes_done"}, and
-// "paused" while it is.
-nlohmann::json note_place(const SessionProgress& progress, bool paused);
 // The dashboard's own window before a session starts (the setup screen is on the main window).
 void draw_dashboard_before_session();
 
