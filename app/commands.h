@@ -42,6 +42,7 @@ Subcommand add_hands_command(CLI::App& app);
 Subcommand add_send_command(CLI::App& app);
 Subcommand add_texts_command(CLI::App& app);
 Subcommand add_note_command(CLI::App& app);
+Subcommand add_sessions_command(CLI::App& app);
 
 // Benchmarks behind `mimi bench WHAT`; each returns its JSON report.
 nlohmann::json bench_envs();

@@ -19,11 +19,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", MIMI_VERSION);
   app.require_subcommand(1, 1);
   std::vector<mimi::Subcommand> subcommands = {
-      mimi::add_pilot_command(app),  mimi::add_render_command(app),  mimi::add_bench_command(app),
-      mimi::add_score_command(app),  mimi::add_propose_command(app), mimi::add_sim_command(app),
-      mimi::add_study_command(app),  mimi::add_replay_command(app),  mimi::add_eval_command(app),
-      mimi::add_export_command(app), mimi::add_hands_command(app),   mimi::add_send_command(app),
-      mimi::add_texts_command(app),  mimi::add_note_command(app),
+      mimi::add_pilot_command(app),    mimi::add_render_command(app),
+      mimi::add_bench_command(app),    mimi::add_score_command(app),
+      mimi::add_propose_command(app),  mimi::add_sim_command(app),
+      mimi::add_study_command(app),    mimi::add_replay_command(app),
+      mimi::add_eval_command(app),     mimi::add_export_command(app),
+      mimi::add_hands_command(app),    mimi::add_send_command(app),
+      mimi::add_texts_command(app),    mimi::add_note_command(app),
+      mimi::add_sessions_command(app),
   };
 
   // CLI11 reports a mistyped subcommand as a missing one; name it instead.

@@ -12,6 +12,7 @@ add_library(engine STATIC
   session_notes.cpp
   stats.cpp
   study_config.cpp
+  study_folder.cpp
   study_session.cpp
   task.cpp
   udp_address.cpp

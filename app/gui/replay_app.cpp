@@ -1,5 +1,7 @@
 #include "app/gui/replay_app.h"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -62,8 +64,8 @@ void draw_note_list(ReplayState& s, const Recorder& recorder) {
     const SessionNote& note = s.index.notes[i];
     const int episode = episode_of_note(note, episodes);
     const bool after = note.where.value("stage", "") == "after";
-    const std::string label = (after ? std::string("after") : "#" + std::to_string(episode)) +
-                              "  " + note.text + "###note" + std::to_string(i);
+    const std::string label =
+        fmt::format("{}  {}###note{}", after ? "after" : fmt::format("#{}", episode), note.text, i);
     if (ImGui::Selectable(label.c_str(), false)) load_episode(s, recorder, episode - 1);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s  %s", note.time.c_str(), note.text.c_str());
   }

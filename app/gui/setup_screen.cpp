@@ -7,10 +7,9 @@
 #include <cstring>
 #include <filesystem>
 #include <iterator>
+#include <map>
 
 #include "app/session_files.h"
-#include "engine/recorder.h"
-#include "engine/recording_lock.h"
 #include "engine/udp_address.h"
 
 namespace mimi {
@@ -33,40 +32,61 @@ void label(const char* text) {
   ImGui::SameLine(220);
   ImGui::SetNextItemWidth(-1);
 }
+
+// "finished, 360 of 360 episodes, started 2026-12-16T10:03:00Z"
+std::string session_text(const FolderSession& s) {
+  std::string out = s.state + ", " + std::to_string(s.episodes);
+  if (s.episodes_planned > 0) out += " of " + std::to_string(s.episodes_planned);
+  return out + " episodes, started " + s.started_at;
+}
+
+// The participant's earlier sessions of the task: a warning, and the box that lets a new one start.
+// Returns whether a new session may start.
+bool earlier_sessions_of_participant(SetupForm& form) {
+  const std::vector<FolderSession> earlier = sessions_of(form.folder, form.task, form.participant);
+  const std::string key =
+      text_of(form.data_dir) + "|" + form.task + "|" + std::to_string(form.participant);
+  if (form.run_again_for != key) form.run_again = false, form.run_again_for = key;
+  if (earlier.empty()) return true;
+  ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
+  ImGui::PushTextWrapPos(0);
+  ImGui::Text(
+      "Participant %d already has %s of this task in the data folder (the newest: %s).%s",
+      form.participant,
+      earlier.size() == 1 ? "a session" : fmt::format("{} sessions", earlier.size()).c_str(),
+      session_text(earlier.front()).c_str(),
+      earlier.front().unfinished() && earlier.front().state != "running"
+          ? " To continue it, use Resume below."
+          : "");
+  ImGui::PopTextWrapPos();
+  ImGui::PopStyleColor();
+  const std::string box =
+      fmt::format("Record a new session for participant {} all the same", form.participant);
+  ImGui::Checkbox(box.c_str(), &form.run_again);
+  return form.run_again;
+}
+
+// The folder's sessions of the task at a glance: how the finished ones balance the orders.
+void folder_summary(const SetupForm& form) {
+  int of_task = 0;
+  for (const FolderSession& s : form.folder.sessions) of_task += s.task == form.task;
+  const std::map<std::string, int> orders = finished_orders(form.folder, form.task);
+  ImGui::TextColored(ImColor(gui_colors::kMuted),
+                     "This folder: %d %s session%s, %d finished (AB %d, BA %d).", of_task,
+                     form.task.c_str(), of_task == 1 ? "" : "s", orders.at("AB") + orders.at("BA"),
+                     orders.at("AB"), orders.at("BA"));
+  ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
+  ImGui::PushTextWrapPos(0);
+  for (const UnreadableRecording& u : form.folder.unreadable)
+    ImGui::Text("Not a readable recording: %s", u.error.c_str());
+  ImGui::PopTextWrapPos();
+  ImGui::PopStyleColor();
+}
 }  // namespace
 
 std::vector<std::string> devices_for(const std::string& task) {
   if (task == "lander") return {"webcam", "keyboard", "udp", "sim"};
   return {"mouse", "udp", "sim"};
-}
-
-std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir) {
-  std::vector<UnfinishedSession> out;
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) return out;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    if (entry.path().extension() != ".sqlite") continue;
-    try {
-      Recorder r = Recorder::open(entry.path().string());
-      const SessionRecord s = r.session();
-      if (s.status == "finished") continue;
-      UnfinishedSession u{entry.path().string(),
-                          s.task,
-                          s.phase_order,
-                          s.status,
-                          s.started_at,
-                          s.source.value("device", s.source.value("profile", std::string("?"))),
-                          s.participant,
-                          r.episode_count(),
-                          recording_in_use(entry.path().string())};
-      out.push_back(std::move(u));
-    } catch (const std::exception&) {
-      // Not a recording, or a damaged one: not offered for resuming.
-    }
-  }
-  std::sort(out.begin(), out.end(),
-            [](const auto& a, const auto& b) { return a.started_at > b.started_at; });
-  return out;
 }
 
 StudyConfig form_file_config(const SetupForm& form) {
@@ -91,7 +111,7 @@ std::string form_order(const SetupForm& form, const StudyConfig& config) {
 SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   SetupChoice choice;
   if (now - form.scanned_at > 2.0) {  // the folder may change under us (another session ended)
-    form.unfinished = find_unfinished_sessions(text_of(form.data_dir));
+    form.folder = scan_study_folder(text_of(form.data_dir), &form.folder);
     form.space_warning = low_space_warning(text_of(form.data_dir), form.task,
                                            form.device == "webcam" && form.save_camera_video);
     form.scanned_at = now;
@@ -99,7 +119,10 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(viewport->Pos);
   ImGui::SetNextWindowSize(viewport->Size);
-  ImGui::Begin("##setup", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+  // It scrolls: a folder's warnings and unfinished sessions can take more than a small window.
+  ImGui::Begin("##setup", nullptr,
+               ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
+                   ImGuiWindowFlags_NoCollapse);
   const float width = std::min(980.0f, viewport->Size.x - 60);
   ImGui::SetCursorPosX((viewport->Size.x - width) / 2);
   ImGui::BeginGroup();
@@ -115,13 +138,22 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   ImGui::PopStyleColor();
   ImGui::Dummy(ImVec2(0, 8));
   const bool choose_display = form.displays.size() > 1;
+  const bool seen_before = !sessions_of(form.folder, form.task, form.participant).empty();
   ImGui::BeginChild("##fields",
                     ImVec2(width, (form.device == "webcam" || form.device == "udp" ? 450 : 370) +
-                                      (choose_display ? 40 : 0)),
+                                      (choose_display ? 40 : 0) + (seen_before ? 95 : 0)),
                     true);
   ImGui::PushItemWidth(-1);
   label("Participant ID");
+  const int next_free = next_free_participant(form.folder, form.task);
+  if (next_free > 0) ImGui::SetNextItemWidth(200);
   ImGui::InputInt("##participant", &form.participant);
+  if (next_free > 0) {
+    ImGui::SameLine();
+    if (ImGui::Button(fmt::format("Next unused: {}", next_free).c_str()))
+      form.participant = next_free;
+  }
+  const bool may_start_participant = earlier_sessions_of_participant(form);
   label("Task");
   if (ImGui::BeginCombo("##task", form.task == "cursor" ? "Cursor (2-D, rotation interface)"
                                                         : "Lunar Lander (linear interface)")) {
@@ -246,6 +278,9 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     problem = "The participant ID must be between 0 and 1000000.";
   if (problem.empty() && text_of(form.data_dir).empty())
     problem = "Choose a data folder for the recording.";
+  if (problem.empty() && !may_start_participant)
+    problem = "Participant " + std::to_string(form.participant) +
+              " has been recorded on this task before: tick the box under the ID, or change it.";
   if (problem.empty() && form.seed < -1) problem = "The seed must be -1 or a non-negative number.";
   if (problem.empty() && form.device == "webcam" && text_of(form.camera).empty())
     problem = "Name the camera: an index such as 0, or a video file.";
@@ -263,8 +298,9 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     ImGui::TextColored(ImColor(gui_colors::kWarn), "Disk nearly full: %s.",
                        form.space_warning.c_str());
   if (problem.empty() && form.message.empty())
-    ImGui::TextColored(ImColor(gui_colors::kGood), "Ready: %d practice episodes, then phases %s.",
-                       config.practice_episodes, form_order(form, config).c_str());
+    ImGui::TextColored(ImColor(gui_colors::kGood), "Ready: %d practice episode%s, then phases %s.",
+                       config.practice_episodes, config.practice_episodes == 1 ? "" : "s",
+                       form_order(form, config).c_str());
   ImGui::Dummy(ImVec2(0, 4));
   ImGui::PushFont(fonts.large);
   if (!problem.empty()) ImGui::BeginDisabled();
@@ -273,32 +309,36 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   ImGui::PopFont();
 
   ImGui::Dummy(ImVec2(0, 14));
+  folder_summary(form);
   ImGui::TextUnformatted("Unfinished sessions in the data folder");
-  if (form.unfinished.empty()) {
+  std::vector<const FolderSession*> unfinished;
+  for (const FolderSession& s : form.folder.sessions)
+    if (s.unfinished()) unfinished.push_back(&s);
+  if (unfinished.empty()) {
     ImGui::TextColored(ImColor(gui_colors::kMuted), "None.");
   } else if (ImGui::BeginTable("##unfinished", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg,
                                ImVec2(width, 0))) {
     for (const char* h : {"participant", "task", "device", "episodes", "started", ""})
       ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
-    for (const UnfinishedSession& u : form.unfinished) {
+    for (const FolderSession* u : unfinished) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      ImGui::Text("%d (%s)", u.participant, u.order.c_str());
+      ImGui::Text("%d (%s)", u->participant, u->order.c_str());
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(u.task.c_str());
+      ImGui::TextUnformatted(u->task.c_str());
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(u.source.c_str());
+      ImGui::TextUnformatted(u->device.c_str());
       ImGui::TableNextColumn();
-      ImGui::Text("%d", u.episodes);
+      ImGui::Text("%d", u->episodes);
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(u.started_at.c_str());
+      ImGui::TextUnformatted(u->started_at.c_str());
       ImGui::TableNextColumn();
-      ImGui::PushID(u.path.c_str());
-      if (u.in_use)
+      ImGui::PushID(u->path.c_str());
+      if (u->state == "running")
         ImGui::TextColored(ImColor(gui_colors::kMuted), "in use");
       else if (ImGui::SmallButton("Resume"))
-        choice.resume_path = u.path;
+        choice.resume_path = u->path;
       ImGui::PopID();
     }
     ImGui::EndTable();

@@ -1,6 +1,7 @@
 // The experimenter's setup screen: participant, task, input device, A/B order, data folder, seed,
 // the unfinished sessions of that folder to resume, and Start. Validation messages show in the
-// window; nothing starts until the choices make a valid session.
+// window; nothing starts until the choices make a valid session, and a participant ID that
+// already has a session of the task in the folder must be confirmed first.
 #pragma once
 
 #include <array>
@@ -10,17 +11,9 @@
 
 #include "app/gui/gui_window.h"
 #include "engine/study_config.h"
+#include "engine/study_folder.h"
 
 namespace mimi {
-
-// A recording in the data folder that has not finished (running when killed, or aborted).
-struct UnfinishedSession {
-  std::string path, task, order, status, started_at, source;
-  int participant = 0, episodes = 0;
-  bool in_use = false;  // another session is writing it now: not offered for resuming
-};
-// The unfinished recordings of dir, newest first; files that are not recordings are skipped.
-std::vector<UnfinishedSession> find_unfinished_sessions(const std::string& dir);
 
 struct SetupForm {
   int participant = 0;
@@ -41,9 +34,13 @@ struct SetupForm {
   int display = 0;                    // the participant's window is on this display...
   std::vector<std::string> displays;  // ...one of these (display_names); chosen only from two
   std::string message;                // the last validation error
-  std::vector<UnfinishedSession> unfinished;
-  std::string space_warning;  // the data folder's disk is nearly full (low_space_warning)
-  double scanned_at = -1e9;   // when unfinished and space_warning were last refreshed (seconds)
+  StudyFolder folder;                 // the data folder's recordings
+  std::string space_warning;          // the data folder's disk is nearly full (low_space_warning)
+  double scanned_at = -1e9;           // when folder and space_warning were last refreshed (seconds)
+  // The experimenter confirmed a new session for a participant who already has one; it holds for
+  // that folder, task and participant only (run_again_for), so changing any asks again.
+  bool run_again = false;
+  std::string run_again_for;
 };
 
 // A text field's contents: up to its first NUL.

@@ -23,6 +23,7 @@
 #include "app/gui/webcam_input.h"
 #include "app/session_files.h"
 #include "engine/session_notes.h"
+#include "engine/study_folder.h"
 #include "engine/study_session.h"
 #include "engine/udp_command_stream.h"
 #include "engine/udp_state_stream.h"
@@ -189,9 +190,18 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
                                               r->path);  // models and camera, or throws
     r->webcam->begin_calibration();
   }
+  const std::vector<FolderSession> earlier =
+      sessions_of(scan_study_folder(dir), form.task, form.participant);
   r->log = std::make_unique<SessionLog>(r->path);
   warn_if_disk_is_nearly_full(r->path, form.task,
                               form.device == "webcam" && form.save_camera_video);
+  // The setup screen asks before this; a session started from the command line is told.
+  if (!earlier.empty())
+    spdlog::warn(
+        "participant {} already has {} {} session(s) in {} (the newest {}: {}); this one "
+        "is recorded beside them",
+        form.participant, earlier.size(), form.task, dir, earlier.front().state,
+        earlier.front().path);
   r->link = std::make_unique<SessionLink>(
       form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0, held_gate(o));
   r->session = StudySession::create(r->path, setup, *r->source);

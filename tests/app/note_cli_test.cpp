@@ -15,16 +15,9 @@ namespace mimi {
 namespace {
 
 using testing::CommandResult;
+using testing::expect_refused;
 using testing::run_mimi;
 using testing::scratch_dir;
-
-// One line on stderr naming the problem, status 2, nothing on stdout.
-void expect_refused(const CommandResult& r, const std::string& message) {
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
 
 TEST(NoteCli, AddsNotesAfterTheSessionAndListsThemAll) {
   const auto dir = scratch_dir("note_cli");

@@ -605,6 +605,65 @@ TEST(StudyGui, TheParticipantsWindowOpensOnTheDisplayAskedForAndTheDashboardOnTh
 
 // The setup screen's "Participant's display", chosen with the pointer, moves the participant's
 // window there and the dashboard's window to the other display.
+// A participant ID already recorded on the task is not used again by mistake: Start waits until
+// the experimenter ticks the box, and "Next unused" picks the ID after the folder's highest.
+TEST(StudyGui, TheSetupScreenAsksBeforeAParticipantIdIsUsedAgain) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_participant_again");
+  const auto data = dir / "data";
+  std::filesystem::create_directories(data);
+  const std::string config = write_short_config(dir);
+  const std::string earlier = (data / "p3_earlier.sqlite").string();
+  ASSERT_EQ(run_mimi("sim --config " + config + " --participant 3 --out " + earlier).status, 0);
+  const auto participant_is = [&](int p) {
+    return [p, &earlier](const Recorder& r) {
+      return r.path() != earlier && r.session().participant == p;
+    };
+  };
+  const std::string args = "--participant 3 --config " + config + " --data-dir " + data.string();
+  const auto click = [](BackgroundStudy& app, int x, int y) {
+    return app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 " + std::to_string(x) +
+                       " " + std::to_string(y) + " click 1");
+  };
+  {
+    BackgroundStudy app(display, dir, args);
+    // Start, under the warning and its box (1280x800 window), clicked once the app draws at its
+    // pace: ImGui's first frames take a quarter of a second each under ASan.
+    ASSERT_TRUE(app.wait_for_window("mousemove --window %1 260 667")) << app.output();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ASSERT_EQ(click(app, 260, 667), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    int recordings = 0;
+    for (const auto& f : std::filesystem::directory_iterator(data))
+      recordings += f.path().extension() == ".sqlite";
+    EXPECT_EQ(recordings, 1) << "Start began a second session of participant 3 unasked";
+    ASSERT_EQ(click(app, 655, 148), 0);  // "Next unused: 4"
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ASSERT_EQ(click(app, 260, 572), 0);  // Start, with no warning above it now
+    EXPECT_FALSE(wait_for_recording(data, participant_is(4)).empty()) << app.output();
+    EXPECT_TRUE(app.close());
+  }
+  {
+    BackgroundStudy app(display, dir, args);
+    ASSERT_TRUE(app.wait_for_window("mousemove --window %1 181 236")) << app.output();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ASSERT_EQ(click(app, 181, 236), 0);  // "Record a new session for participant 3 all the same"
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ASSERT_EQ(click(app, 260, 667), 0);
+    EXPECT_FALSE(wait_for_recording(data, participant_is(3)).empty()) << app.output();
+    EXPECT_TRUE(app.close());
+  }
+  // Started from the command line, no one is asked: the log says so.
+  const auto started = run_mimi("study --drive sim " + args + " --after-frames 2 --screenshot " +
+                                    (dir / "s.png").string(),
+                                display.env());
+  EXPECT_EQ(started.status, 0) << started.err;
+  EXPECT_NE(started.err.find("participant 3 already has 2 cursor session(s)"), std::string::npos)
+      << started.err;
+}
+
 TEST(StudyGui, TheSetupScreenMovesTheParticipantsWindowToTheDisplayChosen) {
   const auto dir = scratch_dir("gui_two_monitors_setup");
   const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
@@ -1004,10 +1063,11 @@ TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
   EXPECT_EQ(stopped["status"], "aborted");
   const std::string recording = stopped["recording"];
 
-  const auto unfinished = find_unfinished_sessions(data.string());
+  const auto unfinished = scan_study_folder(data.string()).sessions;
   ASSERT_EQ(unfinished.size(), 1u);
   EXPECT_EQ(unfinished[0].path, recording);
   EXPECT_EQ(unfinished[0].task, "cursor");
+  EXPECT_EQ(unfinished[0].state, "aborted");
   EXPECT_EQ(unfinished[0].episodes, stopped["episodes"].get<int>());
 
   const auto resumed =
@@ -1016,7 +1076,9 @@ TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
   const auto done = nlohmann::json::parse(resumed.out);
   EXPECT_EQ(done["status"], "finished");
   EXPECT_EQ(done["episodes"], 2 + 2 * 3 + 3 * 3);
-  EXPECT_TRUE(find_unfinished_sessions(data.string()).empty());
+  const auto after = scan_study_folder(data.string()).sessions;
+  ASSERT_EQ(after.size(), 1u);
+  EXPECT_FALSE(after[0].unfinished());
 }
 
 TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {

@@ -1,0 +1,75 @@
+// mimi sessions: a data folder's recordings, the orders' balance and the IDs used twice.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/run_mimi.h"
+#include "support/short_session.h"
+
+namespace mimi {
+namespace {
+
+using testing::CommandResult;
+using testing::expect_refused;
+using testing::run_mimi;
+using testing::scratch_dir;
+using testing::simulate_short_session;
+
+TEST(SessionsCli, ListsTheFolderAndTalliesItsTasks) {
+  const auto dir = scratch_dir("sessions_cli");
+  const std::string p0 = simulate_short_session(dir, "p0", 1, "--participant 0");
+  simulate_short_session(dir, "p1", 2, "--participant 1");
+  simulate_short_session(dir, "p1_again", 3, "--participant 1");
+  ASSERT_EQ(run_mimi("note " + p0 + " 'asked for a break'").status, 0);
+  std::ofstream(dir / "broken.sqlite") << "not a database";
+
+  const CommandResult r = run_mimi("sessions " + dir.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  ASSERT_EQ(report["sessions"].size(), 3u);
+  EXPECT_EQ(report["sessions"][0]["participant"], 1);  // newest first
+  const nlohmann::json& first = report["sessions"][2];
+  EXPECT_EQ(first["file"], p0);
+  EXPECT_EQ(first["state"], "finished");
+  EXPECT_EQ(first["notes"], 1);
+  EXPECT_EQ(first["order"], "AB");
+  EXPECT_EQ(first["episodes"], first["episodes_planned"]);
+  EXPECT_EQ(report["sessions"][1]["state"], "finished");
+  EXPECT_EQ(report["sessions"][1]["order"], "BA");
+  const nlohmann::json& cursor = report["tasks"]["cursor"];
+  EXPECT_EQ(cursor["sessions"], 3);
+  EXPECT_EQ(cursor["finished"], 3);
+  EXPECT_EQ(cursor["finished_orders"]["AB"], 1);
+  EXPECT_EQ(cursor["finished_orders"]["BA"], 2);
+  EXPECT_EQ(cursor["repeated_participants"], nlohmann::json::array({1}));
+  EXPECT_EQ(cursor["next_participant"], 2);
+  ASSERT_EQ(report["unreadable"].size(), 1u);
+  EXPECT_NE(report["unreadable"][0]["error"].get<std::string>().find("not a MIMI recording"),
+            std::string::npos);
+
+  const CommandResult plain = run_mimi("sessions " + dir.string());
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(testing::count_lines(plain.out), 1 + 3 + 1 + 1) << plain.out;  // head, rows, task, bad
+  EXPECT_NE(plain.out.find("cursor: 3 finished (AB 1, BA 2), 0 unfinished; next unused "
+                           "participant ID 2; participant 1 has 2 sessions"),
+            std::string::npos)
+      << plain.out;
+  EXPECT_NE(plain.out.find("not a readable recording: broken.sqlite"), std::string::npos);
+}
+
+TEST(SessionsCli, AnEmptyFolderSaysSoAndAMissingOneIsRefused) {
+  const auto dir = scratch_dir("sessions_cli_bad");
+  const CommandResult empty = run_mimi("sessions " + dir.string() + " --json");
+  ASSERT_EQ(empty.status, 0) << empty.err;
+  EXPECT_TRUE(nlohmann::json::parse(empty.out)["sessions"].empty());
+  EXPECT_NE(run_mimi("sessions " + dir.string()).out.find("no recordings"), std::string::npos);
+  expect_refused(run_mimi("sessions " + (dir / "missing").string()), "does not exist");
+  std::ofstream(dir / "file.txt") << "x";
+  expect_refused(run_mimi("sessions " + (dir / "file.txt").string()), "is not a folder");
+  expect_refused(run_mimi("sessions"), "folder is required");
+}
+
+}  // namespace
+}  // namespace mimi

@@ -1,0 +1,144 @@
+#include "engine/study_folder.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "engine/recorder.h"
+#include "engine/recording_lock.h"
+#include "engine/session_notes.h"
+#include "engine/study_config.h"
+#include "support/run_mimi.h"
+
+namespace mimi {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A recording of participant p, started at `started` (ISO 8601), left in `status`.
+std::string add_recording(const fs::path& dir, const std::string& name, const std::string& task,
+                          int participant, const std::string& order, const std::string& status,
+                          const std::string& started) {
+  const std::string path = (dir / name).string();
+  SessionRecord s;
+  s.task = task;
+  s.config = to_json(default_study_config(task));
+  s.participant = participant;
+  s.phase_order = order;
+  s.source = {{"kind", "device"}, {"device", "mouse"}};
+  s.app_version = "test";
+  Recorder r = Recorder::create(path, s);
+  if (status != "running") r.set_status(status);
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  const std::string sql = "UPDATE session SET started_at = '" + started + "'";
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  return path;
+}
+
+void add_episode(const std::string& path) {
+  Recorder r = Recorder::open(path);
+  BlockRecord b;
+  b.phase = "practice";
+  b.params = Eigen::VectorXd::Zero(1);
+  b.acquisition = "fixed";
+  EpisodeRecord e;
+  e.block_id = r.add_block(b);
+  e.goal = Eigen::Vector2d(1, 0.5);
+  e.final_state = Eigen::Vector2d(0.5, 0.5);
+  e.started_at = e.ended_at = utc_now();
+  r.add_episode(e);
+}
+
+TEST(StudyFolder, ListsEveryRecordingWithItsStateNewestFirst) {
+  const fs::path dir = testing::scratch_dir("study_folder_list");
+  const std::string finished =
+      add_recording(dir, "a.sqlite", "cursor", 1, "BA", "finished", "2026-12-01T09:00:00Z");
+  add_recording(dir, "b.sqlite", "cursor", 2, "AB", "aborted", "2026-12-02T09:00:00Z");
+  const std::string killed =
+      add_recording(dir, "c.sqlite", "cursor", 3, "BA", "running", "2026-12-03T09:00:00Z");
+  const std::string live =
+      add_recording(dir, "d.sqlite", "lander", 3, "BA", "running", "2026-12-04T09:00:00Z");
+  add_episode(killed);
+  add_episode(killed);
+  Recorder(Recorder::open(finished)).add_event(kNoteEvent, R"({"text": "tired"})");
+  std::ofstream(dir / "junk.sqlite") << "not a database at all";
+  std::ofstream(dir / "notes.txt") << "ignored";
+  fs::create_directories(dir / "old");
+  add_recording(dir / "old", "e.sqlite", "cursor", 9, "AB", "finished", "2026-12-05T09:00:00Z");
+  const RecordingLock held(live);
+
+  const StudyFolder folder = scan_study_folder(dir.string());
+  ASSERT_EQ(folder.sessions.size(), 4u);
+  EXPECT_EQ(folder.sessions[0].path, live);
+  EXPECT_EQ(folder.sessions[0].state, "running");
+  EXPECT_EQ(folder.sessions[0].task, "lander");
+  EXPECT_EQ(folder.sessions[1].path, killed);
+  EXPECT_EQ(folder.sessions[1].state, "interrupted");
+  EXPECT_EQ(folder.sessions[1].episodes, 2);
+  EXPECT_EQ(folder.sessions[1].episodes_planned, 10 + 10 * (5 + 30));
+  EXPECT_EQ(folder.sessions[2].state, "aborted");
+  EXPECT_EQ(folder.sessions[2].participant, 2);
+  EXPECT_EQ(folder.sessions[2].order, "AB");
+  EXPECT_EQ(folder.sessions[3].state, "finished");
+  EXPECT_EQ(folder.sessions[3].notes, 1);
+  EXPECT_EQ(folder.sessions[3].device, "mouse");
+  EXPECT_FALSE(folder.sessions[3].unfinished());
+  EXPECT_TRUE(folder.sessions[1].unfinished());
+  ASSERT_EQ(folder.unreadable.size(), 1u);
+  EXPECT_EQ(fs::path(folder.unreadable[0].path).filename(), "junk.sqlite");
+  EXPECT_NE(folder.unreadable[0].error.find("not a MIMI recording"), std::string::npos);
+}
+
+TEST(StudyFolder, TalliesOrdersRepeatedParticipantsAndTheNextFreeId) {
+  const fs::path dir = testing::scratch_dir("study_folder_tally");
+  add_recording(dir, "a.sqlite", "cursor", 0, "AB", "finished", "2026-12-01T09:00:00Z");
+  add_recording(dir, "b.sqlite", "cursor", 1, "BA", "finished", "2026-12-01T10:00:00Z");
+  add_recording(dir, "c.sqlite", "cursor", 2, "AB", "finished", "2026-12-01T11:00:00Z");
+  add_recording(dir, "d.sqlite", "cursor", 2, "AB", "aborted", "2026-12-01T12:00:00Z");
+  add_recording(dir, "e.sqlite", "lander", 6, "AB", "finished", "2026-12-01T13:00:00Z");
+  const StudyFolder folder = scan_study_folder(dir.string());
+  EXPECT_EQ(finished_orders(folder, "cursor"), (std::map<std::string, int>{{"AB", 2}, {"BA", 1}}));
+  EXPECT_EQ(finished_orders(folder, "lander"), (std::map<std::string, int>{{"AB", 1}, {"BA", 0}}));
+  EXPECT_EQ(repeated_participants(folder, "cursor"), std::vector<int>{2});
+  EXPECT_TRUE(repeated_participants(folder, "lander").empty());
+  EXPECT_EQ(next_free_participant(folder, "cursor"), 3);
+  EXPECT_EQ(next_free_participant(folder, "lander"), 7);
+  const auto two = sessions_of(folder, "cursor", 2);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].state, "aborted");  // newest first
+  EXPECT_TRUE(sessions_of(folder, "lander", 2).empty());
+}
+
+TEST(StudyFolder, ARescanReadsOnlyTheRecordingsThatChanged) {
+  const fs::path dir = testing::scratch_dir("study_folder_rescan");
+  const std::string a =
+      add_recording(dir, "a.sqlite", "cursor", 1, "AB", "running", "2026-12-01T09:00:00Z");
+  add_recording(dir, "b.sqlite", "cursor", 2, "BA", "finished", "2026-12-01T10:00:00Z");
+  StudyFolder first = scan_study_folder(dir.string());
+  first = scan_study_folder(dir.string(), &first);  // after SQLite's checkpoint at the last close
+  ASSERT_EQ(first.sessions.size(), 2u);
+  // Marks the copies: a file read again shows its real figures, one taken over keeps the mark.
+  for (FolderSession& s : first.sessions) s.notes = 99;
+  add_episode(a);
+  const StudyFolder second = scan_study_folder(dir.string(), &first);
+  ASSERT_EQ(second.sessions.size(), 2u);
+  EXPECT_EQ(second.sessions[0].participant, 2);
+  EXPECT_EQ(second.sessions[0].notes, 99);  // unchanged: taken over
+  EXPECT_EQ(second.sessions[1].notes, 0);   // changed: read again
+  EXPECT_EQ(second.sessions[1].episodes, 1);
+  EXPECT_EQ(second.sessions[1].state, "interrupted");
+  fs::remove(dir / "b.sqlite");
+  EXPECT_EQ(scan_study_folder(dir.string(), &second).sessions.size(), 1u);
+}
+
+TEST(StudyFolder, AFolderThatIsNotThereIsEmpty) {
+  EXPECT_TRUE(scan_study_folder("/nonexistent/mimi/folder").sessions.empty());
+  EXPECT_TRUE(scan_study_folder("").sessions.empty());
+}
+
+}  // namespace
+}  // namespace mimi
