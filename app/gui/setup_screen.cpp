@@ -3,6 +3,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -31,6 +32,30 @@ void label(const char* text) {
   ImGui::TextUnformatted(text);
   ImGui::SameLine(220);
   ImGui::SetNextItemWidth(-1);
+}
+
+// Rescans the data folder every two seconds (another session may have ended), and at once when
+// the form names another folder; the scan runs on its own thread, so the window never waits.
+void refresh_folder(SetupForm& form, double now) {
+  const std::string dir = text_of(form.data_dir);
+  if (form.scanning.valid() &&
+      form.scanning.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    StudyFolder scanned = form.scanning.get();
+    if (scanned.dir == dir) form.folder = std::move(scanned), form.folder_ready = true;
+  }
+  if (form.folder.dir != dir) {
+    form.folder = StudyFolder();
+    form.folder.dir = dir;
+    form.folder_ready = false;
+    form.scanned_at = -1e9;
+  }
+  if (form.scanning.valid() || now - form.scanned_at < 2.0) return;
+  form.scanning = std::async(std::launch::async, [dir, previous = form.folder] {
+    return scan_study_folder(dir, &previous);
+  });
+  form.space_warning =
+      low_space_warning(dir, form.task, form.device == "webcam" && form.save_camera_video);
+  form.scanned_at = now;
 }
 
 // "finished, 360 of 360 episodes, started 2026-12-16T10:03:00Z"
@@ -68,6 +93,10 @@ bool earlier_sessions_of_participant(SetupForm& form) {
 
 // The folder's sessions of the task at a glance: how the finished ones balance the orders.
 void folder_summary(const SetupForm& form) {
+  if (!form.folder_ready) {
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "This folder: reading its recordings...");
+    return;
+  }
   int of_task = 0;
   for (const FolderSession& s : form.folder.sessions) of_task += s.task == form.task;
   const std::map<std::string, int> orders = finished_orders(form.folder, form.task);
@@ -110,12 +139,7 @@ std::string form_order(const SetupForm& form, const StudyConfig& config) {
 
 SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   SetupChoice choice;
-  if (now - form.scanned_at > 2.0) {  // the folder may change under us (another session ended)
-    form.folder = scan_study_folder(text_of(form.data_dir), &form.folder);
-    form.space_warning = low_space_warning(text_of(form.data_dir), form.task,
-                                           form.device == "webcam" && form.save_camera_video);
-    form.scanned_at = now;
-  }
+  refresh_folder(form, now);
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(viewport->Pos);
   ImGui::SetNextWindowSize(viewport->Size);
@@ -278,6 +302,7 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     problem = "The participant ID must be between 0 and 1000000.";
   if (problem.empty() && text_of(form.data_dir).empty())
     problem = "Choose a data folder for the recording.";
+  if (problem.empty() && !form.folder_ready) problem = "Reading the data folder's recordings...";
   if (problem.empty() && !may_start_participant)
     problem = "Participant " + std::to_string(form.participant) +
               " has been recorded on this task before: tick the box under the ID, or change it.";

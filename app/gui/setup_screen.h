@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstring>
+#include <future>
 #include <string>
 #include <vector>
 
@@ -34,9 +35,13 @@ struct SetupForm {
   int display = 0;                    // the participant's window is on this display...
   std::vector<std::string> displays;  // ...one of these (display_names); chosen only from two
   std::string message;                // the last validation error
-  StudyFolder folder;                 // the data folder's recordings
-  std::string space_warning;          // the data folder's disk is nearly full (low_space_warning)
-  double scanned_at = -1e9;           // when folder and space_warning were last refreshed (seconds)
+  // The data folder's recordings, read on a thread of its own (a folder of large recordings takes
+  // a second): folder_ready while folder is the scan of the folder the form names now.
+  StudyFolder folder;
+  bool folder_ready = false;
+  std::future<StudyFolder> scanning;
+  std::string space_warning;  // the data folder's disk is nearly full (low_space_warning)
+  double scanned_at = -1e9;   // when the last scan began and space_warning was refreshed (seconds)
   // The experimenter confirmed a new session for a participant who already has one; it holds for
   // that folder, task and participant only (run_again_for), so changing any asks again.
   bool run_again = false;

@@ -190,8 +190,9 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
                                               r->path);  // models and camera, or throws
     r->webcam->begin_calibration();
   }
-  const std::vector<FolderSession> earlier =
-      sessions_of(scan_study_folder(dir), form.task, form.participant);
+  const std::vector<FolderSession> earlier = sessions_of(
+      form.folder_ready && form.folder.dir == dir ? form.folder : scan_study_folder(dir), form.task,
+      form.participant);
   r->log = std::make_unique<SessionLog>(r->path);
   warn_if_disk_is_nearly_full(r->path, form.task,
                               form.device == "webcam" && form.save_camera_video);

@@ -656,9 +656,9 @@ TEST(StudyGui, TheSetupScreenAsksBeforeAParticipantIdIsUsedAgain) {
     EXPECT_TRUE(app.close());
   }
   // Started from the command line, no one is asked: the log says so.
-  const auto started = run_mimi("study --drive sim " + args + " --after-frames 2 --screenshot " +
-                                    (dir / "s.png").string(),
-                                display.env());
+  const auto started = run_mimi(
+      "study --drive sim " + args + " --after-frames 2 --screenshot " + (dir / "s.png").string(),
+      display.env());
   EXPECT_EQ(started.status, 0) << started.err;
   EXPECT_NE(started.err.find("participant 3 already has 2 cursor session(s)"), std::string::npos)
       << started.err;
