@@ -87,7 +87,8 @@ Subcommand add_study_command(CLI::App& app) {
       ->check(CLI::Range(0, 63));
   sub->add_option("--text-scale", o->text_scale,
                   "The participant screens' text at this many times its usual size, 0.5 to 3 "
-                  "(default: the config's text_scale, 1)")
+                  "(default: the config's text_scale, 1; with --resume, the size the session had "
+                  "last)")
       ->check(CLI::Range(kMinTextScale, kMaxTextScale));
   sub->add_flag("--exit-when-done", o->exit_when_done,
                 "Close the window once the session has ended");

@@ -82,6 +82,20 @@ void draw_note_field(Dashboard& d, NoteWriter& notes, const LiveView& view, bool
   }
 }
 
+// The participant's text size, which the experimenter can change at any time (a participant who
+// cannot read it should not have to wait for the next session).
+void draw_text_scale_choice(Dashboard& d) {
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(190);
+  if (!ImGui::BeginCombo("##text_scale", ("Text size " + percent_text(d.text_scale)).c_str()))
+    return;
+  for (const double scale : kTextScales)
+    if (ImGui::Selectable(percent_text(scale).c_str(), scale == d.text_scale) &&
+        scale != d.text_scale)
+      d.text_scale_picked = scale;
+  ImGui::EndCombo();
+}
+
 // The notes so far, the newest first; one that could not be recorded in amber, with why.
 void draw_note_list(const NoteWriter& notes) {
   const std::vector<NoteWriter::Entry> entries = notes.entries();
@@ -197,6 +211,7 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
       action = paused ? DashboardAction::kResume : DashboardAction::kPause;
     ImGui::SameLine();
     if (ImGui::Button("Abort...", ImVec2(120, 0))) ImGui::OpenPopup("Abort the session?");
+    draw_text_scale_choice(d);
   }
   if (ImGui::BeginPopupModal("Abort the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::TextUnformatted(

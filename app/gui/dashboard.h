@@ -41,6 +41,10 @@ struct Dashboard {
   // the keyboard device's) do not count meanwhile, nor does Enter end the calibration.
   std::array<char, 1024> note{};
   bool typing_note = false;
+  // The participant's text size now (set by the app), and one the experimenter picked this frame
+  // (0: none), which the app applies and records.
+  double text_scale = 1.0;
+  double text_scale_picked = 0;
 };
 
 enum class DashboardAction { kNone, kPause, kResume, kAbort };

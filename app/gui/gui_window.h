@@ -7,6 +7,7 @@
 #include <imgui.h>
 
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -15,6 +16,13 @@
 #include "app/gui/bidi_text.h"
 
 namespace mimi {
+
+// The participant's text sizes offered to the experimenter (on the setup screen and the dashboard).
+inline constexpr double kTextScales[] = {0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5};
+// "125%"
+inline std::string percent_text(double scale) {
+  return std::to_string(std::lround(100 * scale)) + "%";
+}
 
 // The experimenter's controls use body; the participant's screens small, large and title, which
 // are scale times their usual size (the study's text_scale), and so is the screens' layout.
@@ -74,7 +82,8 @@ class GuiWindow {
   // rebuilt at the next begin_frame when any character is new; characters DejaVu Sans lacks come
   // from a CJK fallback font when one is installed (fonts-wqy-microhei).
   void add_glyphs(const std::string& text);
-  // The participant fonts' scale (GuiFonts), from the next begin_frame on.
+  // The participant fonts' scale (GuiFonts), from the next begin_frame on (kTextScales are the
+  // sizes the setup screen and the dashboard offer).
   void set_text_scale(float scale);
 
   // Written at the end of the current frame; false afterwards if it could not be written.

@@ -271,13 +271,13 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   }
   label("Participant's text size");
   {
-    const auto percent = [](double scale) { return fmt::format("{:.0f}%", 100 * scale); };
-    const std::string from_config = "From the study config: " + percent(config.text_scale);
-    if (ImGui::BeginCombo("##text_scale", form.text_scale > 0 ? percent(form.text_scale).c_str()
-                                                              : from_config.c_str())) {
+    const std::string from_config = "From the study config: " + percent_text(config.text_scale);
+    if (ImGui::BeginCombo("##text_scale", form.text_scale > 0
+                                              ? percent_text(form.text_scale).c_str()
+                                              : from_config.c_str())) {
       if (ImGui::Selectable(from_config.c_str(), form.text_scale <= 0)) form.text_scale = 0;
       for (const double scale : kTextScales)
-        if (ImGui::Selectable(percent(scale).c_str(), form.text_scale == scale))
+        if (ImGui::Selectable(percent_text(scale).c_str(), form.text_scale == scale))
           form.text_scale = scale;
       ImGui::EndCombo();
     }

@@ -67,9 +67,6 @@ struct SetupChoice {
 };
 SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now_seconds);
 
-// The text sizes the setup screen offers, besides the config's own.
-inline constexpr double kTextScales[] = {0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5};
-
 // The config the form names (its file, or the task's default), checked against the task; throws
 // std::invalid_argument with the message for the window. form_config: with the form's text size
 // if it chose one, the config a session starts with.

@@ -68,6 +68,7 @@ struct RunningSession {
   std::thread runner;
   bool paused = false;
   int frames_posted = 0;  // frame intervals already summarised into events
+  double text_scale = 1;  // the participant screens' text size now (text_scale_now)
 
   ~RunningSession() { stop(); }
   void stop() {
@@ -147,6 +148,27 @@ std::unique_ptr<UdpCommandStream> open_stream(const UdpStreamSettings& s, int di
   return stream;
 }
 
+// The participant's text size in a recording: the last the experimenter chose (a `text_scale`
+// event), else the config's.
+double text_scale_now(const StudySession& session) {
+  double scale = session.setup().config.text_scale;
+  for (const auto& [kind, detail] : session.recorder().events())
+    if (kind == "text_scale")
+      scale = nlohmann::json::parse(detail, nullptr, false).value("scale", scale);
+  return scale;
+}
+
+// A new text size for the participant, from the next frame on; recorded as a `text_scale` event
+// {"scale", "was", "by"} (by: "dashboard" or "option", --text-scale on resuming).
+void change_text_scale(RunningSession& r, double scale, const std::string& by) {
+  if (scale == r.text_scale) return;
+  spdlog::info("the participant's text size is now {} (was {}), set by the {}", percent_text(scale),
+               percent_text(r.text_scale), by);
+  r.session->post_event(
+      "text_scale", nlohmann::json({{"scale", scale}, {"was", r.text_scale}, {"by", by}}).dump());
+  r.text_scale = scale;
+}
+
 std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppOptions& o) {
   auto r = std::make_unique<RunningSession>();
   SessionSetup setup;
@@ -206,6 +228,7 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   r->link = std::make_unique<SessionLink>(
       form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0, held_gate(o));
   r->session = StudySession::create(r->path, setup, *r->source);
+  r->text_scale = setup.config.text_scale;
   r->notes = std::make_unique<NoteWriter>(r->path, std::vector<SessionNote>{});
   spdlog::info("session {}: participant {}, task {}, device {}, order {}, seed {}", r->path,
                form.participant, form.task, form.device, setup.phase_order, setup.seed);
@@ -226,6 +249,8 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
   r->state_out = open_state_stream(o);
   r->log = std::make_unique<SessionLog>(path);
   r->session = StudySession::resume(path, *r->source);
+  r->text_scale = text_scale_now(*r->session);
+  if (o.text_scale > 0) change_text_scale(*r, o.text_scale, "option");
   r->notes = std::make_unique<NoteWriter>(path, notes_of(r->session->recorder()));
   warn_if_disk_is_nearly_full(
       path, s.task, r->device == "webcam" && WebcamSettings::from_json(s.source).save_video);
@@ -445,6 +470,7 @@ int run_study_app(const StudyAppOptions& o) {
       };
     else if (webcam && dash.visible)
       draw_camera_panel(*webcam, *running->session);
+    dash.text_scale = running->text_scale;
     switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
                            running->paused, seconds(), *running->notes, camera_section)) {
       case DashboardAction::kPause:
@@ -459,6 +485,9 @@ int run_study_app(const StudyAppOptions& o) {
       case DashboardAction::kNone:
         break;
     }
+    if (dash.text_scale_picked > 0)
+      change_text_scale(*running, dash.text_scale_picked, "dashboard");
+    dash.text_scale_picked = 0;
   };
   const auto show_dashboard = [&](bool on) {
     dash.visible = on;
@@ -493,8 +522,8 @@ int run_study_app(const StudyAppOptions& o) {
       const nlohmann::json texts = running->session->setup().config.texts.to_json();
       for (const auto& [key, text] : texts.items()) window.add_glyphs(text.get<std::string>());
       window.add_glyphs(running->path);  // the stopped screen names the recording
-      window.set_text_scale(static_cast<float>(running->session->setup().config.text_scale));
     }
+    if (running) window.set_text_scale(static_cast<float>(running->text_scale));
     window.begin_frame();
     if (new_texts) {  // the fonts hold the texts' characters now, as far as they have them
       warn_of_text_problems(

@@ -337,6 +337,64 @@ TEST(StudyGui, TheParticipantsTextGrowsWithItsScaleAndTheRecordingKeepsIt) {
   EXPECT_EQ(recorded_config(dir / "twice")["text_scale"], 2.0);
 }
 
+// The recording's text_scale events, in order.
+std::vector<nlohmann::json> text_scale_events(const std::string& recording) {
+  std::vector<nlohmann::json> out;
+  for (const auto& [kind, detail] : Recorder::open(recording).events())
+    if (kind == "text_scale") out.push_back(nlohmann::json::parse(detail));
+  return out;
+}
+
+// A participant who cannot read the instructions: the experimenter enlarges the text from the
+// dashboard there and then; it is recorded, and a resumed session keeps it unless --text-scale
+// says otherwise.
+TEST(StudyGui, TheDashboardChangesTheParticipantsTextSizeAndAResumedSessionKeepsIt) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_text_scale_live");
+  const std::string config = write_short_config(dir);
+  const auto data = dir / "data";
+  {
+    BackgroundStudy app(
+        display, dir,
+        "--start --device mouse --dashboard --config " + config + " --data-dir " + data.string());
+    // The dashboard's "Text size" list, right of Abort (1280x800 window), opened once the app
+    // draws at its pace; then its sixth entry, 200%.
+    ASSERT_TRUE(app.wait_for_window("mousemove --window %1 1070 81")) << app.output();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ASSERT_EQ(app.xdotool("click 1"), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ASSERT_EQ(app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 1010 261 click 1"),
+              0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    EXPECT_TRUE(app.close());
+  }
+  const std::string recording = wait_for_recording(data, [](const Recorder&) { return true; });
+  ASSERT_FALSE(recording.empty());
+  std::vector<nlohmann::json> changes = text_scale_events(recording);
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_EQ(changes[0], nlohmann::json({{"scale", 2.0}, {"was", 1.0}, {"by", "dashboard"}}));
+
+  const std::string at_instructions = " --screenshot-screen instructions --after-frames 3";
+  const cv::Mat usual = screenshot(display,
+                                   "study --start --device mouse --config " + config +
+                                       " --data-dir " + (dir / "usual").string() + at_instructions,
+                                   dir / "usual.png");
+  const cv::Mat resumed =
+      screenshot(display, "study --resume " + recording + at_instructions, dir / "resumed.png");
+  ASSERT_FALSE(usual.empty() || resumed.empty());
+  EXPECT_GT(count_bright(resumed), 3.0 * count_bright(usual));  // about 2^2 times the pixels
+  const cv::Mat back =
+      screenshot(display, "study --resume " + recording + " --text-scale 1" + at_instructions,
+                 dir / "back.png");
+  ASSERT_FALSE(back.empty());
+  EXPECT_LT(count_bright(back), 1.2 * count_bright(usual));
+  changes = text_scale_events(recording);
+  ASSERT_EQ(changes.size(), 2u);
+  EXPECT_EQ(changes[1], nlohmann::json({{"scale", 1.0}, {"was", 2.0}, {"by", "option"}}));
+}
+
 TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
