@@ -35,18 +35,22 @@ std::string where_text(const nlohmann::json& where) {
 }
 
 int run_note(const NoteOptions& o) {
-  std::optional<SessionNote> added;
-  if (o.text_option->count() > 0) {
-    const std::string text = checked_note_text(o.text);
-    // Opened first: a recording that is not there gets no lock file beside it.
-    Recorder recorder = Recorder::open(o.recording);
-    std::optional<RecordingLock> lock;
-    try {
-      lock.emplace(o.recording);
-    } catch (const std::invalid_argument&) {
+  const bool adding = o.text_option->count() > 0;
+  const std::string text = adding ? checked_note_text(o.text) : "";
+  // Opened first: a recording that is not there gets no lock file beside it.
+  Recorder recorder = Recorder::open(o.recording);
+  std::optional<RecordingLock> lock;
+  try {
+    lock.emplace(o.recording);
+  } catch (const std::invalid_argument&) {
+    if (adding)
       throw UsageError("recording " + o.recording +
                        " is in use by a running session: write the note on its dashboard");
-    }
+  }
+  // Notes a session could not record before it ended (a full disk) go in first, where they were.
+  const int recovered = lock ? recover_unsaved_notes(recorder) : 0;
+  std::optional<SessionNote> added;
+  if (adding) {
     added = SessionNote{utc_now(), text, note_where_after(recorder)};
     recorder.add_event(kNoteEvent, note_detail(*added), added->time);
   }
@@ -56,10 +60,13 @@ int run_note(const NoteOptions& o) {
     for (const SessionNote& n : notes) all.push_back(note_json(n));
     print_report({{"recording", o.recording},
                   {"added", added ? note_json(*added) : nlohmann::json()},
+                  {"recovered", recovered},
                   {"notes", all}},
                  true);
     return 0;
   }
+  if (recovered > 0)
+    std::cout << recovered << " note(s) that the session could not record are in it now\n";
   if (notes.empty()) std::cout << o.recording << ": no notes\n";
   for (const SessionNote& n : notes)
     std::cout << n.time << "  (" << where_text(n.where) << ")  " << n.text << "\n";

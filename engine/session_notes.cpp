@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <stdexcept>
 
@@ -54,6 +56,60 @@ std::vector<SessionNote> notes_of(const Recorder& recorder) {
   return notes;
 }
 
+namespace {
+nlohmann::json note_json(const SessionNote& note) {
+  return {{"time", note.time}, {"text", note.text}, {"where", note.where}};
+}
+
+// Appends the notes to the first of unsaved_notes_paths that takes them; returns that path, or ""
+// when none could be written.
+std::string keep_unsaved_notes(const std::string& recording,
+                               const std::vector<SessionNote>& notes) {
+  std::string lines;
+  for (const SessionNote& n : notes) lines += note_json(n).dump() + "\n";
+  for (const std::string& path : unsaved_notes_paths(recording)) {
+    std::ofstream out(path, std::ios::app | std::ios::binary);
+    if (out.write(lines.data(), static_cast<std::streamsize>(lines.size())).flush()) return path;
+  }
+  return "";
+}
+}  // namespace
+
+std::vector<std::string> unsaved_notes_paths(const std::string& recording) {
+  const std::string name = std::filesystem::path(recording).filename().string();
+  return {recording + "-unsaved-notes",
+          (std::filesystem::temp_directory_path() / ("mimi-unsaved-notes-" + name)).string()};
+}
+
+int recover_unsaved_notes(Recorder& recorder) {
+  int recovered = 0;
+  for (const std::string& path : unsaved_notes_paths(recorder.path())) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) continue;
+    std::vector<SessionNote> notes;
+    bool readable = true;
+    for (std::string line; std::getline(in, line);) {
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      readable = readable && j.is_object() && j.value("text", nlohmann::json()).is_string();
+      if (!readable) break;
+      notes.push_back({j.value("time", utc_now()), j["text"].get<std::string>(),
+                       j.value("where", nlohmann::json::object())});
+    }
+    if (!readable) {
+      spdlog::warn("{} does not hold notes as mimi keeps them: left as it is", path);
+      continue;
+    }
+    for (const SessionNote& note : notes)
+      recorder.add_event(kNoteEvent, note_detail(note), note.time);
+    in.close();
+    std::filesystem::remove(path);
+    spdlog::info("{} note(s) that an earlier run could not record are in the recording now",
+                 notes.size());
+    recovered += static_cast<int>(notes.size());
+  }
+  return recovered;
+}
+
 NoteWriter::NoteWriter(std::string recording, std::vector<SessionNote> earlier)
     : recording_(std::move(recording)) {
   for (SessionNote& note : earlier) entries_.push_back({std::move(note), State::kWritten, ""});
@@ -67,6 +123,24 @@ NoteWriter::~NoteWriter() {
   }
   wake_.notify_one();
   thread_.join();
+  std::vector<SessionNote> unwritten;
+  for (const Entry& e : entries_)
+    if (e.state != State::kWritten) unwritten.push_back(e.note);
+  if (unwritten.empty()) return;
+  try {  // the disk may have room again
+    Recorder recorder = Recorder::open(recording_);
+    while (!unwritten.empty()) {
+      recorder.add_event(kNoteEvent, note_detail(unwritten.front()), unwritten.front().time);
+      unwritten.erase(unwritten.begin());
+    }
+    return;
+  } catch (const std::exception&) {
+  }
+  const std::string kept = keep_unsaved_notes(recording_, unwritten);
+  for (const SessionNote& n : unwritten)
+    spdlog::error("the note \"{}\" ({}) is not in the recording: {}", n.text, n.time,
+                  kept.empty() ? std::string("it could not be kept anywhere either")
+                               : "kept in " + kept + ", which resuming or mimi note moves in");
 }
 
 void NoteWriter::add(SessionNote note) {

@@ -45,6 +45,16 @@ std::optional<SessionNote> note_of(const EventRecord& event);
 // The recording's notes, in the order written.
 std::vector<SessionNote> notes_of(const Recorder& recorder);
 
+// Notes that could not be written into the recording by the time their writer stopped (a full
+// disk, say) are kept in a file of JSON lines ({"time", "text", "where"}): beside the recording
+// (FILE.sqlite-unsaved-notes), or where that cannot be written, in the system's temp folder
+// (mimi-unsaved-notes-FILE.sqlite). Both places, in that order.
+std::vector<std::string> unsaved_notes_paths(const std::string& recording);
+// Moves the notes kept by an earlier run into the recording, with the time and place they were
+// written, and removes their file; returns how many. Called when a session resumes and by
+// `mimi note`. A file that is not readable notes is left where it is, and its lines are skipped.
+int recover_unsaved_notes(Recorder& recorder);
+
 // Records notes on a thread of its own, through its own connection to the recording, so that the
 // one typing never waits on the disk or on the runner's transaction (SQLite serialises the two
 // writers). The notes of earlier runs of the session are listed too.
@@ -59,7 +69,8 @@ class NoteWriter {
 
   // earlier: the recording's notes already written (notes_of), listed first.
   NoteWriter(std::string recording, std::vector<SessionNote> earlier);
-  // Writes what is still queued, then stops.
+  // Writes what is still queued, then stops; tries the notes that failed once more, and keeps
+  // those that fail again beside the recording (unsaved_notes_paths), so none is lost.
   ~NoteWriter();
   NoteWriter(const NoteWriter&) = delete;
   NoteWriter& operator=(const NoteWriter&) = delete;

@@ -251,6 +251,10 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
   r->session = StudySession::resume(path, *r->source);
   r->text_scale = text_scale_now(*r->session);
   if (o.text_scale > 0) change_text_scale(*r, o.text_scale, "option");
+  {  // notes the last run could not record (a full disk) go in first, where they were written
+    Recorder notes_recorder = Recorder::open(path);
+    recover_unsaved_notes(notes_recorder);
+  }
   r->notes = std::make_unique<NoteWriter>(path, notes_of(r->session->recorder()));
   warn_if_disk_is_nearly_full(
       path, s.task, r->device == "webcam" && WebcamSettings::from_json(s.source).save_video);

@@ -29,21 +29,29 @@ TEST(NoteCli, AddsNotesAfterTheSessionAndListsThemAll) {
                              "participant sneezed",
                              {{"stage", "episode"}, {"block", 2}, {"episodes_done", 4}}}));
   }
+  // One the session could not record before it ended (a full disk), kept beside the recording.
+  std::ofstream(unsaved_notes_paths(rec)[0])
+      << R"({"time": "2026-12-16T10:00:00.000Z", "text": "kept", "where": {"stage": "episode"}})"
+      << "\n";
   const CommandResult added =
       run_mimi("note " + rec + " '  debrief: block 3 felt \"wrong\"  ' --json");
   ASSERT_EQ(added.status, 0) << added.err;
   const nlohmann::json report = nlohmann::json::parse(added.out);
+  EXPECT_EQ(report["recovered"], 1);
+  EXPECT_FALSE(std::filesystem::exists(unsaved_notes_paths(rec)[0]));
   EXPECT_EQ(report["added"]["text"], "debrief: block 3 felt \"wrong\"");
   EXPECT_EQ(report["added"]["where"]["stage"], "after");
   EXPECT_EQ(report["added"]["where"]["status"], "finished");
   EXPECT_EQ(report["added"]["where"]["episodes_done"], Recorder::open(rec).episode_count());
-  ASSERT_EQ(report["notes"].size(), 2u);
+  ASSERT_EQ(report["notes"].size(), 3u);
   EXPECT_EQ(report["notes"][0]["text"], "participant sneezed");
-  EXPECT_EQ(report["notes"][1], report["added"]);
+  EXPECT_EQ(report["notes"][1]["text"], "kept");
+  EXPECT_EQ(report["notes"][1]["time"], "2026-12-16T10:00:00.000Z");
+  EXPECT_EQ(report["notes"][2], report["added"]);
 
   const CommandResult listed = run_mimi("note " + rec);
   ASSERT_EQ(listed.status, 0) << listed.err;
-  EXPECT_EQ(testing::count_lines(listed.out), 2) << listed.out;
+  EXPECT_EQ(testing::count_lines(listed.out), 3) << listed.out;
   EXPECT_NE(listed.out.find("(episode, block 2, 4 episodes recorded)  participant sneezed"),
             std::string::npos)
       << listed.out;

@@ -90,8 +90,38 @@ TEST(NoteWriter, ANoteThatCannotBeWrittenIsKeptAndSaysWhy) {
   EXPECT_EQ(entries[0].note.text, "kept on the dashboard");
 }
 
+// A note the writer could not record by the time it stopped is kept beside the recording, and
+// moved into it, as and where it was written, when the session resumes (recover_unsaved_notes).
+TEST(NoteWriter, ANoteNeverRecordedIsKeptBesideTheRecordingAndMovedInLater) {
+  const auto dir = testing::scratch_dir("notes_unsaved");
+  const std::string path = (dir / "late.sqlite").string();
+  const SessionNote lost = note("written before the recording could take it", 2);
+  { NoteWriter(path, {}).add(lost); }
+  const std::string kept = unsaved_notes_paths(path)[0];
+  ASSERT_TRUE(std::filesystem::exists(kept));
+  SessionRecord s;
+  s.task = "cursor";
+  s.config = {{"task", "cursor"}};
+  s.phase_order = "AB";
+  s.source = {{"kind", "sim"}};
+  Recorder r = Recorder::create(path, s);
+  EXPECT_EQ(recover_unsaved_notes(r), 1);
+  EXPECT_FALSE(std::filesystem::exists(kept));
+  const std::vector<SessionNote> recorded = notes_of(r);
+  ASSERT_EQ(recorded.size(), 1u);
+  EXPECT_EQ(recorded[0].text, lost.text);
+  EXPECT_EQ(recorded[0].time, lost.time);
+  EXPECT_EQ(recorded[0].where, lost.where);
+  EXPECT_EQ(recover_unsaved_notes(r), 0);
+  // A file there that is not notes as mimi keeps them is left alone.
+  std::ofstream(kept) << "not json\n";
+  EXPECT_EQ(recover_unsaved_notes(r), 0);
+  EXPECT_TRUE(std::filesystem::exists(kept));
+  EXPECT_EQ(notes_of(r).size(), 1u);
+}
+
 // A full disk: the note stays listed, failed with why, and is written with the next note once
-// there is room again.
+// there is room again, or when the writer stops.
 TEST(NoteWriter, ANoteThatFoundTheDiskFullIsWrittenWithTheNextOne) {
   const auto dir = testing::small_disk_scratch_dir("notes_full_disk");
   const testing::SmallDisk disk(dir / "small", "400k");
@@ -109,11 +139,12 @@ TEST(NoteWriter, ANoteThatFoundTheDiskFullIsWrittenWithTheNextOne) {
   writer.add(note("written while there is room", 1));
   writer.flush();
   const auto filler = disk.dir / "filler";
-  {
+  const auto fill = [&] {
     std::ofstream out(filler, std::ios::binary);
     const std::string block(4096, 'x');
     for (int i = 0; i < 200 && out; ++i) out.write(block.data(), block.size()), out.flush();
-  }
+  };
+  fill();
   writer.add(note("the disk is full " + std::string(3000, '.'), 2));
   writer.flush();
   std::vector<NoteWriter::Entry> entries = writer.entries();
@@ -131,6 +162,18 @@ TEST(NoteWriter, ANoteThatFoundTheDiskFullIsWrittenWithTheNextOne) {
   ASSERT_EQ(recorded.size(), 3u);
   EXPECT_EQ(recorded[1].where["block"], 2);  // in the order written
   EXPECT_EQ(recorded[2].text, "room again");
+
+  {
+    NoteWriter last(path, recorded);
+    fill();
+    last.add(note("full again " + std::string(3000, '.'), 4));
+    last.flush();
+    EXPECT_EQ(last.entries().back().state, NoteWriter::State::kFailed);
+    std::filesystem::remove(filler);
+  }  // stopping, it tries once more
+  EXPECT_EQ(notes_of(Recorder::open(path)).size(), 4u);
+  for (const std::string& kept : unsaved_notes_paths(path))
+    EXPECT_FALSE(std::filesystem::exists(kept)) << kept;
 }
 
 // The runner commits episodes on its own connection while the notes are written: both get in.
