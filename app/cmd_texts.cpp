@@ -1,6 +1,8 @@
 // mimi texts: checks a translation of the participant texts before any participant reads it:
 // every key and placeholder (as a study config would), and whether the fonts show every
 // character (as the study app would load them).
+#include <spdlog/spdlog.h>
+
 #include <memory>
 
 #include "app/cli_util.h"
@@ -20,6 +22,9 @@ int run_texts(const TextsOptions& o) {
   const ParticipantTexts texts = ParticipantTexts::load(o.file);
   const TextProblems problems = find_text_problems(texts);
   warn_of_text_problems(problems);
+  for (const std::string& key : texts.untranslated())
+    spdlog::warn("participant text '{}' is not in {}: it is shown in English (\"{}\")", key, o.file,
+                 texts(key));
   nlohmann::json missing = nlohmann::json::object();
   for (const auto& [key, characters] : problems.missing) missing[key] = code_points(characters);
   print_report({{"file", o.file},
@@ -28,6 +33,7 @@ int run_texts(const TextsOptions& o) {
                 {"fallback_font", needs_fallback(glyphs_of(texts)) ? fallback_font_file() : ""},
                 {"missing", missing},
                 {"right_to_left", problems.right_to_left},
+                {"untranslated", texts.untranslated()},
                 {"shown_as_written", problems.none()}},
                o.json);
   return 0;

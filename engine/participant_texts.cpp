@@ -66,6 +66,8 @@ const std::map<std::string, std::string, std::less<>>& english() {
       {"answer_all", "Please answer all four statements."},
       {"thanks_title", "Thank you!"},
       {"thanks_text", "The session is complete. Please let the experimenter know."},
+      {"paused_title", "Paused"},
+      {"paused_text", "The experimenter has paused the session. It goes on from here."},
       {"stopped_title", "Session stopped"},
       {"stopped_by_experimenter", "The experimenter stopped the session."},
       {"stopped_text",
@@ -112,9 +114,12 @@ ParticipantTexts ParticipantTexts::parse(const nlohmann::json& json) {
                                   ", the English text has " + joined(placeholders(it->second)));
     it->second = text;
   }
-  for (const auto& [key, text] : english())
-    if (!json.contains(key))
+  for (const auto& [key, text] : english()) {
+    if (json.contains(key)) continue;
+    if (!kKeysAddedLater.contains(key))
       throw std::invalid_argument("no text for '" + key + "' (English: \"" + text + "\")");
+    t.untranslated_.push_back(key);
+  }
   return t;
 }
 

@@ -8,9 +8,11 @@
 #include <initializer_list>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace mimi {
 
@@ -18,8 +20,14 @@ class ParticipantTexts {
  public:
   ParticipantTexts();  // English
 
+  // The keys added after translations were first made (and recordings kept their texts): a
+  // translation, or a recording's texts, may lack them, and then shows them in English.
+  static inline const std::set<std::string, std::less<>> kKeysAddedLater = {"paused_title",
+                                                                            "paused_text"};
+
   // A translation: an object of every key to its text. Throws std::invalid_argument naming the
-  // key at fault: unknown, missing, not a string, or with other placeholders than the English.
+  // key at fault: unknown, missing (kKeysAddedLater may be), not a string, or with other
+  // placeholders than the English.
   static ParticipantTexts parse(const nlohmann::json& json);
   // A translation from a JSON file; std::invalid_argument names the file (and the key).
   static ParticipantTexts load(const std::string& path);
@@ -32,10 +40,13 @@ class ParticipantTexts {
 
   nlohmann::json to_json() const;
   bool is_english() const;
-  bool operator==(const ParticipantTexts&) const = default;
+  // The kKeysAddedLater that the translation parsed lacked: they are shown in English.
+  const std::vector<std::string>& untranslated() const { return untranslated_; }
+  bool operator==(const ParticipantTexts& other) const { return texts_ == other.texts_; }
 
  private:
   std::map<std::string, std::string, std::less<>> texts_;
+  std::vector<std::string> untranslated_;
 };
 
 }  // namespace mimi

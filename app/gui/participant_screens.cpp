@@ -341,14 +341,26 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   return submit;
 }
 
-void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& t) {
-  begin_participant_window("##thanks");
+namespace {
+// A title and a line under it, in the upper third of the window.
+void draw_message(const char* id, const GuiFonts& fonts, const std::string& title,
+                  const std::string& text) {
+  begin_participant_window(id);
   begin_column(fonts, 0.32f);
-  centered_text(fonts.title, gui_colors::kText, t("thanks_title"));
+  centered_text(fonts.title, gui_colors::kText, title);
   space(fonts, 28);
-  centered_text(fonts.large, gui_colors::kMuted, t("thanks_text"));
+  centered_text(fonts.large, gui_colors::kMuted, text);
   end_column();
   end_participant_window();
+}
+}  // namespace
+
+void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& t) {
+  draw_message("##thanks", fonts, t("thanks_title"), t("thanks_text"));
+}
+
+void draw_paused(const GuiFonts& fonts, const ParticipantTexts& t) {
+  draw_message("##paused", fonts, t("paused_title"), t("paused_text"));
 }
 
 void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& t, const std::string& why,

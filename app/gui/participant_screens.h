@@ -54,6 +54,9 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& texts,
                         QuestionnaireForm& form, const std::string& title, bool simulated);
 
 void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& texts);
+// While the experimenter (or a failed camera) pauses the session, in place of the instructions,
+// the task and the between-block screen: the participant is not left before a frozen task.
+void draw_paused(const GuiFonts& fonts, const ParticipantTexts& texts);
 // For the experimenter: the session stopped early (abort or error); committed episodes are kept.
 void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& texts, const std::string& why,
                   const std::string& recording);

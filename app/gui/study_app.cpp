@@ -530,8 +530,10 @@ int run_study_app(const StudyAppOptions& o) {
     if (running) window.set_text_scale(static_cast<float>(running->text_scale));
     window.begin_frame();
     if (new_texts) {  // the fonts hold the texts' characters now, as far as they have them
-      warn_of_text_problems(
-          find_text_problems(running->session->setup().config.texts, *window.fonts().large));
+      const ParticipantTexts& texts = running->session->setup().config.texts;
+      warn_of_text_problems(find_text_problems(texts, *window.fonts().large));
+      for (const std::string& key : texts.untranslated())
+        spdlog::warn("participant text '{}' is not translated: it is shown in English", key);
       texts_checked = running.get();
     }
     std::string screen = "setup";
@@ -579,6 +581,9 @@ int run_study_app(const StudyAppOptions& o) {
       const ParticipantTexts& texts = running->session->setup().config.texts;
       screen = screen_of(view);
       if (webcam && webcam->calibrating() && screen == "instructions") screen = "calibration";
+      if (running->paused &&
+          (screen == "instructions" || screen == "task" || screen == "between_blocks"))
+        screen = "paused";
       if (screen == "calibration") {
         const vision::HandSnapshot& hand = webcam->snapshot();
         const std::string status = webcam->camera_failed() ? "Camera: " + hand.message
@@ -617,6 +622,8 @@ int run_study_app(const StudyAppOptions& o) {
         if (webcam) draw_participant_preview(*webcam, window.fonts().small);
       } else if (screen == "between_blocks") {
         draw_between_blocks(window.fonts(), texts, view, seconds());
+      } else if (screen == "paused") {
+        draw_paused(window.fonts(), texts);
       } else if (screen == "thanks") {
         draw_thank_you(window.fonts(), texts);
       } else {

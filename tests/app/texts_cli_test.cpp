@@ -26,7 +26,8 @@ TEST(TextsCli, TheEnglishTextsAreShownAsWritten) {
   const CommandResult r = run_mimi("texts " + kEnglish + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json report = nlohmann::json::parse(r.out);
-  EXPECT_EQ(report["texts"], 40);
+  EXPECT_EQ(report["texts"], 42);
+  EXPECT_TRUE(report["untranslated"].empty());
   EXPECT_EQ(report["english"], true);
   EXPECT_EQ(report["shown_as_written"], true);
   EXPECT_EQ(report["fallback_font"], "");  // Latin-1 alone: the fallback is not loaded
@@ -58,6 +59,17 @@ TEST(TextsCli, ATranslationsCharactersAreCheckedAgainstTheFonts) {
             std::string::npos)
       << r.err;
   EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
+  EXPECT_TRUE(report["untranslated"].empty());
+
+  // A translation made before the pause screen's texts existed: they show in English, named.
+  nlohmann::json older_texts = texts;
+  older_texts.erase("paused_title");
+  std::ofstream(dir / "older.json") << older_texts.dump();
+  const CommandResult older = run_mimi("texts " + (dir / "older.json").string() + " --json");
+  ASSERT_EQ(older.status, 0) << older.err;
+  EXPECT_EQ(nlohmann::json::parse(older.out)["untranslated"], nlohmann::json({"paused_title"}));
+  EXPECT_NE(older.err.find("participant text 'paused_title' is not in"), std::string::npos)
+      << older.err;
 
   // Without it, the translation shows as written: right to left is drawn right to left.
   texts["block_done"] = "Block {block}/{blocks}";

@@ -60,6 +60,20 @@ TEST(ParticipantTexts, ATranslationThatDoesNotFitIsOneErrorNamingTheKey) {
   EXPECT_NE(parse_error("texts.json").find("expected an object"), std::string::npos);
 }
 
+// Translations made (and recordings kept) before a key was added still load: the key shows in
+// English and is named as untranslated. Any other missing key is still an error.
+TEST(ParticipantTexts, AKeyAddedLaterMayBeMissingAndShowsInEnglish) {
+  nlohmann::json j = german();
+  for (const auto& key : ParticipantTexts::kKeysAddedLater) j.erase(key);
+  const ParticipantTexts older = ParticipantTexts::parse(j);
+  EXPECT_EQ(older("paused_title"), "Paused");
+  EXPECT_EQ(older("block_done", {{"block", "2"}, {"blocks", "5"}}), "Block 2 von 5 geschafft");
+  EXPECT_EQ(older.untranslated(), (std::vector<std::string>{"paused_text", "paused_title"}));
+  // What a recording keeps has every key: read again, nothing is missing.
+  EXPECT_TRUE(ParticipantTexts::parse(older.to_json()).untranslated().empty());
+  EXPECT_TRUE(ParticipantTexts::parse(german()).untranslated().empty());
+}
+
 TEST(ParticipantTexts, TheAssetListsEveryKeyInEnglish) {
   std::ifstream in(std::string(MIMI_SOURCE_DIR) + "/assets/participant_texts_en.json");
   EXPECT_TRUE(ParticipantTexts::parse(nlohmann::json::parse(in)).is_english());

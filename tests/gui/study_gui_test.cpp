@@ -395,6 +395,47 @@ TEST(StudyGui, TheDashboardChangesTheParticipantsTextSizeAndAResumedSessionKeeps
   EXPECT_EQ(changes[1], nlohmann::json({{"scale", 1.0}, {"was", 2.0}, {"by", "option"}}));
 }
 
+// The experimenter pauses at the instructions: the participant sees that the session is paused,
+// and no Start button to press meanwhile.
+TEST(StudyGui, APauseShowsOnTheParticipantsScreen) {
+  VirtualDisplay display(1920, 1080);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_paused");
+  const std::string config = write_short_config(dir);
+  const auto png = dir / "paused.png";
+  {
+    BackgroundStudy app(display, dir,
+                        "--start --device mouse --dashboard-window --config " + config +
+                            " --data-dir " + (dir / "data").string() +
+                            " --screenshot-screen paused --after-frames 3 --screenshot " +
+                            png.string());
+    ASSERT_TRUE(app.wait_for_window("mousemove --window %1 100 100")) << app.output();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    // Pause, the first control of the dashboard's own window.
+    ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' mousemove --window %1 70 30 "
+                          "click 1"),
+              0);
+    for (int i = 0; i < 100 && !std::filesystem::exists(png); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    EXPECT_TRUE(app.close());
+  }
+  const cv::Mat paused = cv::imread(png.string());
+  ASSERT_FALSE(paused.empty()) << "the paused screen did not show";
+  const cv::Mat instructions = screenshot(
+      display,
+      "study --start --device mouse --config " + config + " --data-dir " +
+          (dir / "other").string() + " --screenshot-screen instructions --after-frames 3",
+      dir / "instructions.png");
+  ASSERT_FALSE(instructions.empty());
+  const auto start_button = [](const cv::Mat& shot) {
+    return count_color(shot, 40, 110, 200) + count_color(shot, 60, 135, 230);
+  };
+  EXPECT_GT(start_button(instructions), 1000);
+  EXPECT_LT(start_button(paused), 20);
+  EXPECT_GT(count_bright(paused), 500);  // its title and line
+}
+
 TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
