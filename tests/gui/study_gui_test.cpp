@@ -422,11 +422,11 @@ TEST(StudyGui, APauseShowsOnTheParticipantsScreen) {
   }
   const cv::Mat paused = cv::imread(png.string());
   ASSERT_FALSE(paused.empty()) << "the paused screen did not show";
-  const cv::Mat instructions = screenshot(
-      display,
-      "study --start --device mouse --config " + config + " --data-dir " +
-          (dir / "other").string() + " --screenshot-screen instructions --after-frames 3",
-      dir / "instructions.png");
+  const cv::Mat instructions = screenshot(display,
+                                          "study --start --device mouse --config " + config +
+                                              " --data-dir " + (dir / "other").string() +
+                                              " --screenshot-screen instructions --after-frames 3",
+                                          dir / "instructions.png");
   ASSERT_FALSE(instructions.empty());
   const auto start_button = [](const cv::Mat& shot) {
     return count_color(shot, 40, 110, 200) + count_color(shot, 60, 135, 230);
