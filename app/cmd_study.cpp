@@ -73,7 +73,7 @@ Subcommand add_study_command(CLI::App& app) {
   sub->add_option("--screenshot-screen", o->screenshot_screen,
                   "The screen to capture (default: the first); --drive sim waits at its gate")
       ->check(CLI::IsMember({"setup", "calibration", "instructions", "task", "between_blocks",
-                             "questionnaire", "paused", "thanks", "stopped"}));
+                             "questionnaire", "rest", "paused", "thanks", "stopped"}));
   sub->add_flag("--dashboard", o->dashboard, "Open the experimenter dashboard at once");
   sub->add_flag("--dashboard-window", o->dashboard_window,
                 "The dashboard in a window of its own (on another display when there is one): "

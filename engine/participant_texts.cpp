@@ -66,6 +66,8 @@ const std::map<std::string, std::string, std::less<>>& english() {
       {"answer_all", "Please answer all four statements."},
       {"thanks_title", "Thank you!"},
       {"thanks_text", "The session is complete. Please let the experimenter know."},
+      {"rest_title", "Time for a break"},
+      {"rest_text", "Rest for as long as you like. When you are ready, press Start to go on."},
       {"paused_title", "Paused"},
       {"paused_text", "The experimenter has paused the session. It goes on from here."},
       {"stopped_title", "Session stopped"},

@@ -63,6 +63,7 @@ const std::map<std::string, Setter>& setters() {
       {"estimator_seeds", int_field(&StudyConfig::estimator_seeds, 1, 100)},
       {"estimator_steps", int_field(&StudyConfig::estimator_steps, 1, 1000000)},
       {"threads", int_field(&StudyConfig::threads, 0, 256)},
+      {"rest_every_blocks", int_field(&StudyConfig::rest_every_blocks, 0, 1000)},
       {"practice_params",
        [](StudyConfig& c, const nlohmann::json& v) {
          const auto values = get<std::vector<double>>(v, "an array of numbers");
@@ -196,6 +197,7 @@ nlohmann::json to_json(const StudyConfig& c) {
       {"between_block_seconds", c.between_block_seconds},
       {"step_period_ms", c.step_period_ms},
       {"questionnaire", c.questionnaire},
+      {"rest_every_blocks", c.rest_every_blocks},
       {"text_scale", c.text_scale},
       {"estimator_seeds", c.estimator_seeds},
       {"estimator_steps", c.estimator_steps},

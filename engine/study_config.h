@@ -25,6 +25,10 @@ struct StudyConfig {
   double between_block_seconds = 2.0;  // the pause screen between blocks, for people
   int step_period_ms = 75;             // one step every this many ms, for people
   bool questionnaire = true;           // after each phase
+  // A rest the participant ends (Start or the space bar) after every this many blocks of phases
+  // A and B, counted across both, except where a phase ends (its questionnaire is a break); 0:
+  // none, as in the paper.
+  int rest_every_blocks = 0;
   // What the participant reads: "participant_texts" is a translation's file (relative to the
   // config's folder) or the object itself; the recording keeps the texts themselves.
   ParticipantTexts texts;

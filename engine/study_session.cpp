@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -67,6 +68,14 @@ std::vector<PlannedBlock> plan_blocks(const StudyConfig& config, const std::stri
       plan.push_back({std::string(1, phase), i, config.episodes_per_block});
   }
   return plan;
+}
+
+bool rest_after(const StudyConfig& config, const std::vector<PlannedBlock>& plan, std::size_t k) {
+  if (config.rest_every_blocks <= 0 || plan[k].phase == "practice") return false;
+  if (k + 1 == plan.size() || plan[k + 1].phase != plan[k].phase) return false;  // a phase ends
+  const auto studied = std::count_if(plan.begin(), plan.begin() + static_cast<long>(k) + 1,
+                                     [](const PlannedBlock& b) { return b.phase != "practice"; });
+  return studied % config.rest_every_blocks == 0;
 }
 
 StudySession::StudySession(RecordingLock lock, Recorder recorder, SessionSetup setup,
@@ -219,6 +228,8 @@ const char* stage_name(SessionStage stage) {
       return "episode";
     case SessionStage::kBetweenBlocks:
       return "between_blocks";
+    case SessionStage::kRest:
+      return "rest";
     case SessionStage::kQuestionnaire:
       return "questionnaire";
     case SessionStage::kFinished:
@@ -327,6 +338,7 @@ bool StudySession::run() {
     if (k > 0 && plan_[k - 1].phase != plan_[k].phase) instructed = false;
 
     const int remaining = plan_[k].episodes - static_cast<int>(episodes.size());
+    const bool run_now = remaining > 0;  // a block a resumed run finds complete gets no rest
     if (remaining > 0 && gate_ && !instructed) {
       report(k, SessionStage::kInstructions);
       if (!gate_->instructions(block.phase) || abort_)
@@ -356,6 +368,14 @@ bool StudySession::run() {
       report(k, SessionStage::kQuestionnaire);
       if (!finish_phase(block.phase))
         return abort_session(k, "at the questionnaire of phase " + block.phase);
+    } else if (gate_ && run_now && rest_after(setup_.config, plan_, k)) {
+      report(k, SessionStage::kRest);
+      const auto rest_start = Clock::now();
+      if (!gate_->rest() || abort_)
+        return abort_session(k, "at the rest after block " + std::to_string(block.id));
+      recorder_.add_event("rest", nlohmann::json({{"after_block", block.id},
+                                                  {"seconds", seconds_since(rest_start)}})
+                                      .dump());
     }
   }
   flush_events();

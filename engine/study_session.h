@@ -56,6 +56,9 @@ class ParticipantGate {
   // for a person.
   virtual std::optional<QuestionnaireAnswers> questionnaire(
       const std::string& phase, const std::optional<QuestionnaireAnswers>& prefill) = 0;
+  // A rest between blocks (config.rest_every_blocks), which the participant ends. Returns false
+  // when the session is aborted instead. A gate without a rest screen passes at once.
+  virtual bool rest() { return true; }
 };
 
 // One block of the protocol, before it runs.
@@ -65,12 +68,15 @@ struct PlannedBlock {
   int episodes = 0;
 };
 std::vector<PlannedBlock> plan_blocks(const StudyConfig& config, const std::string& phase_order);
+// Whether the participant rests after block k of the plan (config.rest_every_blocks).
+bool rest_after(const StudyConfig& config, const std::vector<PlannedBlock>& plan, std::size_t k);
 
 // Where a session is, for whoever shows it.
 enum class SessionStage {
   kInstructions,
   kEpisode,
   kBetweenBlocks,
+  kRest,
   kQuestionnaire,
   kFinished,
   kAborted

@@ -178,6 +178,29 @@ bool draw_instructions(const GuiFonts& fonts, const ParticipantTexts& t, const s
   return start && !simulated;
 }
 
+bool draw_rest(const GuiFonts& fonts, const ParticipantTexts& t, const LiveView& view,
+               bool simulated, bool space_pressed) {
+  begin_participant_window("##rest");
+  begin_column(fonts, 0.26f);
+  const SessionProgress& p = view.progress;
+  centered_text(fonts.large, gui_colors::kMuted,
+                t("block_done", {{"block", std::to_string(p.phase_block + 1)},
+                                 {"blocks", std::to_string(p.phase_blocks)}}));
+  space(fonts, 16);
+  centered_text(fonts.title, gui_colors::kText, t("rest_title"));
+  space(fonts, 24);
+  wrapped_text(fonts.large, gui_colors::kText, t("rest_text"));
+  space(fonts, 40);
+  bool go_on = big_button(fonts, t("start_button"));
+  space(fonts, 12);
+  centered_text(fonts.small, gui_colors::kMuted,
+                simulated ? "Simulated participant: goes on by itself" : t("start_hint"));
+  if (!simulated && space_pressed) go_on = true;
+  end_column();
+  end_participant_window();
+  return go_on && !simulated;
+}
+
 bool draw_calibration(const GuiFonts& fonts, const ParticipantTexts& t, ImTextureID preview,
                       float aspect, const std::string& status, bool enter_pressed) {
   begin_participant_window("##calibration");

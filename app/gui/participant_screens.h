@@ -42,6 +42,11 @@ bool draw_calibration(const GuiFonts& fonts, const ParticipantTexts& texts, ImTe
 void draw_between_blocks(const GuiFonts& fonts, const ParticipantTexts& texts, const LiveView& view,
                          double seconds);
 
+// A rest between blocks (the config's rest_every_blocks): true when the participant goes on (the
+// button, or the space bar).
+bool draw_rest(const GuiFonts& fonts, const ParticipantTexts& texts, const LiveView& view,
+               bool simulated, bool space_pressed);
+
 struct QuestionnaireForm {
   std::string phase;  // the form belongs to this phase; a new phase starts a fresh form
   std::array<int, 4> likert{0, 0, 0, 0};  // 0: not answered yet, else 1..7

@@ -100,6 +100,12 @@ bool SessionLink::instructions(const std::string& phase) {
   return wait_gate(lock);
 }
 
+bool SessionLink::rest() {
+  std::unique_lock lock(mutex_);
+  view_.waiting_for = "rest";
+  return wait_gate(lock);
+}
+
 std::optional<QuestionnaireAnswers> SessionLink::questionnaire(
     const std::string& phase, const std::optional<QuestionnaireAnswers>& prefill) {
   std::unique_lock lock(mutex_);

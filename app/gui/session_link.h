@@ -24,7 +24,7 @@ struct LiveView {
   Scene scene;  // the task after its latest step (or its first state)
   Eigen::VectorXd command, action;
   int episode_steps = 0;
-  // The gate the runner waits in: "" (none), "instructions" or "questionnaire".
+  // The gate the runner waits in: "" (none), "instructions", "questionnaire" or "rest".
   std::string waiting_for, gate_phase;
   std::optional<QuestionnaireAnswers> prefill;
   bool ended = false, finished = false;
@@ -36,7 +36,7 @@ struct LiveView {
 class SessionLink final : public ParticipantGate {
  public:
   // auto_seconds > 0: a simulated participant; the gates pass by themselves after that long,
-  // submitting the prefilled answers, except held_gate ("instructions" or "questionnaire"),
+  // submitting the prefilled answers, except held_gate ("instructions", "questionnaire", "rest"),
   // which waits for participant_ready() or submit() as for a person. A screenshot of that screen
   // holds it so, since frames may come slower than the wall clock runs out.
   explicit SessionLink(double auto_seconds = 0.0, std::string held_gate = {})
@@ -59,6 +59,7 @@ class SessionLink final : public ParticipantGate {
   bool instructions(const std::string& phase) override;
   std::optional<QuestionnaireAnswers> questionnaire(
       const std::string& phase, const std::optional<QuestionnaireAnswers>& prefill) override;
+  bool rest() override;
 
  private:
   using Clock = std::chrono::steady_clock;

@@ -42,9 +42,8 @@ double simulated_gate_seconds(const StudyConfig& config) {
 // The gate a simulated participant leaves for the app to pass: the one being screenshotted.
 std::string held_gate(const StudyAppOptions& o) {
   if (o.screenshot.empty()) return "";
-  return o.screenshot_screen == "instructions" || o.screenshot_screen == "questionnaire"
-             ? o.screenshot_screen
-             : "";
+  const std::string& s = o.screenshot_screen;
+  return s == "instructions" || s == "questionnaire" || s == "rest" ? s : "";
 }
 
 // A session being run: its source, its runner thread and what the render loop shares with it.
@@ -361,6 +360,7 @@ std::string screen_of(const LiveView& v) {
   if (v.ended) return v.finished ? "thanks" : "stopped";
   if (v.waiting_for == "instructions") return "instructions";
   if (v.waiting_for == "questionnaire") return "questionnaire";
+  if (v.waiting_for == "rest") return "rest";
   if (!v.started) return "task";
   switch (v.progress.stage) {
     case SessionStage::kInstructions:
@@ -368,6 +368,7 @@ std::string screen_of(const LiveView& v) {
     case SessionStage::kEpisode:
       return "task";
     case SessionStage::kBetweenBlocks:
+    case SessionStage::kRest:
     case SessionStage::kQuestionnaire:
       return "between_blocks";
     case SessionStage::kFinished:
@@ -581,8 +582,8 @@ int run_study_app(const StudyAppOptions& o) {
       const ParticipantTexts& texts = running->session->setup().config.texts;
       screen = screen_of(view);
       if (webcam && webcam->calibrating() && screen == "instructions") screen = "calibration";
-      if (running->paused &&
-          (screen == "instructions" || screen == "task" || screen == "between_blocks"))
+      if (running->paused && (screen == "instructions" || screen == "task" ||
+                              screen == "between_blocks" || screen == "rest"))
         screen = "paused";
       if (screen == "calibration") {
         const vision::HandSnapshot& hand = webcam->snapshot();
@@ -622,6 +623,9 @@ int run_study_app(const StudyAppOptions& o) {
         if (webcam) draw_participant_preview(*webcam, window.fonts().small);
       } else if (screen == "between_blocks") {
         draw_between_blocks(window.fonts(), texts, view, seconds());
+      } else if (screen == "rest") {
+        if (draw_rest(window.fonts(), texts, view, !running->feed, space_pressed))
+          running->link->participant_ready();
       } else if (screen == "paused") {
         draw_paused(window.fonts(), texts);
       } else if (screen == "thanks") {

@@ -68,7 +68,8 @@ TEST(ParticipantTexts, AKeyAddedLaterMayBeMissingAndShowsInEnglish) {
   const ParticipantTexts older = ParticipantTexts::parse(j);
   EXPECT_EQ(older("paused_title"), "Paused");
   EXPECT_EQ(older("block_done", {{"block", "2"}, {"blocks", "5"}}), "Block 2 von 5 geschafft");
-  EXPECT_EQ(older.untranslated(), (std::vector<std::string>{"paused_text", "paused_title"}));
+  EXPECT_EQ(older.untranslated(),
+            (std::vector<std::string>{"paused_text", "paused_title", "rest_text", "rest_title"}));
   // What a recording keeps has every key: read again, nothing is missing.
   EXPECT_TRUE(ParticipantTexts::parse(older.to_json()).untranslated().empty());
   EXPECT_TRUE(ParticipantTexts::parse(german()).untranslated().empty());

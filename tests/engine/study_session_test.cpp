@@ -54,6 +54,23 @@ TEST(PlanBlocks, PracticeThenPhasesInOrder) {
   EXPECT_EQ(plan[6].episodes, 3);
 }
 
+TEST(PlanBlocks, RestsComeEveryNStudiedBlocksButNotWhereAPhaseEnds) {
+  StudyConfig c = short_config();
+  const auto plan = plan_blocks(c, "AB");  // practice, A0, A1, B0, B1, B2, B3
+  const auto rests = [&](int every) {
+    c.rest_every_blocks = every;
+    std::vector<std::size_t> out;
+    for (std::size_t k = 0; k < plan.size(); ++k)
+      if (rest_after(c, plan, k)) out.push_back(k);
+    return out;
+  };
+  EXPECT_TRUE(rests(0).empty());
+  EXPECT_EQ(rests(1), (std::vector<std::size_t>{1, 3, 4, 5}));
+  EXPECT_EQ(rests(2), (std::vector<std::size_t>{4}));  // after the 4th: the 2nd ends phase A
+  EXPECT_EQ(rests(3), (std::vector<std::size_t>{3}));
+  EXPECT_TRUE(rests(6).empty());  // the 6th ends phase B
+}
+
 TEST(StudySession, CompleteSessionIsRecorded) {
   const auto dir = testing::scratch_dir("session_complete");
   const std::string path = (dir / "s.sqlite").string();
@@ -179,8 +196,14 @@ TEST(StudySession, LanderSessionRuns) {
 class ScriptedGate final : public ParticipantGate {
  public:
   std::vector<std::string> instructions_shown, questionnaires_shown;
-  std::string abort_at;  // "instructions:B" or "questionnaire:A": return as if aborted there
+  std::string abort_at;  // "instructions:B", "questionnaire:A" or "rest": as if aborted there
   StudySession* session = nullptr;
+  int rests = 0;
+  bool rest() override {
+    ++rests;
+    if (abort_at == "rest") return session->request_abort(), false;
+    return true;
+  }
   bool instructions(const std::string& phase) override {
     instructions_shown.push_back(phase);
     if (abort_at == "instructions:" + phase) return session->request_abort(), false;
@@ -227,6 +250,42 @@ TEST(StudySession, ParticipantGateShowsEachPhaseAndRecordsItsAnswers) {
     for (const EpisodeRecord& e : session->recorder().episodes(b.id, false))
       recorded_steps += e.length;
   EXPECT_EQ(steps, recorded_steps);
+}
+
+// The participant rests where the config says; a run resumed from an abort at a rest does not
+// rest again for the blocks already done.
+TEST(StudySession, RestsAreShownAndRecordedAndNotRepeatedOnResume) {
+  const auto dir = testing::scratch_dir("session_rest");
+  const std::string path = (dir / "s.sqlite").string();
+  SessionSetup setup = short_setup();
+  setup.config.rest_every_blocks = 1;
+  {
+    CursorSimSource user("adaptive", 0.0, 99);
+    auto session = StudySession::create(path, setup, user);
+    ScriptedGate gate;
+    gate.session = session.get();
+    gate.abort_at = "rest";
+    session->set_participant(&gate);
+    EXPECT_FALSE(session->run());
+    EXPECT_EQ(gate.rests, 1);
+  }
+  EXPECT_EQ(Recorder::open(path).episode_count(), 2 + 3);  // practice and A0
+  CursorSimSource user("adaptive", 0.0, 99);
+  auto session = StudySession::resume(path, user);
+  ScriptedGate gate;
+  gate.session = session.get();
+  session->set_participant(&gate);
+  ASSERT_TRUE(session->run());
+  EXPECT_EQ(gate.rests, 3);  // after B0, B1 and B2; not A0 again
+  std::vector<int> after;
+  for (const auto& [kind, detail] : session->recorder().events())
+    if (kind == "rest") {
+      const nlohmann::json j = nlohmann::json::parse(detail);
+      EXPECT_GE(j["seconds"].get<double>(), 0.0);
+      after.push_back(j["after_block"].get<int>());
+    }
+  const std::vector<BlockRecord> blocks = session->recorder().blocks();
+  EXPECT_EQ(after, (std::vector<int>{blocks[3].id, blocks[4].id, blocks[5].id}));
 }
 
 TEST(StudySession, AbortAtAGateKeepsEveryCommittedEpisode) {

@@ -436,6 +436,35 @@ TEST(StudyGui, APauseShowsOnTheParticipantsScreen) {
   EXPECT_GT(count_bright(paused), 500);  // its title and line
 }
 
+// With rest_every_blocks the participant rests between blocks until pressing Start; each rest is
+// recorded with its length.
+TEST(StudyGui, RestsBetweenBlocksWaitForTheParticipantAndAreRecorded) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_rest");
+  const std::string config = write_short_config(
+      dir, R"(, "practice_episodes": 1, "episodes_per_block": 2, "phase_b_interfaces": 2,
+    "estimator_steps": 50, "step_period_ms": 2, "rest_every_blocks": 1)");
+  const cv::Mat rest =
+      screenshot(display,
+                 "study --drive sim --config " + config + " --data-dir " + (dir / "shot").string() +
+                     " --screenshot-screen rest --after-frames 3",
+                 dir / "rest.png");
+  ASSERT_FALSE(rest.empty());
+  EXPECT_GT(count_color(rest, 40, 110, 200) + count_color(rest, 60, 135, 230), 1000);  // Start
+  EXPECT_GT(count_bright(rest), 1000);
+  // A whole session (practice, A0, A1, B0, B1): rests after A0 and B0.
+  const auto data = dir / "data";
+  const auto r = run_mimi("study --drive sim --config " + config + " --data-dir " + data.string() +
+                              " --exit-when-done --json",
+                          display.env());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string recording = nlohmann::json::parse(r.out)["recording"];
+  int rests = 0;
+  for (const auto& [kind, detail] : Recorder::open(recording).events()) rests += kind == "rest";
+  EXPECT_EQ(rests, 2);
+}
+
 TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
