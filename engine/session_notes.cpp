@@ -90,9 +90,11 @@ int recover_unsaved_notes(Recorder& recorder) {
     bool readable = true;
     for (std::string line; std::getline(in, line);) {
       const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-      readable = readable && j.is_object() && j.value("text", nlohmann::json()).is_string();
+      readable = j.is_object() && j.contains("text") && j["text"].is_string() &&
+                 j.contains("time") && j["time"].is_string() &&
+                 (!j.contains("where") || j["where"].is_object());
       if (!readable) break;
-      notes.push_back({j.value("time", utc_now()), j["text"].get<std::string>(),
+      notes.push_back({j["time"].get<std::string>(), j["text"].get<std::string>(),
                        j.value("where", nlohmann::json::object())});
     }
     if (!readable) {

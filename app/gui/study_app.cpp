@@ -147,13 +147,18 @@ std::unique_ptr<UdpCommandStream> open_stream(const UdpStreamSettings& s, int di
   return stream;
 }
 
-// The participant's text size in a recording: the last the experimenter chose (a `text_scale`
-// event), else the config's.
+// The participant's text size in a recording: the last the experimenter chose (a readable
+// `text_scale` event), else the config's.
 double text_scale_now(const StudySession& session) {
   double scale = session.setup().config.text_scale;
-  for (const auto& [kind, detail] : session.recorder().events())
-    if (kind == "text_scale")
-      scale = nlohmann::json::parse(detail, nullptr, false).value("scale", scale);
+  for (const auto& [kind, detail] : session.recorder().events()) {
+    const nlohmann::json j = kind == "text_scale" ? nlohmann::json::parse(detail, nullptr, false)
+                                                  : nlohmann::json();
+    if (j.is_object() && j.contains("scale") && j["scale"].is_number()) {
+      const double x = j["scale"].get<double>();
+      if (x >= kMinTextScale && x <= kMaxTextScale) scale = x;
+    }
+  }
   return scale;
 }
 
