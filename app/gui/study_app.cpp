@@ -152,8 +152,8 @@ std::unique_ptr<UdpCommandStream> open_stream(const UdpStreamSettings& s, int di
 double text_scale_now(const StudySession& session) {
   double scale = session.setup().config.text_scale;
   for (const auto& [kind, detail] : session.recorder().events()) {
-    const nlohmann::json j = kind == "text_scale" ? nlohmann::json::parse(detail, nullptr, false)
-                                                  : nlohmann::json();
+    const nlohmann::json j =
+        kind == "text_scale" ? nlohmann::json::parse(detail, nullptr, false) : nlohmann::json();
     if (j.is_object() && j.contains("scale") && j["scale"].is_number()) {
       const double x = j["scale"].get<double>();
       if (x >= kMinTextScale && x <= kMaxTextScale) scale = x;
