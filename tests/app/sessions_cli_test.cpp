@@ -1,5 +1,6 @@
 // mimi sessions: a data folder's recordings, the orders' balance and the IDs used twice.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,11 +18,24 @@ using testing::run_mimi;
 using testing::scratch_dir;
 using testing::simulate_short_session;
 
+// A copy of a recording as another participant's session, started later (one simulated session
+// is enough to fill a folder).
+void copy_as(const std::string& from, const std::filesystem::path& to, int participant,
+             const std::string& order, const std::string& started_at) {
+  std::filesystem::copy_file(from, to);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(to.c_str(), &db), SQLITE_OK);
+  const std::string sql = "UPDATE session SET participant = " + std::to_string(participant) +
+                          ", phase_order = '" + order + "', started_at = '" + started_at + "'";
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+}
+
 TEST(SessionsCli, ListsTheFolderAndTalliesItsTasks) {
   const auto dir = scratch_dir("sessions_cli");
   const std::string p0 = simulate_short_session(dir, "p0", 1, "--participant 0");
-  simulate_short_session(dir, "p1", 2, "--participant 1");
-  simulate_short_session(dir, "p1_again", 3, "--participant 1");
+  copy_as(p0, dir / "p1.sqlite", 1, "BA", "2999-01-01T00:00:00.000Z");
+  copy_as(p0, dir / "p1_again.sqlite", 1, "BA", "2999-01-02T00:00:00.000Z");
   ASSERT_EQ(run_mimi("note " + p0 + " 'asked for a break'").status, 0);
   std::ofstream(dir / "broken.sqlite") << "not a database";
 

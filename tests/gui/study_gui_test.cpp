@@ -744,7 +744,15 @@ TEST(StudyGui, TheSetupScreenAsksBeforeAParticipantIdIsUsedAgain) {
   std::filesystem::create_directories(data);
   const std::string config = write_short_config(dir);
   const std::string earlier = (data / "p3_earlier.sqlite").string();
-  ASSERT_EQ(run_mimi("sim --config " + config + " --participant 3 --out " + earlier).status, 0);
+  {
+    SessionRecord s;
+    s.task = "cursor";
+    s.config = {{"task", "cursor"}};
+    s.participant = 3;
+    s.phase_order = "BA";
+    s.source = {{"kind", "device"}, {"device", "mouse"}};
+    Recorder::create(earlier, s).set_status("finished");
+  }
   const auto participant_is = [&](int p) {
     return [p, &earlier](const Recorder& r) {
       return r.path() != earlier && r.session().participant == p;
