@@ -148,6 +148,22 @@ std::string phase_title(const ParticipantTexts& t, const std::string& phase,
                           {"parts", std::to_string(order.size())}});
 }
 
+namespace {
+// The Start button with its hint under it, closing the column and the window: true when the
+// participant goes on (the button, or the space bar). A simulated participant's gate passes by
+// itself, so there the button does nothing and the hint says so.
+bool start_and_close(const GuiFonts& fonts, const ParticipantTexts& t, bool simulated,
+                     bool space_pressed, const char* simulated_hint) {
+  space(fonts, 40);
+  const bool pressed = big_button(fonts, t("start_button")) || space_pressed;
+  space(fonts, 12);
+  centered_text(fonts.small, gui_colors::kMuted, simulated ? simulated_hint : t("start_hint"));
+  end_column();
+  end_participant_window();
+  return pressed && !simulated;
+}
+}  // namespace
+
 bool draw_instructions(const GuiFonts& fonts, const ParticipantTexts& t, const std::string& task,
                        const std::string& device, const std::string& phase,
                        const std::string& order, int episodes_per_block, bool simulated,
@@ -167,15 +183,8 @@ bool draw_instructions(const GuiFonts& fonts, const ParticipantTexts& t, const s
   space(fonts, 16);
   wrapped_text(fonts.large, gui_colors::kMuted,
                t(task == "lander" ? "goal_lander" : "goal_cursor"));
-  space(fonts, 40);
-  bool start = big_button(fonts, t("start_button"));
-  space(fonts, 12);
-  centered_text(fonts.small, gui_colors::kMuted,
-                simulated ? "Simulated participant: starts by itself" : t("start_hint"));
-  if (!simulated && space_pressed) start = true;
-  end_column();
-  end_participant_window();
-  return start && !simulated;
+  return start_and_close(fonts, t, simulated, space_pressed,
+                         "Simulated participant: starts by itself");
 }
 
 bool draw_rest(const GuiFonts& fonts, const ParticipantTexts& t, const LiveView& view,
@@ -190,15 +199,8 @@ bool draw_rest(const GuiFonts& fonts, const ParticipantTexts& t, const LiveView&
   centered_text(fonts.title, gui_colors::kText, t("rest_title"));
   space(fonts, 24);
   wrapped_text(fonts.large, gui_colors::kText, t("rest_text"));
-  space(fonts, 40);
-  bool go_on = big_button(fonts, t("start_button"));
-  space(fonts, 12);
-  centered_text(fonts.small, gui_colors::kMuted,
-                simulated ? "Simulated participant: goes on by itself" : t("start_hint"));
-  if (!simulated && space_pressed) go_on = true;
-  end_column();
-  end_participant_window();
-  return go_on && !simulated;
+  return start_and_close(fonts, t, simulated, space_pressed,
+                         "Simulated participant: goes on by itself");
 }
 
 bool draw_calibration(const GuiFonts& fonts, const ParticipantTexts& t, ImTextureID preview,
