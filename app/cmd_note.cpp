@@ -54,7 +54,7 @@ int run_note(const NoteOptions& o) {
     added = SessionNote{utc_now(), text, note_where_after(recorder)};
     recorder.add_event(kNoteEvent, note_detail(*added), added->time);
   }
-  const std::vector<SessionNote> notes = notes_of(Recorder::open(o.recording));
+  const std::vector<SessionNote> notes = notes_of(recorder);
   if (o.json) {
     nlohmann::json all = nlohmann::json::array();
     for (const SessionNote& n : notes) all.push_back(note_json(n));

@@ -54,18 +54,17 @@ nlohmann::json task_json(const StudyFolder& folder, const std::string& task) {
 }
 
 void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) {
+  constexpr const char* kRow = "{:>11}  {:6}  {:5}  {:11}  {:>9}  {:>5}  {:8}  {:24}  {}\n";
   if (folder.sessions.empty()) std::cout << folder.dir << ": no recordings\n";
   if (!folder.sessions.empty())
-    std::cout << fmt::format("{:>11}  {:6}  {:5}  {:11}  {:>9}  {:>5}  {:8}  {:24}  {}\n",
-                             "participant", "task", "order", "state", "episodes", "notes", "device",
-                             "started", "file");
+    std::cout << fmt::format(kRow, "participant", "task", "order", "state", "episodes", "notes",
+                             "device", "started", "file");
   for (const FolderSession& s : folder.sessions) {
     const std::string episodes =
         std::to_string(s.episodes) +
         (s.episodes_planned > 0 ? "/" + std::to_string(s.episodes_planned) : "");
-    std::cout << fmt::format("{:>11}  {:6}  {:5}  {:11}  {:>9}  {:>5}  {:8}  {:24}  {}\n",
-                             s.participant, s.task, s.order, s.state, episodes, s.notes, s.device,
-                             s.started_at, file_name(s.path));
+    std::cout << fmt::format(kRow, s.participant, s.task, s.order, s.state, episodes, s.notes,
+                             s.device, s.started_at, file_name(s.path));
   }
   for (const std::string& task : tasks) {
     const nlohmann::json t = task_json(folder, task);
@@ -74,7 +73,7 @@ void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) 
                     task, t["finished"].get<int>(), t["finished_orders"]["AB"].get<int>(),
                     t["finished_orders"]["BA"].get<int>(), t["unfinished"].get<int>(),
                     t["next_participant"].get<int>());
-    for (const int p : repeated_participants(folder, task))
+    for (const int p : t["repeated_participants"])
       line +=
           fmt::format("; participant {} has {} sessions", p, sessions_of(folder, task, p).size());
     std::cout << line << "\n";
