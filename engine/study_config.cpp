@@ -1,5 +1,7 @@
 #include "engine/study_config.h"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -52,6 +54,16 @@ Setter int_field(int StudyConfig::*field, int low, int high) {
   };
 }
 
+Setter double_field(double StudyConfig::*field, double low, double high) {
+  return [=](StudyConfig& c, const nlohmann::json& v) {
+    const double x = get<double>(v, "a number");
+    if (!(x >= low && x <= high))
+      throw std::invalid_argument(
+          fmt::format("must be in {:g}..{:g}, got {}", low, high, v.dump()));
+    c.*field = x;
+  };
+}
+
 const std::map<std::string, Setter>& setters() {
   static const std::map<std::string, Setter> table = {
       {"practice_episodes", int_field(&StudyConfig::practice_episodes, 0, 1000)},
@@ -91,20 +103,9 @@ const std::map<std::string, Setter>& setters() {
          parse_delta(s);  // throws on anything but a positive integer or "end"
          c.delta = s;
        }},
-      {"between_block_seconds",
-       [](StudyConfig& c, const nlohmann::json& v) {
-         const double x = get<double>(v, "a number");
-         if (!(x >= 0.0 && x <= 3600.0))
-           throw std::invalid_argument("must be in 0..3600, got " + v.dump());
-         c.between_block_seconds = x;
-       }},
-      {"text_scale",
-       [](StudyConfig& c, const nlohmann::json& v) {
-         const double x = get<double>(v, "a number");
-         if (!(x >= kMinTextScale && x <= kMaxTextScale))
-           throw std::invalid_argument("must be in 0.5..3, got " + v.dump());
-         c.text_scale = x;
-       }},
+      {"between_block_seconds", double_field(&StudyConfig::between_block_seconds, 0.0, 3600.0)},
+      {"rest_min_seconds", double_field(&StudyConfig::rest_min_seconds, 0.0, 3600.0)},
+      {"text_scale", double_field(&StudyConfig::text_scale, kMinTextScale, kMaxTextScale)},
       {"questionnaire",
        [](StudyConfig& c, const nlohmann::json& v) {
          c.questionnaire = get<bool>(v, "true or false");
@@ -198,6 +199,7 @@ nlohmann::json to_json(const StudyConfig& c) {
       {"step_period_ms", c.step_period_ms},
       {"questionnaire", c.questionnaire},
       {"rest_every_blocks", c.rest_every_blocks},
+      {"rest_min_seconds", c.rest_min_seconds},
       {"text_scale", c.text_scale},
       {"estimator_seeds", c.estimator_seeds},
       {"estimator_steps", c.estimator_steps},

@@ -29,6 +29,8 @@ struct StudyConfig {
   // A and B, counted across both, except where a phase ends (its questionnaire is a break); 0:
   // none, as in the paper.
   int rest_every_blocks = 0;
+  // The shortest rest: the participant can go on only after this many seconds (0: at once).
+  double rest_min_seconds = 0.0;
   // What the participant reads: "participant_texts" is a translation's file (relative to the
   // config's folder) or the object itself; the recording keeps the texts themselves.
   ParticipantTexts texts;

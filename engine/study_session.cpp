@@ -280,9 +280,11 @@ bool StudySession::finish_phase(const std::string& phase) {
   return true;
 }
 
-void StudySession::set_paused(bool paused) {
-  if (paused_.exchange(paused) != paused)
-    post_event(paused ? "pause" : "resume", "by the experimenter");
+void StudySession::set_paused(bool paused, PausedBy by) {
+  if (paused_.exchange(paused) == paused) return;
+  if (paused) paused_by_ = by;
+  post_event(paused ? "pause" : "resume",
+             by == PausedBy::kCamera ? "by the camera" : "by the experimenter");
 }
 
 void StudySession::post_event(const std::string& kind, const std::string& detail) {
@@ -371,7 +373,7 @@ bool StudySession::run() {
     } else if (gate_ && run_now && rest_after(setup_.config, plan_, k)) {
       report(k, SessionStage::kRest);
       const auto rest_start = Clock::now();
-      if (!gate_->rest() || abort_)
+      if (!gate_->rest(setup_.config.rest_min_seconds) || abort_)
         return abort_session(k, "at the rest after block " + std::to_string(block.id));
       recorder_.add_event("rest", nlohmann::json({{"after_block", block.id},
                                                   {"seconds", seconds_since(rest_start)}})

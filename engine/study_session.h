@@ -43,6 +43,9 @@ struct SessionSetup {
   bool paced = false;
 };
 
+// Who paused a session: the experimenter (the dashboard), or the app when the camera failed.
+enum class PausedBy { kExperimenter, kCamera };
+
 // The person's side of a session: the app shows the phase instructions and the questionnaire and
 // returns when the participant is done. Both are called on the runner's thread and block it; they
 // return early (nullopt / false) once the session is aborted, which the app signals itself.
@@ -56,9 +59,10 @@ class ParticipantGate {
   // for a person.
   virtual std::optional<QuestionnaireAnswers> questionnaire(
       const std::string& phase, const std::optional<QuestionnaireAnswers>& prefill) = 0;
-  // A rest between blocks (config.rest_every_blocks), which the participant ends. Returns false
-  // when the session is aborted instead. A gate without a rest screen passes at once.
-  virtual bool rest() { return true; }
+  // A rest between blocks (config.rest_every_blocks), which the participant ends, but not before
+  // min_seconds (config.rest_min_seconds). Returns false when the session is aborted instead. A
+  // gate without a rest screen passes at once.
+  virtual bool rest(double /*min_seconds*/) { return true; }
 };
 
 // One block of the protocol, before it runs.
@@ -108,9 +112,10 @@ class StudySession {
   void request_abort() { abort_ = true; }
   // Paces a simulated source like a person (see SessionSetup::paced); set before run().
   void set_paced(bool paced) { setup_.paced = paced; }
-  // Holds the runner before its next step (recorded as a pause or resume event).
-  void set_paused(bool paused);
+  // Holds the runner before its next step (recorded as a pause or resume event, "by" whom).
+  void set_paused(bool paused, PausedBy by = PausedBy::kExperimenter);
   bool paused() const { return paused_; }
+  PausedBy paused_by() const { return paused_by_; }  // who paused it last
   // An event from another thread (the app's frame times, say), stamped with the time of the call:
   // recorded by the runner with the next episode, or when the session ends. Thread-safe.
   void post_event(const std::string& kind, const std::string& detail);
@@ -150,6 +155,7 @@ class StudySession {
   void flush_events();  // records the posted events (runner's thread)
 
   std::atomic<bool> abort_{false}, paused_{false};
+  std::atomic<PausedBy> paused_by_{PausedBy::kExperimenter};
   std::mutex events_mutex_;
   std::vector<EventRecord> posted_events_;  // stamped when posted, written at the next write
 };

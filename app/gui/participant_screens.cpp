@@ -199,6 +199,15 @@ bool draw_rest(const GuiFonts& fonts, const ParticipantTexts& t, const LiveView&
   centered_text(fonts.title, gui_colors::kText, t("rest_title"));
   space(fonts, 24);
   wrapped_text(fonts.large, gui_colors::kText, t("rest_text"));
+  if (view.rest_seconds_left > 0) {  // the shortest rest has not passed: no Start yet
+    space(fonts, 40);
+    const int seconds = static_cast<int>(std::ceil(view.rest_seconds_left));
+    centered_text(fonts.large, gui_colors::kMuted,
+                  t("rest_wait", {{"seconds", std::to_string(seconds)}}));
+    end_column();
+    end_participant_window();
+    return false;
+  }
   return start_and_close(fonts, t, simulated, space_pressed,
                          "Simulated participant: goes on by itself");
 }
@@ -384,8 +393,9 @@ void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& t) {
   draw_message("##thanks", fonts, t("thanks_title"), t("thanks_text"));
 }
 
-void draw_paused(const GuiFonts& fonts, const ParticipantTexts& t) {
-  draw_message("##paused", fonts, t("paused_title"), t("paused_text"));
+void draw_paused(const GuiFonts& fonts, const ParticipantTexts& t, PausedBy by) {
+  draw_message("##paused", fonts, t("paused_title"),
+               t(by == PausedBy::kCamera ? "paused_camera_text" : "paused_text"));
 }
 
 void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& t, const std::string& why,

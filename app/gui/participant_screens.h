@@ -43,7 +43,8 @@ void draw_between_blocks(const GuiFonts& fonts, const ParticipantTexts& texts, c
                          double seconds);
 
 // A rest between blocks (the config's rest_every_blocks): true when the participant goes on (the
-// button, or the space bar).
+// button, or the space bar). Until view.rest_seconds_left runs out, a countdown stands in for the
+// button.
 bool draw_rest(const GuiFonts& fonts, const ParticipantTexts& texts, const LiveView& view,
                bool simulated, bool space_pressed);
 
@@ -60,8 +61,9 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& texts,
 
 void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& texts);
 // While the experimenter (or a failed camera) pauses the session, in place of the instructions,
-// the task and the between-block screen: the participant is not left before a frozen task.
-void draw_paused(const GuiFonts& fonts, const ParticipantTexts& texts);
+// the task and the between-block screen: the participant is not left before a frozen task. The
+// line says who paused it.
+void draw_paused(const GuiFonts& fonts, const ParticipantTexts& texts, PausedBy by);
 // For the experimenter: the session stopped early (abort or error); committed episodes are kept.
 void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& texts, const std::string& why,
                   const std::string& recording);

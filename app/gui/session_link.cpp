@@ -1,5 +1,7 @@
 #include "app/gui/session_link.h"
 
+#include <algorithm>
+
 namespace mimi {
 
 void SessionLink::attach(StudySession& session) {
@@ -41,7 +43,10 @@ void SessionLink::set_stage_locked(const SessionProgress& p) {
 LiveView SessionLink::snapshot() const {
   std::lock_guard lock(mutex_);
   LiveView v = view_;
-  v.stage_seconds = std::chrono::duration<double>(Clock::now() - stage_start_).count();
+  const Clock::time_point now = Clock::now();
+  v.stage_seconds = std::chrono::duration<double>(now - stage_start_).count();
+  if (v.waiting_for == "rest")
+    v.rest_seconds_left = std::max(0.0, std::chrono::duration<double>(rest_ends_ - now).count());
   return v;
 }
 
@@ -55,7 +60,9 @@ bool SessionLink::blocks_if_newer(long& version, std::vector<BlockRecord>& out) 
 
 void SessionLink::participant_ready() {
   std::lock_guard lock(mutex_);
-  if (view_.waiting_for == "instructions") gate_open_ = true;
+  if (view_.waiting_for == "instructions" ||
+      (view_.waiting_for == "rest" && Clock::now() >= rest_ends_))
+    gate_open_ = true;
   changed_.notify_all();
 }
 
@@ -81,11 +88,11 @@ void SessionLink::ended(bool finished, const std::string& error) {
   view_.waiting_for.clear();
 }
 
-bool SessionLink::wait_gate(std::unique_lock<std::mutex>& lock) {
+bool SessionLink::wait_gate(std::unique_lock<std::mutex>& lock, double auto_seconds) {
   gate_open_ = false;
   const auto opened = [this] { return gate_open_ || aborted_; };
-  if (auto_seconds_ > 0 && view_.waiting_for != held_gate_)
-    changed_.wait_for(lock, std::chrono::duration<double>(auto_seconds_), opened);
+  if (auto_seconds > 0 && view_.waiting_for != held_gate_)
+    changed_.wait_for(lock, std::chrono::duration<double>(auto_seconds), opened);
   else
     changed_.wait(lock, opened);
   view_.waiting_for.clear();
@@ -97,13 +104,16 @@ bool SessionLink::instructions(const std::string& phase) {
   std::unique_lock lock(mutex_);
   view_.waiting_for = "instructions";
   view_.gate_phase = phase;
-  return wait_gate(lock);
+  return wait_gate(lock, auto_seconds_);
 }
 
-bool SessionLink::rest() {
+bool SessionLink::rest(double min_seconds) {
   std::unique_lock lock(mutex_);
   view_.waiting_for = "rest";
-  return wait_gate(lock);
+  rest_ends_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                  std::chrono::duration<double>(min_seconds));
+  // A simulated participant rests as long as a person must.
+  return wait_gate(lock, auto_seconds_ > 0 ? std::max(auto_seconds_, min_seconds) : 0.0);
 }
 
 std::optional<QuestionnaireAnswers> SessionLink::questionnaire(
@@ -113,7 +123,7 @@ std::optional<QuestionnaireAnswers> SessionLink::questionnaire(
   view_.gate_phase = phase;
   view_.prefill = prefill;
   answers_ = prefill.value_or(QuestionnaireAnswers{});
-  if (!wait_gate(lock)) return std::nullopt;
+  if (!wait_gate(lock, auto_seconds_)) return std::nullopt;
   return answers_;
 }
 

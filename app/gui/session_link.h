@@ -28,8 +28,9 @@ struct LiveView {
   std::string waiting_for, gate_phase;
   std::optional<QuestionnaireAnswers> prefill;
   bool ended = false, finished = false;
-  std::string error;         // what stopped the runner, if it threw
-  double stage_seconds = 0;  // time since the stage began
+  std::string error;             // what stopped the runner, if it threw
+  double stage_seconds = 0;      // time since the stage began
+  double rest_seconds_left = 0;  // at a rest: until the participant may go on (rest_min_seconds)
   long blocks_version = 0;
 };
 
@@ -50,7 +51,7 @@ class SessionLink final : public ParticipantGate {
   bool blocks_if_newer(long& version, std::vector<BlockRecord>& out) const;
 
   // From the render loop.
-  void participant_ready();                          // "Start" pressed on the instructions
+  void participant_ready();  // "Start" pressed on the instructions, or at a rest once it may end
   void submit(const QuestionnaireAnswers& answers);  // the questionnaire's answers
   void abort();                                      // unblocks the gates; the session aborts
   // From the runner thread, when run() returns or throws.
@@ -59,12 +60,12 @@ class SessionLink final : public ParticipantGate {
   bool instructions(const std::string& phase) override;
   std::optional<QuestionnaireAnswers> questionnaire(
       const std::string& phase, const std::optional<QuestionnaireAnswers>& prefill) override;
-  bool rest() override;
+  bool rest(double min_seconds) override;
 
  private:
   using Clock = std::chrono::steady_clock;
-  // Waits for the person (or auto_seconds_, unless the gate is held); false if aborted.
-  bool wait_gate(std::unique_lock<std::mutex>& lock);
+  // Waits for the person (or auto_seconds, unless the gate is held); false if aborted.
+  bool wait_gate(std::unique_lock<std::mutex>& lock, double auto_seconds);
   void set_stage_locked(const SessionProgress& progress);
 
   const double auto_seconds_;
@@ -73,6 +74,7 @@ class SessionLink final : public ParticipantGate {
   std::condition_variable changed_;
   LiveView view_;
   Clock::time_point stage_start_ = Clock::now();
+  Clock::time_point rest_ends_ = Clock::now();  // the earliest a rest may end
   std::vector<BlockRecord> blocks_;
   bool gate_open_ = false, aborted_ = false;
   QuestionnaireAnswers answers_;

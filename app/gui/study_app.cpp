@@ -632,7 +632,7 @@ int run_study_app(const StudyAppOptions& o) {
         if (draw_rest(window.fonts(), texts, view, !running->feed, space_pressed))
           running->link->participant_ready();
       } else if (screen == "paused") {
-        draw_paused(window.fonts(), texts);
+        draw_paused(window.fonts(), texts, running->session->paused_by());
       } else if (screen == "thanks") {
         draw_thank_you(window.fonts(), texts);
       } else {

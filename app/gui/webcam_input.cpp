@@ -124,10 +124,7 @@ void WebcamInput::poll(StudySession& session) {
   if (camera_failed()) {
     spdlog::error("camera: {}", snapshot_.message);
     session.post_event("camera_failed", detail.dump());
-    if (!session.paused()) {
-      session.set_paused(true);
-      paused_by_camera_ = true;
-    }
+    if (!session.paused()) session.set_paused(true, PausedBy::kCamera);
   }
   last_status_ = status;
 }
@@ -141,8 +138,7 @@ void WebcamInput::restart(StudySession& session) {
   try {
     start_tracking();
     session.post_event("camera_restarted", nlohmann::json({{"camera", settings_.camera}}).dump());
-    if (paused_by_camera_) session.set_paused(false);
-    paused_by_camera_ = false;
+    if (session.paused_by() == PausedBy::kCamera) session.set_paused(false, PausedBy::kCamera);
   } catch (const std::exception& e) {
     snapshot_.message = e.what();
     session.post_event("camera_failed", nlohmann::json({{"message", e.what()}}).dump());

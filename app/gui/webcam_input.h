@@ -74,7 +74,6 @@ class WebcamInput {
   std::unique_ptr<vision::HandTrackingThread> tracking_;
   vision::HandSnapshot snapshot_;
   vision::TrackingStatus last_status_ = vision::TrackingStatus::starting;
-  bool paused_by_camera_ = false;
   bool calibrating_ = false, calibrated_ = false;
   GLuint texture_ = 0;
   std::uint64_t texture_sequence_ = 0;

@@ -53,6 +53,7 @@ TEST(StudyConfig, KeysOverrideTheTasksDefaults) {
   EXPECT_EQ(parse_study_config({{"delta", 5}}, "x").delta, "5");
   EXPECT_EQ(default_study_config("cursor").text_scale, 1.0);
   EXPECT_EQ(parse_study_config({{"text_scale", 1.75}}, "x").text_scale, 1.75);
+  EXPECT_EQ(parse_study_config({{"rest_min_seconds", 90}}, "x").rest_min_seconds, 90.0);
   EXPECT_EQ(to_json(parse_study_config(to_json(c), "x")), to_json(c));
 }
 
@@ -73,6 +74,9 @@ TEST(StudyConfig, ErrorsNameTheKey) {
   EXPECT_NE(error_of({{"between_block_seconds", -1}}).find("between_block_seconds"),
             std::string::npos);
   EXPECT_NE(error_of({{"n_initial", 40}}).find("n_initial"), std::string::npos);
+  EXPECT_NE(error_of({{"rest_min_seconds", -5}}).find("rest_min_seconds: must be in 0..3600"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"text_scale", 4}}).find("must be in 0.5..3, got 4"), std::string::npos);
   for (const nlohmann::json& bad : {nlohmann::json(0.4), nlohmann::json(3.5), nlohmann::json("2")})
     EXPECT_NE(error_of({{"text_scale", bad}}).find("text_scale"), std::string::npos) << bad;
   EXPECT_NE(error_of(nlohmann::json::array()).find("object"), std::string::npos);

@@ -199,8 +199,10 @@ class ScriptedGate final : public ParticipantGate {
   std::string abort_at;  // "instructions:B", "questionnaire:A" or "rest": as if aborted there
   StudySession* session = nullptr;
   int rests = 0;
-  bool rest() override {
+  double rest_min_seconds = -1;
+  bool rest(double min_seconds) override {
     ++rests;
+    rest_min_seconds = min_seconds;
     if (abort_at == "rest") return session->request_abort(), false;
     return true;
   }
@@ -259,6 +261,7 @@ TEST(StudySession, RestsAreShownAndRecordedAndNotRepeatedOnResume) {
   const std::string path = (dir / "s.sqlite").string();
   SessionSetup setup = short_setup();
   setup.config.rest_every_blocks = 1;
+  setup.config.rest_min_seconds = 30;  // for the gate to hold; the scripted one passes at once
   {
     CursorSimSource user("adaptive", 0.0, 99);
     auto session = StudySession::create(path, setup, user);
@@ -268,6 +271,7 @@ TEST(StudySession, RestsAreShownAndRecordedAndNotRepeatedOnResume) {
     session->set_participant(&gate);
     EXPECT_FALSE(session->run());
     EXPECT_EQ(gate.rests, 1);
+    EXPECT_EQ(gate.rest_min_seconds, 30);
   }
   EXPECT_EQ(Recorder::open(path).episode_count(), 2 + 3);  // practice and A0
   CursorSimSource user("adaptive", 0.0, 99);

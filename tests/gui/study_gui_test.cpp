@@ -126,10 +126,11 @@ bool calibrate_and_start(const BackgroundStudy& app, std::chrono::milliseconds c
   return app.xdotool("key space") == 0;
 }
 
-// The recording in data for which ready(recording) holds, waiting up to 10 s for it; empty if none.
+// The recording in data for which ready(recording) holds, looking `tries` times 0.1 s apart (10 s
+// by default); empty if none.
 std::string wait_for_recording(const std::filesystem::path& data,
-                               const std::function<bool(const Recorder&)>& ready) {
-  for (int i = 0; i < 100; ++i) {
+                               const std::function<bool(const Recorder&)>& ready, int tries = 100) {
+  for (int i = 0; i < tries; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     std::error_code ec;
     for (const auto& f : std::filesystem::directory_iterator(data, ec))
@@ -463,6 +464,37 @@ TEST(StudyGui, RestsBetweenBlocksWaitForTheParticipantAndAreRecorded) {
   int rests = 0;
   for (const auto& [kind, detail] : Recorder::open(recording).events()) rests += kind == "rest";
   EXPECT_EQ(rests, 2);
+}
+
+// A person ends the rest with the space bar, but not before the config's rest_min_seconds.
+TEST(StudyGui, APersonEndsARestWithTheSpaceBarOnceItsShortestLengthHasPassed) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_rest_person");
+  // Phase A of two one-episode blocks, no phase B, and a rest of at least 2 s after the first.
+  const std::string config = write_short_config(
+      dir, R"(, "practice_episodes": 0, "episodes_per_block": 1, "phase_b_interfaces": 0,
+    "n_initial": 0, "estimator_steps": 50, "step_period_ms": 2, "rest_every_blocks": 1,
+    "rest_min_seconds": 2)");
+  const auto data = dir / "data";
+  BackgroundStudy app(display, dir,
+                      "--start --device mouse --config " + config + " --data-dir " + data.string());
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
+  // The space bar every 0.3 s: it starts the phase, and ends the rest once it may.
+  std::string recording;
+  for (int i = 0; i < 60 && recording.empty(); ++i) {
+    ASSERT_EQ(app.xdotool("key space"), 0);
+    recording = wait_for_recording(
+        data, [](const Recorder& r) { return r.episode_count() >= 2; }, 3);
+  }
+  EXPECT_TRUE(app.close());
+  ASSERT_FALSE(recording.empty()) << "the rest did not end: " << app.output();
+  double rest_seconds = -1;
+  for (const auto& [kind, detail] : Recorder::open(recording).events())
+    if (kind == "rest") rest_seconds = nlohmann::json::parse(detail)["seconds"];
+  EXPECT_GE(rest_seconds, 2.0);
+  EXPECT_LT(rest_seconds, 4.0);
 }
 
 TEST(StudyGui, ATranslationIsWhatTheParticipantReadsAndWhatIsRecorded) {
@@ -1153,13 +1185,17 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
       << R"({"task": "lander", "practice_episodes": 2, "episodes_per_block": 1,
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
   const auto data = dir / "data";
+  const auto paused_png = dir / "paused.png";
   BackgroundStudy app(display, dir,
                       "--start --device webcam --camera " + video.string() + " --config " +
-                          (dir / "lander.json").string() + " --data-dir " + data.string());
+                          (dir / "lander.json").string() + " --data-dir " + data.string() +
+                          " --screenshot-screen paused --after-frames 3 --screenshot " +
+                          paused_png.string());
   ASSERT_TRUE(app.wait_for_window("windowfocus --sync %1")) << app.output();
   ASSERT_TRUE(calibrate_and_start(app, std::chrono::milliseconds(500))) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(5000));  // the video has ended by now
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
+  EXPECT_GT(count_bright(cv::imread(paused_png.string())), 500) << "no paused screen";
 
   std::string recording;
   for (const auto& f : std::filesystem::directory_iterator(data))
@@ -1175,6 +1211,7 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   ASSERT_NE(at("camera_failed"), events.end()) << app.output();
   ASSERT_NE(at("pause"), events.end());
   EXPECT_LT(at("camera_failed"), at("pause"));  // the failure paused the session
+  EXPECT_EQ(at("pause")->detail, "by the camera");
   // The episode in progress when the camera stopped never finished, so nothing half-made was
   // kept: every committed episode ended before the failure.
   const std::string failed = at("camera_failed")->time;

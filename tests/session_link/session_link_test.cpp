@@ -62,6 +62,32 @@ TEST(SessionLink, APersonPassesTheGatesFromTheRenderLoop) {
   EXPECT_EQ(got->strategy, "typed");
 }
 
+// A rest ends from the render loop (the Start button, the space bar), but not before its shortest
+// length; a simulated participant rests at least as long.
+TEST(SessionLink, ARestEndsWhenThePersonGoesOnButNotBeforeItsShortestLength) {
+  SessionLink link;
+  bool rested = false;
+  std::thread runner([&] { rested = link.rest(1.0); });
+  ASSERT_TRUE(wait_until_waiting(link, "rest"));
+  EXPECT_GT(link.snapshot().rest_seconds_left, 0.0);
+  link.participant_ready();  // too early: ignored
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(link.snapshot().waiting_for, "rest");
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (link.snapshot().rest_seconds_left > 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(5ms);
+  link.participant_ready();
+  if (!wait_until_waiting(link, "")) link.abort();  // else the runner would wait for ever
+  runner.join();
+  EXPECT_TRUE(rested);
+
+  SessionLink simulated(0.001);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_TRUE(simulated.rest(0.2));
+  EXPECT_GE(std::chrono::steady_clock::now() - start, 200ms);
+  EXPECT_TRUE(SessionLink(0.001).rest(0.0));
+}
+
 TEST(SessionLink, AHeldGateWaitsForTheAppWhileTheOthersPassByThemselves) {
   SessionLink link(0.001, "questionnaire");
   std::optional<QuestionnaireAnswers> got;
