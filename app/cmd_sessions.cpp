@@ -1,8 +1,10 @@
 // mimi sessions: a data folder's recordings at a glance, as a lab checks a study's progress: who
 // has been run on which task, what is unfinished, how the finished sessions balance the A/B
-// orders, which participant IDs were used twice, and which files are not readable recordings.
+// orders, which participant IDs were used twice, which files are not readable recordings, and
+// each session's results so far (its phases' true rewards, and how its MI ranked them).
 #include <spdlog/fmt/fmt.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -24,6 +26,15 @@ std::string file_name(const std::string& path) {
   return std::filesystem::path(path).filename().string();
 }
 
+// A figure of a session's results for the table: 3 or 4 decimals, "-" when undefined.
+std::string figure(double v, int decimals) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-";
+}
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
 nlohmann::json session_json(const FolderSession& s) {
   return {{"file", s.path},
           {"participant", s.participant},
@@ -35,6 +46,7 @@ nlohmann::json session_json(const FolderSession& s) {
           {"episodes_planned",
            s.episodes_planned > 0 ? nlohmann::json(s.episodes_planned) : nlohmann::json()},
           {"notes", s.notes},
+          {"summary", to_json(s.summary)},
           {"started_at", s.started_at},
           {"ended_at", s.ended_at.empty() ? nlohmann::json() : nlohmann::json(s.ended_at)}};
 }
@@ -45,8 +57,13 @@ nlohmann::json task_json(const StudyFolder& folder, const std::string& task) {
     sessions += s.task == task;
     finished += s.task == task && !s.unfinished();
   }
+  const TaskResults results = finished_results(folder, task);
   return {{"sessions", sessions},
           {"finished", finished},
+          {"finished_results",
+           {{"a_true_reward", number_or_null(results.a_true_reward)},
+            {"b_last50_true_reward", number_or_null(results.b_last50_true_reward)},
+            {"spearman_mi_true", number_or_null(results.spearman_mi_true)}}},
           {"unfinished", sessions - finished},
           {"finished_orders", finished_orders(folder, task)},
           {"repeated_participants", repeated_participants(folder, task)},
@@ -54,17 +71,21 @@ nlohmann::json task_json(const StudyFolder& folder, const std::string& task) {
 }
 
 void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) {
-  constexpr const char* kRow = "{:>11}  {:6}  {:5}  {:11}  {:>9}  {:>5}  {:8}  {:24}  {}\n";
+  constexpr const char* kRow =
+      "{:>11}  {:6}  {:5}  {:11}  {:>9}  {:>8}  {:>8}  {:>5}  {:>5}  {:8}  {:24}  {}\n";
   if (folder.sessions.empty()) std::cout << folder.dir << ": no recordings\n";
   if (!folder.sessions.empty())
-    std::cout << fmt::format(kRow, "participant", "task", "order", "state", "episodes", "notes",
-                             "device", "started", "file");
+    std::cout << fmt::format(kRow, "participant", "task", "order", "state", "episodes", "A reward",
+                             "B last50", "rho", "notes", "device", "started", "file");
   for (const FolderSession& s : folder.sessions) {
     const std::string episodes =
         std::to_string(s.episodes) +
         (s.episodes_planned > 0 ? "/" + std::to_string(s.episodes_planned) : "");
-    std::cout << fmt::format(kRow, s.participant, s.task, s.order, s.state, episodes, s.notes,
-                             s.device, s.started_at, file_name(s.path));
+    const SessionSummary& r = s.summary;
+    std::cout << fmt::format(kRow, s.participant, s.task, s.order, s.state, episodes,
+                             figure(r.a_true_reward, 4), figure(r.b_last50_true_reward, 4),
+                             figure(r.spearman_mi_true, 2), s.notes, s.device, s.started_at,
+                             file_name(s.path));
   }
   for (const std::string& task : tasks) {
     const nlohmann::json t = task_json(folder, task);
@@ -76,6 +97,13 @@ void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) 
     for (const int p : t["repeated_participants"])
       line +=
           fmt::format("; participant {} has {} sessions", p, sessions_of(folder, task, p).size());
+    const TaskResults results = finished_results(folder, task);
+    if (results.sessions > 0)
+      line += fmt::format(
+          "\n  over the {} finished: phase A reward {}, phase B last 50 episodes {}, rho(MI, "
+          "reward) {}",
+          results.sessions, figure(results.a_true_reward, 4),
+          figure(results.b_last50_true_reward, 4), figure(results.spearman_mi_true, 2));
     std::cout << line << "\n";
   }
   for (const UnreadableRecording& u : folder.unreadable)

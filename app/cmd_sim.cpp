@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "app/session_files.h"
 #include "engine/recording_lock.h"
+#include "engine/session_summary.h"
 #include "engine/study_session.h"
 
 namespace mimi {

@@ -10,6 +10,7 @@ add_library(engine STATIC
   recording_export.cpp
   recording_lock.cpp
   session_notes.cpp
+  session_summary.cpp
   stats.cpp
   study_config.cpp
   study_folder.cpp

@@ -1,11 +1,13 @@
 #include "engine/study_folder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "engine/recorder.h"
 #include "engine/recording_lock.h"
 #include "engine/session_notes.h"
+#include "engine/stats.h"
 #include "engine/study_config.h"
 
 namespace mimi {
@@ -51,6 +53,7 @@ FolderSession read_session(const std::string& path) {
   out.episodes = r.episode_count();
   out.episodes_planned = planned_episodes(s);
   out.notes = static_cast<int>(notes_of(r).size());
+  out.summary = summarize(r);
   return out;
 }
 }  // namespace
@@ -124,6 +127,25 @@ std::vector<int> repeated_participants(const StudyFolder& folder, const std::str
   std::vector<int> out;
   for (const auto& [participant, n] : count)
     if (n > 1) out.push_back(participant);
+  return out;
+}
+
+TaskResults finished_results(const StudyFolder& folder, const std::string& task) {
+  TaskResults out;
+  std::vector<double> a, b, rho;
+  const auto add = [](std::vector<double>& to, double v) {
+    if (std::isfinite(v)) to.push_back(v);  // a config without that phase, or too few blocks
+  };
+  for (const FolderSession& s : folder.sessions)
+    if (s.task == task && s.state == "finished") {
+      ++out.sessions;
+      add(a, s.summary.a_true_reward);
+      add(b, s.summary.b_last50_true_reward);
+      add(rho, s.summary.spearman_mi_true);
+    }
+  out.a_true_reward = mean(a);
+  out.b_last50_true_reward = mean(b);
+  out.spearman_mi_true = mean(rho);
   return out;
 }
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/session_summary.h"
+
 namespace mimi {
 
 struct FolderSession {
@@ -19,6 +21,7 @@ struct FolderSession {
   int episodes = 0;          // committed
   int episodes_planned = 0;  // the protocol's practice, phase A and at most phase B; 0 if unknown
   int notes = 0;             // the experimenter's
+  SessionSummary summary;    // its phases' rewards and MI so far, and rho(MI, reward)
   bool unfinished() const { return state != "finished"; }
 };
 
@@ -53,5 +56,14 @@ std::map<std::string, int> finished_orders(const StudyFolder& folder, const std:
 
 // The participant IDs with more than one session of the task in the folder, in increasing order.
 std::vector<int> repeated_participants(const StudyFolder& folder, const std::string& task);
+
+// The study's headline so far: the finished sessions of a task, with the mean over them of each
+// session's phase-A true reward, phase-B last-50 true reward and rho(MI, reward); a figure no
+// finished session has is NaN.
+struct TaskResults {
+  int sessions = 0;
+  double a_true_reward = 0, b_last50_true_reward = 0, spearman_mi_true = 0;
+};
+TaskResults finished_results(const StudyFolder& folder, const std::string& task);
 
 }  // namespace mimi

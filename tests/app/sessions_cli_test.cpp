@@ -1,5 +1,6 @@
 // mimi sessions: a data folder's recordings, the orders' balance and the IDs used twice.
 #include <gtest/gtest.h>
+#include <spdlog/fmt/fmt.h>
 #include <sqlite3.h>
 
 #include <filesystem>
@@ -59,15 +60,34 @@ TEST(SessionsCli, ListsTheFolderAndTalliesItsTasks) {
   EXPECT_EQ(cursor["finished_orders"]["BA"], 2);
   EXPECT_EQ(cursor["repeated_participants"], nlohmann::json::array({1}));
   EXPECT_EQ(cursor["next_participant"], 2);
+  // Each session's results, and their means over the finished ones (here three copies of one).
+  const nlohmann::json& phases = first["summary"]["phases"];
+  const double a_reward = phases["A"]["true_reward"], b_reward = phases["B"]["last50_true_reward"];
+  EXPECT_LT(a_reward, 0.0);
+  EXPECT_GT(a_reward, -1.0);
+  EXPECT_EQ(first["summary"]["blocks"], 5);  // A 2, B 3
+  const nlohmann::json& results = cursor["finished_results"];
+  EXPECT_NEAR(results["a_true_reward"].get<double>(), a_reward, 1e-12);
+  EXPECT_NEAR(results["b_last50_true_reward"].get<double>(), b_reward, 1e-12);
+  EXPECT_NEAR(results["spearman_mi_true"].get<double>(),
+              first["summary"]["spearman_mi_true"].get<double>(), 1e-12);
   ASSERT_EQ(report["unreadable"].size(), 1u);
   EXPECT_NE(report["unreadable"][0]["error"].get<std::string>().find("not a MIMI recording"),
             std::string::npos);
 
   const CommandResult plain = run_mimi("sessions " + dir.string());
   ASSERT_EQ(plain.status, 0) << plain.err;
-  EXPECT_EQ(testing::count_lines(plain.out), 1 + 3 + 1 + 1) << plain.out;  // head, rows, task, bad
+  // The head, the rows, the task's two lines, the bad file.
+  EXPECT_EQ(testing::count_lines(plain.out), 1 + 3 + 2 + 1) << plain.out;
   EXPECT_NE(plain.out.find("cursor: 3 finished (AB 1, BA 2), 0 unfinished; next unused "
                            "participant ID 2; participant 1 has 2 sessions"),
+            std::string::npos)
+      << plain.out;
+  const std::string a_text = fmt::format("{:.4f}", a_reward);
+  EXPECT_NE(plain.out.find("over the 3 finished: phase A reward " + a_text +
+                           ", phase B last 50 "
+                           "episodes " +
+                           fmt::format("{:.4f}", b_reward)),
             std::string::npos)
       << plain.out;
   EXPECT_NE(plain.out.find("not a readable recording: broken.sqlite"), std::string::npos);

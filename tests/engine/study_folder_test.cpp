@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -111,6 +112,36 @@ TEST(StudyFolder, TalliesOrdersRepeatedParticipantsAndTheNextFreeId) {
   ASSERT_EQ(two.size(), 2u);
   EXPECT_EQ(two[0].state, "aborted");  // newest first
   EXPECT_TRUE(sessions_of(folder, "lander", 2).empty());
+}
+
+// The study's results so far: means over the finished sessions of the task; a figure a session
+// lacks (no phase B, too few blocks for a rho) is left out of its mean.
+TEST(StudyFolder, FinishedResultsAverageTheFinishedSessionsOfATask) {
+  const auto session = [](const std::string& task, const std::string& state, double a, double b,
+                          double rho) {
+    FolderSession s;
+    s.task = task;
+    s.state = state;
+    s.summary.a_true_reward = a;
+    s.summary.b_last50_true_reward = b;
+    s.summary.spearman_mi_true = rho;
+    return s;
+  };
+  const double nan = std::nan("");
+  StudyFolder folder;
+  folder.sessions = {session("cursor", "finished", -0.2, -0.1, 0.5),
+                     session("cursor", "finished", -0.4, -0.08, nan),
+                     session("cursor", "aborted", -9, -9, -9),
+                     session("lander", "finished", 0.1, 0.3, 0.2)};
+  const TaskResults cursor = finished_results(folder, "cursor");
+  EXPECT_EQ(cursor.sessions, 2);
+  EXPECT_DOUBLE_EQ(cursor.a_true_reward, -0.3);
+  EXPECT_DOUBLE_EQ(cursor.b_last50_true_reward, -0.09);
+  EXPECT_DOUBLE_EQ(cursor.spearman_mi_true, 0.5);
+  EXPECT_EQ(finished_results(folder, "lander").sessions, 1);
+  const TaskResults none = finished_results(folder, "other");
+  EXPECT_EQ(none.sessions, 0);
+  EXPECT_TRUE(std::isnan(none.a_true_reward));
 }
 
 TEST(StudyFolder, ARescanReadsOnlyTheRecordingsThatChanged) {

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "engine/offline_eval.h"
+#include "engine/session_summary.h"
 #include "support/recording_text.h"
 #include "support/run_mimi.h"
 
