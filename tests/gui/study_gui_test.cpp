@@ -466,6 +466,62 @@ TEST(StudyGui, RestsBetweenBlocksWaitForTheParticipantAndAreRecorded) {
   EXPECT_EQ(rests, 2);
 }
 
+// A person answers the questionnaire with the real pointer and keyboard: a form missing an answer
+// is not submitted, a whole one is recorded as given.
+TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_questionnaire_person");
+  const std::string config = write_short_config(
+      dir, R"(, "practice_episodes": 0, "episodes_per_block": 1, "phase_a_interfaces": 1,
+    "phase_b_interfaces": 0, "n_initial": 0, "estimator_steps": 50, "step_period_ms": 2,
+    "order": "AB")");
+  const auto data = dir / "data";
+  BackgroundStudy app(display, dir,
+                      "--start --device mouse --config " + config + " --data-dir " + data.string());
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(app.xdotool("key space"), 0);
+  // The questionnaire follows the block's score.
+  const std::string recording = wait_for_recording(data, [](const Recorder& r) {
+    const auto blocks = r.blocks();
+    return !blocks.empty() && blocks[0].mi.has_value();
+  });
+  ASSERT_FALSE(recording.empty()) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Where the 1280x800 window draws the form: the Likert rows, the strategy box, Submit.
+  const auto click = [&](int x, int y) {
+    return app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 " + std::to_string(x) +
+                       " " + std::to_string(y) + " click 1");
+  };
+  const auto likert = [&](int row, int value) {
+    constexpr int kRowY[4] = {176, 241, 319, 384};
+    return click(808 + (value - 1) * 59, kRowY[row]);
+  };
+  for (const auto& [row, value] : {std::pair{0, 7}, {1, 5}, {2, 2}}) {
+    ASSERT_EQ(likert(row, value), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  }
+  ASSERT_EQ(click(640, 620), 0);  // Submit with the last statement unanswered: nothing happens
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  EXPECT_TRUE(Recorder::open(recording).questionnaires().empty());
+  ASSERT_EQ(likert(3, 6), 0);
+  ASSERT_EQ(click(640, 520), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(app.xdotool("type --delay 40 'straight at it'"), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(click(640, 620), 0);
+  const std::string answered =
+      wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
+  EXPECT_TRUE(app.close());
+  ASSERT_FALSE(answered.empty()) << "no questionnaire recorded: " << app.output();
+  const QuestionnaireRecord q = Recorder::open(answered).questionnaires().at(0);
+  EXPECT_EQ(q.phase, "A");
+  EXPECT_EQ(q.likert, (std::vector<int>{7, 5, 2, 6}));
+  EXPECT_EQ(q.text, "straight at it");
+}
+
 // A person ends the rest with the space bar, but not before the config's rest_min_seconds.
 TEST(StudyGui, APersonEndsARestWithTheSpaceBarOnceItsShortestLengthHasPassed) {
   VirtualDisplay display;
