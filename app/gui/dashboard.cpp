@@ -207,11 +207,15 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     ImGui::TextColored(ImColor(gui_colors::kGood),
                        view.finished ? "Session finished." : "Session stopped.");
   } else {
+    const bool held = paused && !d.resume_blocked.empty();
+    ImGui::BeginDisabled(held);
     if (ImGui::Button(paused ? "Resume" : "Pause", ImVec2(120, 0)))
       action = paused ? DashboardAction::kResume : DashboardAction::kPause;
+    ImGui::EndDisabled();
     ImGui::SameLine();
     if (ImGui::Button("Abort...", ImVec2(120, 0))) ImGui::OpenPopup("Abort the session?");
     draw_text_scale_choice(d);
+    if (held) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", d.resume_blocked.c_str());
   }
   if (ImGui::BeginPopupModal("Abort the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::TextUnformatted(

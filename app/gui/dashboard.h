@@ -45,6 +45,9 @@ struct Dashboard {
   // (0: none), which the app applies and records.
   double text_scale = 1.0;
   double text_scale_picked = 0;
+  // Why a paused session may not resume now (a camera that failed: the episodes would record a
+  // frozen command), set by the app each frame; empty: it may.
+  std::string resume_blocked;
 };
 
 enum class DashboardAction { kNone, kPause, kResume, kAbort };

@@ -481,6 +481,9 @@ int run_study_app(const StudyAppOptions& o) {
     else if (webcam && dash.visible)
       draw_camera_panel(*webcam, *running->session);
     dash.text_scale = running->text_scale;
+    dash.resume_blocked = webcam && webcam->camera_failed()
+                              ? "The camera has failed: restart it (Camera) to resume."
+                              : "";
     switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
                            running->paused, seconds(), *running->notes, camera_section)) {
       case DashboardAction::kPause:

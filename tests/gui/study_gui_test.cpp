@@ -1241,17 +1241,23 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
       << R"({"task": "lander", "practice_episodes": 2, "episodes_per_block": 1,
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
   const auto data = dir / "data";
-  const auto paused_png = dir / "paused.png";
+  const auto paused_png = dir / "paused.png", dashboard_png = dir / "dashboard.png";
   BackgroundStudy app(display, dir,
                       "--start --device webcam --camera " + video.string() + " --config " +
                           (dir / "lander.json").string() + " --data-dir " + data.string() +
-                          " --screenshot-screen paused --after-frames 3 --screenshot " +
-                          paused_png.string());
+                          " --dashboard-window --screenshot-screen paused --after-frames 3 "
+                          "--screenshot " +
+                          paused_png.string() + " --dashboard-screenshot " +
+                          dashboard_png.string());
   ASSERT_TRUE(app.wait_for_window("windowfocus --sync %1")) << app.output();
   ASSERT_TRUE(calibrate_and_start(app, std::chrono::milliseconds(500))) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(5000));  // the video has ended by now
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
   EXPECT_GT(count_bright(cv::imread(paused_png.string())), 500) << "no paused screen";
+  // The dashboard holds Resume back until the camera is restarted, and says so in amber under it.
+  const cv::Mat dashboard = cv::imread(dashboard_png.string());
+  ASSERT_FALSE(dashboard.empty());
+  EXPECT_GT(count_color(dashboard(cv::Rect(0, 40, dashboard.cols, 50)), 240, 180, 40, 40), 200);
 
   std::string recording;
   for (const auto& f : std::filesystem::directory_iterator(data))
