@@ -466,6 +466,50 @@ TEST(StudyGui, RestsBetweenBlocksWaitForTheParticipantAndAreRecorded) {
   EXPECT_EQ(rests, 2);
 }
 
+// The lander's keyboard device: a key held down is its command dimension at +1 (D: the first),
+// its pair's other key -1 (S: the second), and the command rests at 0 once they are let go.
+TEST(StudyGui, KeysHeldDownAreTheLandersCommand) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_keyboard");
+  std::ofstream(dir / "lander.json")
+      << R"({"task": "lander", "practice_episodes": 1, "episodes_per_block": 1,
+    "phase_a_interfaces": 1, "phase_b_interfaces": 0, "n_initial": 0, "step_period_ms": 4,
+    "estimator_steps": 50, "estimator_seeds": 1})";
+  const auto data = dir / "data";
+  BackgroundStudy app(display, dir,
+                      "--start --device keyboard --config " + (dir / "lander.json").string() +
+                          " --data-dir " + data.string());
+  ASSERT_TRUE(app.wait_for_window("windowfocus --sync %1")) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The practice with D and S held from before its start (an episode left to itself crashes in
+  // 0.3 s), then phase A's episode with no key down.
+  ASSERT_EQ(app.xdotool("keydown d keydown s sleep 0.2 key space sleep 0.5 keyup d keyup s", 10),
+            0);
+  ASSERT_FALSE(wait_for_committed_episode(data).empty()) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(app.xdotool("key space"), 0);
+  const std::string recording = wait_for_committed_episode(data, 2);
+  EXPECT_TRUE(app.close());
+  ASSERT_FALSE(recording.empty()) << app.output();
+  const Recorder r = Recorder::open(recording);
+  const auto commands = [&](int block) {
+    std::map<std::vector<double>, int> count;
+    const EpisodeRecord e = r.episodes(r.blocks().at(block).id, true).at(0);
+    for (const StepRecord& step : e.steps)
+      ++count[std::vector<double>(step.command.data(), step.command.data() + step.command.size())];
+    return count;
+  };
+  // Both keys went down before the practice episode and up after it; none was down in phase A.
+  const auto held = commands(0), resting = commands(1);
+  ASSERT_EQ(held.size(), 1u);
+  EXPECT_EQ(held.begin()->first, (std::vector<double>{1, -1, 0, 0}));
+  EXPECT_GT(held.begin()->second, 20);
+  ASSERT_EQ(resting.size(), 1u);
+  EXPECT_EQ(resting.begin()->first, (std::vector<double>{0, 0, 0, 0}));
+}
+
 // A person answers the questionnaire with the real pointer and keyboard: a form missing an answer
 // is not submitted, a whole one is recorded as given.
 TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
