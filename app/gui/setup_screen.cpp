@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -104,6 +105,17 @@ void folder_summary(const SetupForm& form) {
                      "This folder: %d %s session%s, %d finished (AB %d, BA %d).", of_task,
                      form.task.c_str(), of_task == 1 ? "" : "s", orders.at("AB") + orders.at("BA"),
                      orders.at("AB"), orders.at("BA"));
+  const TaskResults results = finished_results(form.folder, form.task);
+  const auto figure = [](double v) {
+    return std::isfinite(v) ? fmt::format("{:.3f}", v) : std::string("-");
+  };
+  if (results.sessions > 0)
+    ImGui::TextColored(ImColor(gui_colors::kMuted),
+                       "Their means: true reward %s in phase A and %s in phase B's last 50 "
+                       "episodes; rho(MI, reward) %s.",
+                       figure(results.a_true_reward).c_str(),
+                       figure(results.b_last50_true_reward).c_str(),
+                       figure(results.spearman_mi_true).c_str());
   ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
   ImGui::PushTextWrapPos(0);
   for (const UnreadableRecording& u : form.folder.unreadable)
