@@ -510,6 +510,17 @@ TEST(StudyGui, KeysHeldDownAreTheLandersCommand) {
   EXPECT_EQ(resting.begin()->first, (std::vector<double>{0, 0, 0, 0}));
 }
 
+// `mimi study` arguments for a person with the mouse, recording to data: phase A alone, of
+// one-episode blocks (two, unless extra says otherwise), with no practice.
+std::string phase_a_with_a_person(const std::filesystem::path& dir,
+                                  const std::filesystem::path& data, const std::string& extra) {
+  const std::string config = write_short_config(
+      dir, R"(, "practice_episodes": 0, "episodes_per_block": 1, "phase_b_interfaces": 0,
+    "n_initial": 0, "estimator_steps": 50, "step_period_ms": 2)" +
+               extra);
+  return "--start --device mouse --config " + config + " --data-dir " + data.string();
+}
+
 // A person answers the questionnaire with the real pointer and keyboard: a form missing an answer
 // is not submitted, a whole one is recorded as given.
 TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
@@ -517,13 +528,10 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
   REQUIRE_DISPLAY(display);
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_questionnaire_person");
-  const std::string config = write_short_config(
-      dir, R"(, "practice_episodes": 0, "episodes_per_block": 1, "phase_a_interfaces": 1,
-    "phase_b_interfaces": 0, "n_initial": 0, "estimator_steps": 50, "step_period_ms": 2,
-    "order": "AB")");
   const auto data = dir / "data";
-  BackgroundStudy app(display, dir,
-                      "--start --device mouse --config " + config + " --data-dir " + data.string());
+  BackgroundStudy app(
+      display, dir,
+      phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 1, "order": "AB")"));
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(app.xdotool("key space"), 0);
@@ -572,14 +580,11 @@ TEST(StudyGui, APersonEndsARestWithTheSpaceBarOnceItsShortestLengthHasPassed) {
   REQUIRE_DISPLAY(display);
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_rest_person");
-  // Phase A of two one-episode blocks, no phase B, and a rest of at least 2 s after the first.
-  const std::string config = write_short_config(
-      dir, R"(, "practice_episodes": 0, "episodes_per_block": 1, "phase_b_interfaces": 0,
-    "n_initial": 0, "estimator_steps": 50, "step_period_ms": 2, "rest_every_blocks": 1,
-    "rest_min_seconds": 2)");
   const auto data = dir / "data";
-  BackgroundStudy app(display, dir,
-                      "--start --device mouse --config " + config + " --data-dir " + data.string());
+  // Two blocks, and a rest of at least 2 s after the first.
+  BackgroundStudy app(
+      display, dir,
+      phase_a_with_a_person(dir, data, R"(, "rest_every_blocks": 1, "rest_min_seconds": 2)"));
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
   // The space bar every 0.3 s: it starts the phase, and ends the rest once it may.
   std::string recording;
