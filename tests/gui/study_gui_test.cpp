@@ -483,9 +483,9 @@ TEST(StudyGui, KeysHeldDownAreTheLandersCommand) {
                           " --data-dir " + data.string());
   ASSERT_TRUE(app.wait_for_window("windowfocus --sync %1")) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  // The practice with D and S held from before its start (an episode left to itself crashes in
-  // 0.3 s), then phase A's episode with no key down.
-  ASSERT_EQ(app.xdotool("keydown d keydown s sleep 0.2 key space sleep 0.5 keyup d keyup s", 10),
+  // The practice with D and S held from before its start to well after its end (held so, the
+  // lander crashes in 75 steps, 0.3 s), then phase A's episode with no key down.
+  ASSERT_EQ(app.xdotool("keydown d keydown s sleep 0.2 key space sleep 1.5 keyup d keyup s", 10),
             0);
   ASSERT_FALSE(wait_for_committed_episode(data).empty()) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
