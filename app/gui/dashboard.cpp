@@ -235,6 +235,14 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   ImGui::TextWrapped("Recording: %s", recording.c_str());
   ImGui::Text("Stage: %s   phase %s   block %d of %d", stage_name(p.stage), p.phase.c_str(),
               p.block + 1, p.blocks_total);
+  if (view.waiting_for == "rest") {
+    ImGui::SameLine();
+    if (view.rest_seconds_left > 0)
+      ImGui::Text("  (%.0f s of it so far; Start in %.0f s)", view.stage_seconds,
+                  std::ceil(view.rest_seconds_left));
+    else
+      ImGui::Text("  (%.0f s of it so far)", view.stage_seconds);
+  }
   ImGui::ProgressBar(
       p.episodes_total ? static_cast<float>(p.episodes_done) / p.episodes_total : 0.0f,
       ImVec2(-1, 0),
