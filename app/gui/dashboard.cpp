@@ -216,6 +216,14 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     if (ImGui::Button("Abort...", ImVec2(120, 0))) ImGui::OpenPopup("Abort the session?");
     draw_text_scale_choice(d);
     if (held) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", d.resume_blocked.c_str());
+    // For a participant who cannot reach the screen's Start (a BCI or eye-tracker user, say).
+    const bool may_go_on = view.waiting_for == "instructions" ||
+                           (view.waiting_for == "rest" && view.rest_seconds_left <= 0);
+    if (!paused && may_go_on &&
+        ImGui::Button(view.waiting_for == "rest" ? "End the rest for the participant"
+                                                 : "Start the phase for the participant",
+                      ImVec2(-1, 0)))
+      action = DashboardAction::kStartForParticipant;
   }
   if (ImGui::BeginPopupModal("Abort the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::TextUnformatted(

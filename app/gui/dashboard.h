@@ -50,7 +50,9 @@ struct Dashboard {
   std::string resume_blocked;
 };
 
-enum class DashboardAction { kNone, kPause, kResume, kAbort };
+// kStartForParticipant: the experimenter passes the instructions or a rest that may end, as the
+// participant's Start would.
+enum class DashboardAction { kNone, kPause, kResume, kAbort, kStartForParticipant };
 
 // Follows the running session every frame (now in seconds), whether the window shows or not:
 // its pace, and every 2 s the recording's disk; the moment the disk runs low is logged, since the

@@ -495,6 +495,11 @@ int run_study_app(const StudyAppOptions& o) {
         running->session->request_abort();
         running->link->abort();
         break;
+      case DashboardAction::kStartForParticipant:
+        running->session->post_event("experimenter_start",
+                                     nlohmann::json({{"screen", view.waiting_for}}).dump());
+        running->link->participant_ready();
+        break;
       case DashboardAction::kNone:
         break;
     }

@@ -574,6 +574,35 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
   EXPECT_EQ(q.text, "straight at it");
 }
 
+// The experimenter passes the instructions and the rest from the dashboard's own window, for a
+// participant who cannot reach the Start button; each time is recorded.
+TEST(StudyGui, TheExperimenterStartsThePhaseAndEndsTheRestFromTheDashboard) {
+  VirtualDisplay display(1920, 1080);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_experimenter_start");
+  const auto data = dir / "data";
+  BackgroundStudy app(
+      display, dir,
+      phase_a_with_a_person(dir, data, R"(, "rest_every_blocks": 1)") + " --dashboard-window");
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 100 100")) << app.output();
+  std::string recording;
+  for (int i = 0; i < 60 && recording.empty(); ++i) {
+    // The button under the dashboard's first row, there while the participant's Start is.
+    ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' mousemove --window %1 320 70 "
+                          "click 1"),
+              0);
+    recording = wait_for_recording(
+        data, [](const Recorder& r) { return r.episode_count() >= 2; }, 3);
+  }
+  EXPECT_TRUE(app.close());
+  ASSERT_FALSE(recording.empty()) << "the session did not go on: " << app.output();
+  std::vector<std::string> screens;
+  for (const auto& [kind, detail] : Recorder::open(recording).events())
+    if (kind == "experimenter_start") screens.push_back(nlohmann::json::parse(detail)["screen"]);
+  EXPECT_EQ(screens, (std::vector<std::string>{"instructions", "rest"}));
+}
+
 // A person ends the rest with the space bar, but not before the config's rest_min_seconds.
 TEST(StudyGui, APersonEndsARestWithTheSpaceBarOnceItsShortestLengthHasPassed) {
   VirtualDisplay display;
