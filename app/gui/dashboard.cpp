@@ -215,15 +215,6 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     ImGui::SameLine();
     if (ImGui::Button("Abort...", ImVec2(120, 0))) ImGui::OpenPopup("Abort the session?");
     draw_text_scale_choice(d);
-    if (held) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", d.resume_blocked.c_str());
-    // For a participant who cannot reach the screen's Start (a BCI or eye-tracker user, say).
-    const bool may_go_on = view.waiting_for == "instructions" ||
-                           (view.waiting_for == "rest" && view.rest_seconds_left <= 0);
-    if (!paused && may_go_on &&
-        ImGui::Button(view.waiting_for == "rest" ? "End the rest for the participant"
-                                                 : "Start the phase for the participant",
-                      ImVec2(-1, 0)))
-      action = DashboardAction::kStartForParticipant;
   }
   if (ImGui::BeginPopupModal("Abort the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::TextUnformatted(
@@ -238,6 +229,18 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     ImGui::EndPopup();
   }
   draw_note_field(d, notes, view, paused);
+  // What comes and goes sits under the note line, so that the controls and the note line stay
+  // where the experimenter's hand expects them.
+  if (!view.ended && paused && !d.resume_blocked.empty())
+    ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", d.resume_blocked.c_str());
+  // For a participant who cannot reach the screen's Start (a BCI or eye-tracker user, say).
+  const bool may_go_on = view.waiting_for == "instructions" ||
+                         (view.waiting_for == "rest" && view.rest_seconds_left <= 0);
+  if (!view.ended && !paused && may_go_on &&
+      ImGui::Button(view.waiting_for == "rest" ? "End the rest for the participant"
+                                               : "Start the phase for the participant",
+                    ImVec2(-1, 0)))
+    action = DashboardAction::kStartForParticipant;
 
   const SessionProgress& p = view.progress;
   ImGui::TextWrapped("Recording: %s", recording.c_str());

@@ -588,8 +588,8 @@ TEST(StudyGui, TheExperimenterStartsThePhaseAndEndsTheRestFromTheDashboard) {
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 100 100")) << app.output();
   std::string recording;
   for (int i = 0; i < 60 && recording.empty(); ++i) {
-    // The button under the dashboard's first row, there while the participant's Start is.
-    ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' mousemove --window %1 320 70 "
+    // The button under the dashboard's note line, there while the participant's Start is.
+    ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' mousemove --window %1 320 110 "
                           "click 1"),
               0);
     recording = wait_for_recording(
@@ -1332,10 +1332,11 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   std::this_thread::sleep_for(std::chrono::milliseconds(5000));  // the video has ended by now
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
   EXPECT_GT(count_bright(cv::imread(paused_png.string())), 500) << "no paused screen";
-  // The dashboard holds Resume back until the camera is restarted, and says so in amber under it.
+  // The dashboard holds Resume back until the camera is restarted, and says why in amber under
+  // the note line.
   const cv::Mat dashboard = cv::imread(dashboard_png.string());
   ASSERT_FALSE(dashboard.empty());
-  EXPECT_GT(count_color(dashboard(cv::Rect(0, 40, dashboard.cols, 50)), 240, 180, 40, 40), 200);
+  EXPECT_GT(count_color(dashboard(cv::Rect(0, 90, dashboard.cols, 40)), 240, 180, 40, 40), 200);
 
   std::string recording;
   for (const auto& f : std::filesystem::directory_iterator(data))
