@@ -586,6 +586,9 @@ TEST(StudyGui, TheExperimenterStartsThePhaseAndEndsTheRestFromTheDashboard) {
       display, dir,
       phase_a_with_a_person(dir, data, R"(, "rest_every_blocks": 1)") + " --dashboard-window");
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 100 100")) << app.output();
+  // The dashboard's window opens after the participant's (a while later under ASan).
+  ASSERT_EQ(app.xdotool("search --sync --name 'experimenter dashboard'", 20), 0) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   std::string recording;
   for (int i = 0; i < 60 && recording.empty(); ++i) {
     // The button under the dashboard's note line, there while the participant's Start is.
