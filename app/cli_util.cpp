@@ -1,5 +1,6 @@
 #include "app/cli_util.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,17 @@ void print_plain(const nlohmann::json& value, const std::string& prefix) {
   std::cout << prefix << ": " << value.dump() << "\n";
 }
 }  // namespace
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 void print_report(const nlohmann::json& report, bool as_json) {
   if (as_json)

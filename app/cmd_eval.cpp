@@ -226,14 +226,6 @@ Evaluation evaluate(const std::vector<EvalBlock>& blocks, const Deltas& deltas,
   return e;
 }
 
-// JSON has no NaN: an undefined figure is null.
-nlohmann::json number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-nlohmann::json number(const std::optional<double>& v) {
-  return v ? number(*v) : nlohmann::json();
-}
-
 nlohmann::json block_json(const EvalBlock& b, const BlockScore& s) {
   nlohmann::json j = {{"file", b.file}};
   if (b.block_id) {
@@ -247,7 +239,7 @@ nlohmann::json block_json(const EvalBlock& b, const BlockScore& s) {
   j["condition"] = b.condition;
   j["episodes"] = b.episodes.size();
   j["transitions"] = s.transitions;
-  j["mi"] = number(s.mi);
+  j["mi"] = s.mi ? number(*s.mi) : nlohmann::json();
   j["mi_std"] = s.mi ? number(s.mi_std) : nlohmann::json();
   j["diverged"] = s.diverged;
   j["true_reward"] = number(b.true_reward);
@@ -279,13 +271,6 @@ nlohmann::json conditions_json(const std::vector<ConditionSummary>& conditions) 
 }
 
 // Plain output: aligned columns, one table after another.
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
 // "m +- se", "m" without an error, "-" without a mean.
 std::string mean_se(double m, double se, int digits) {
   if (!std::isfinite(m)) return "-";

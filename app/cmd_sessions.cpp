@@ -4,7 +4,6 @@
 // each session's results so far (its phases' true rewards, and how its MI ranked them).
 #include <spdlog/fmt/fmt.h>
 
-#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -26,15 +25,6 @@ std::string file_name(const std::string& path) {
   return std::filesystem::path(path).filename().string();
 }
 
-// A figure of a session's results for the table: 3 or 4 decimals, "-" when undefined.
-std::string figure(double v, int decimals) {
-  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-";
-}
-
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
 nlohmann::json session_json(const FolderSession& s) {
   return {{"file", s.path},
           {"participant", s.participant},
@@ -42,7 +32,7 @@ nlohmann::json session_json(const FolderSession& s) {
           {"order", s.order},
           {"state", s.state},
           {"device", s.device},
-          {"episodes", s.episodes},
+          {"episodes", s.summary.episodes},
           {"episodes_planned",
            s.episodes_planned > 0 ? nlohmann::json(s.episodes_planned) : nlohmann::json()},
           {"notes", s.notes},
@@ -61,9 +51,9 @@ nlohmann::json task_json(const StudyFolder& folder, const std::string& task) {
   return {{"sessions", sessions},
           {"finished", finished},
           {"finished_results",
-           {{"a_true_reward", number_or_null(results.a_true_reward)},
-            {"b_last50_true_reward", number_or_null(results.b_last50_true_reward)},
-            {"spearman_mi_true", number_or_null(results.spearman_mi_true)}}},
+           {{"a_true_reward", number(results.a_true_reward)},
+            {"b_last50_true_reward", number(results.b_last50_true_reward)},
+            {"spearman_mi_true", number(results.spearman_mi_true)}}},
           {"unfinished", sessions - finished},
           {"finished_orders", finished_orders(folder, task)},
           {"repeated_participants", repeated_participants(folder, task)},
@@ -79,12 +69,12 @@ void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) 
                              "B last50", "rho", "notes", "device", "started", "file");
   for (const FolderSession& s : folder.sessions) {
     const std::string episodes =
-        std::to_string(s.episodes) +
+        std::to_string(s.summary.episodes) +
         (s.episodes_planned > 0 ? "/" + std::to_string(s.episodes_planned) : "");
     const SessionSummary& r = s.summary;
     std::cout << fmt::format(kRow, s.participant, s.task, s.order, s.state, episodes,
-                             figure(r.a_true_reward, 4), figure(r.b_last50_true_reward, 4),
-                             figure(r.spearman_mi_true, 2), s.notes, s.device, s.started_at,
+                             fixed(r.a_true_reward, 4), fixed(r.b_last50_true_reward, 4),
+                             fixed(r.spearman_mi_true, 2), s.notes, s.device, s.started_at,
                              file_name(s.path));
   }
   for (const std::string& task : tasks) {
@@ -97,13 +87,16 @@ void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) 
     for (const int p : t["repeated_participants"])
       line +=
           fmt::format("; participant {} has {} sessions", p, sessions_of(folder, task, p).size());
-    const TaskResults results = finished_results(folder, task);
-    if (results.sessions > 0)
+    const nlohmann::json& results = t["finished_results"];
+    const auto result = [&](const char* key, int digits) {
+      return results[key].is_null() ? "-" : fixed(results[key].get<double>(), digits);
+    };
+    if (t["finished"].get<int>() > 0)
       line += fmt::format(
           "\n  over the {} finished: phase A reward {}, phase B last 50 episodes {}, rho(MI, "
           "reward) {}",
-          results.sessions, figure(results.a_true_reward, 4),
-          figure(results.b_last50_true_reward, 4), figure(results.spearman_mi_true, 2));
+          t["finished"].get<int>(), result("a_true_reward", 4), result("b_last50_true_reward", 4),
+          result("spearman_mi_true", 2));
     std::cout << line << "\n";
   }
   for (const UnreadableRecording& u : folder.unreadable)

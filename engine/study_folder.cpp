@@ -50,7 +50,6 @@ FolderSession read_session(const std::string& path) {
   out.ended_at = s.ended_at;
   out.state = s.status;
   out.participant = s.participant;
-  out.episodes = r.episode_count();
   out.episodes_planned = planned_episodes(s);
   out.notes = static_cast<int>(notes_of(r).size());
   out.summary = summarize(r);

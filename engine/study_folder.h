@@ -18,10 +18,10 @@ struct FolderSession {
   // its process died: resumable)
   std::string state;
   int participant = 0;
-  int episodes = 0;          // committed
   int episodes_planned = 0;  // the protocol's practice, phase A and at most phase B; 0 if unknown
   int notes = 0;             // the experimenter's
-  SessionSummary summary;    // its phases' rewards and MI so far, and rho(MI, reward)
+  // Its committed episodes (summary.episodes), its phases' rewards and MI so far, rho(MI, reward).
+  SessionSummary summary;
   bool unfinished() const { return state != "finished"; }
 };
 

@@ -203,11 +203,11 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     return action;
   }
   // The controls first, where a hurried hand finds them whatever the lines below say.
+  const bool held = !view.ended && paused && !d.resume_blocked.empty();  // Resume waits
   if (view.ended) {
     ImGui::TextColored(ImColor(gui_colors::kGood),
                        view.finished ? "Session finished." : "Session stopped.");
   } else {
-    const bool held = paused && !d.resume_blocked.empty();
     ImGui::BeginDisabled(held);
     if (ImGui::Button(paused ? "Resume" : "Pause", ImVec2(120, 0)))
       action = paused ? DashboardAction::kResume : DashboardAction::kPause;
@@ -231,8 +231,7 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   draw_note_field(d, notes, view, paused);
   // What comes and goes sits under the note line, so that the controls and the note line stay
   // where the experimenter's hand expects them.
-  if (!view.ended && paused && !d.resume_blocked.empty())
-    ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", d.resume_blocked.c_str());
+  if (held) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", d.resume_blocked.c_str());
   // For a participant who cannot reach the screen's Start (a BCI or eye-tracker user, say).
   const bool may_go_on = view.waiting_for == "instructions" ||
                          (view.waiting_for == "rest" && view.rest_seconds_left <= 0);

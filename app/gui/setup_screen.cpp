@@ -4,13 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iterator>
 #include <map>
 
+#include "app/cli_util.h"
 #include "app/session_files.h"
 #include "engine/udp_address.h"
 
@@ -61,7 +61,7 @@ void refresh_folder(SetupForm& form, double now) {
 
 // "finished, 360 of 360 episodes, started 2026-12-16T10:03:00Z"
 std::string session_text(const FolderSession& s) {
-  std::string out = s.state + ", " + std::to_string(s.episodes);
+  std::string out = s.state + ", " + std::to_string(s.summary.episodes);
   if (s.episodes_planned > 0) out += " of " + std::to_string(s.episodes_planned);
   return out + " episodes, started " + s.started_at;
 }
@@ -106,16 +106,13 @@ void folder_summary(const SetupForm& form) {
                      form.task.c_str(), of_task == 1 ? "" : "s", orders.at("AB") + orders.at("BA"),
                      orders.at("AB"), orders.at("BA"));
   const TaskResults results = finished_results(form.folder, form.task);
-  const auto figure = [](double v) {
-    return std::isfinite(v) ? fmt::format("{:.3f}", v) : std::string("-");
-  };
   if (results.sessions > 0)
     ImGui::TextColored(ImColor(gui_colors::kMuted),
                        "Their means: true reward %s in phase A and %s in phase B's last 50 "
                        "episodes; rho(MI, reward) %s.",
-                       figure(results.a_true_reward).c_str(),
-                       figure(results.b_last50_true_reward).c_str(),
-                       figure(results.spearman_mi_true).c_str());
+                       fixed(results.a_true_reward, 3).c_str(),
+                       fixed(results.b_last50_true_reward, 3).c_str(),
+                       fixed(results.spearman_mi_true, 3).c_str());
   ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
   ImGui::PushTextWrapPos(0);
   for (const UnreadableRecording& u : form.folder.unreadable)
@@ -367,7 +364,7 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(u->device.c_str());
       ImGui::TableNextColumn();
-      ImGui::Text("%d", u->episodes);
+      ImGui::Text("%d", u->summary.episodes);
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(u->started_at.c_str());
       ImGui::TableNextColumn();

@@ -79,7 +79,7 @@ TEST(StudyFolder, ListsEveryRecordingWithItsStateNewestFirst) {
   EXPECT_EQ(folder.sessions[0].task, "lander");
   EXPECT_EQ(folder.sessions[1].path, killed);
   EXPECT_EQ(folder.sessions[1].state, "interrupted");
-  EXPECT_EQ(folder.sessions[1].episodes, 2);
+  EXPECT_EQ(folder.sessions[1].summary.episodes, 2);
   EXPECT_EQ(folder.sessions[1].episodes_planned, 10 + 10 * (5 + 30));
   EXPECT_EQ(folder.sessions[2].state, "aborted");
   EXPECT_EQ(folder.sessions[2].participant, 2);
@@ -160,7 +160,7 @@ TEST(StudyFolder, ARescanReadsOnlyTheRecordingsThatChanged) {
   EXPECT_EQ(second.sessions[0].participant, 2);
   EXPECT_EQ(second.sessions[0].notes, 99);  // unchanged: taken over
   EXPECT_EQ(second.sessions[1].notes, 0);   // changed: read again
-  EXPECT_EQ(second.sessions[1].episodes, 1);
+  EXPECT_EQ(second.sessions[1].summary.episodes, 1);
   EXPECT_EQ(second.sessions[1].state, "interrupted");
   fs::remove(dir / "b.sqlite");
   EXPECT_EQ(scan_study_folder(dir.string(), &second).sessions.size(), 1u);

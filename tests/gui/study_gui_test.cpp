@@ -1385,7 +1385,7 @@ TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
   EXPECT_EQ(unfinished[0].path, recording);
   EXPECT_EQ(unfinished[0].task, "cursor");
   EXPECT_EQ(unfinished[0].state, "aborted");
-  EXPECT_EQ(unfinished[0].episodes, stopped["episodes"].get<int>());
+  EXPECT_EQ(unfinished[0].summary.episodes, stopped["episodes"].get<int>());
 
   const auto resumed =
       run_mimi("study --resume " + recording + " --exit-when-done --json", display.env());
