@@ -4,6 +4,7 @@
 #include <ctime>
 
 #include "app/gui/plot.h"
+#include "engine/questionnaire.h"
 #include "engine/stats.h"
 #include "optimizer/bayes_optimizer.h"
 
@@ -80,6 +81,32 @@ void draw_note_field(Dashboard& d, NoteWriter& notes, const LiveView& view, bool
     d.note.fill('\0');
   } catch (const std::invalid_argument&) {  // nothing but spaces: nothing to add
   }
+}
+
+// The participant's questionnaire, as its screen shows it: the experimenter sees the answers as
+// they are given, and can give them, read out and answered by other means, for a participant
+// who cannot use the screen (the statements are the English ones). True on Submit.
+bool draw_questionnaire_form(QuestionnaireForm& form) {
+  ImGui::Separator();
+  ImGui::TextWrapped("Questionnaire after phase %s, as the participant answers it:",
+                     form.phase.c_str());
+  for (int item = 0; item < 4; ++item) {
+    ImGui::PushID(item);
+    ImGui::TextUnformatted(kLikertItems[item]);
+    for (int v = 1; v <= 7; ++v) {
+      if (v > 1) ImGui::SameLine();
+      ImGui::RadioButton(std::to_string(v).c_str(), &form.likert[item], v);
+    }
+    ImGui::PopID();
+  }
+  ImGui::TextUnformatted(kStrategyQuestion);
+  ImGui::InputTextMultiline("##strategy", form.strategy.data(), form.strategy.size(),
+                            ImVec2(-1, ImGui::GetTextLineHeight() * 3.5f));
+  ImGui::BeginDisabled(!form.complete());
+  const bool submit = ImGui::Button("Submit the answers for the participant", ImVec2(-1, 0));
+  ImGui::EndDisabled();
+  ImGui::Separator();
+  return submit;
 }
 
 // The participant's text size, which the experimenter can change at any time (a participant who
@@ -240,6 +267,8 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
                                                : "Start the phase for the participant",
                     ImVec2(-1, 0)))
     action = DashboardAction::kStartForParticipant;
+  if (!view.ended && d.questionnaire && draw_questionnaire_form(*d.questionnaire))
+    action = DashboardAction::kSubmitForParticipant;
 
   const SessionProgress& p = view.progress;
   ImGui::TextWrapped("Recording: %s", recording.c_str());

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/gui/gui_window.h"
+#include "app/gui/participant_screens.h"
 #include "app/gui/session_link.h"
 #include "app/session_files.h"
 #include "engine/session_notes.h"
@@ -48,11 +49,22 @@ struct Dashboard {
   // Why a paused session may not resume now (a camera that failed: the episodes would record a
   // frozen command), set by the app each frame; empty: it may.
   std::string resume_blocked;
+  // While the participant's screen shows the questionnaire, its form (set by the app each frame;
+  // null otherwise): the dashboard shows the answers as they are given and can give them for a
+  // participant who cannot reach the screen.
+  QuestionnaireForm* questionnaire = nullptr;
 };
 
 // kStartForParticipant: the experimenter passes the instructions or a rest that may end, as the
-// participant's Start would.
-enum class DashboardAction { kNone, kPause, kResume, kAbort, kStartForParticipant };
+// participant's Start would; kSubmitForParticipant: submits the questionnaire's complete form.
+enum class DashboardAction {
+  kNone,
+  kPause,
+  kResume,
+  kAbort,
+  kStartForParticipant,
+  kSubmitForParticipant
+};
 
 // Follows the running session every frame (now in seconds), whether the window shows or not:
 // its pace, and every 2 s the recording's disk; the moment the disk runs low is logged, since the

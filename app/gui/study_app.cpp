@@ -468,6 +468,12 @@ int run_study_app(const StudyAppOptions& o) {
   int last_block_posted = -1;
   const RunningSession* texts_checked = nullptr;  // the session whose texts were checked
   bool open = true;
+  const auto submit_questionnaire = [&] {
+    QuestionnaireAnswers answers;
+    answers.likert = questionnaire.likert;
+    answers.strategy = questionnaire.strategy.data();
+    running->link->submit(answers);
+  };
   // The experimenter's part of a frame, in whichever window the dashboard is: the camera, the
   // dashboard, and what its buttons ask for.
   const auto draw_experimenter = [&](const LiveView& view) {
@@ -499,6 +505,11 @@ int run_study_app(const StudyAppOptions& o) {
         running->session->post_event("experimenter_start",
                                      nlohmann::json({{"screen", view.waiting_for}}).dump());
         running->link->participant_ready();
+        break;
+      case DashboardAction::kSubmitForParticipant:
+        running->session->post_event("experimenter_questionnaire",
+                                     nlohmann::json({{"phase", view.gate_phase}}).dump());
+        submit_questionnaire();
         break;
       case DashboardAction::kNone:
         break;
@@ -625,12 +636,8 @@ int run_study_app(const StudyAppOptions& o) {
         if (draw_questionnaire(window.fonts(), texts, questionnaire,
                                texts("questionnaire_title",
                                      {{"part", phase_title(texts, view.gate_phase, order)}}),
-                               !running->feed)) {
-          QuestionnaireAnswers answers;
-          answers.likert = questionnaire.likert;
-          answers.strategy = questionnaire.strategy.data();
-          running->link->submit(answers);
-        }
+                               !running->feed))
+          submit_questionnaire();
       } else if (screen == "task") {
         draw_task(window.fonts(), texts, view, order);
         if (webcam) draw_participant_preview(*webcam, window.fonts().small);
@@ -652,6 +659,7 @@ int run_study_app(const StudyAppOptions& o) {
         post_frame_times(*running, window.frames());
         last_block_posted = view.progress.block;
       }
+      dash.questionnaire = screen == "questionnaire" ? &questionnaire : nullptr;
       watch_session(dash, running->path, running->session->setup().config.task, view, seconds());
       if (dash_window)
         dash_view = view;

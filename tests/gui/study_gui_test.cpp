@@ -606,6 +606,76 @@ TEST(StudyGui, TheExperimenterStartsThePhaseAndEndsTheRestFromTheDashboard) {
   EXPECT_EQ(screens, (std::vector<std::string>{"instructions", "rest"}));
 }
 
+// The experimenter answers the questionnaire from the dashboard's own window, for a participant
+// who cannot use the screen: an incomplete form is not submitted, a whole one is recorded as
+// given, and so is who submitted it.
+TEST(StudyGui, TheExperimenterAnswersTheQuestionnaireForTheParticipantFromTheDashboard) {
+  VirtualDisplay display(1920, 1080);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_experimenter_questionnaire");
+  const auto data = dir / "data";
+  BackgroundStudy app(
+      display, dir,
+      phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 1, "order": "AB")") +
+          " --dashboard-window");
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 100 100")) << app.output();
+  ASSERT_EQ(app.xdotool("search --sync --name 'experimenter dashboard'", 20), 0) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const auto click = [&](int x, int y) {
+    return app.xdotool("search --name 'experimenter dashboard' mousemove --window %1 " +
+                       std::to_string(x) + " " + std::to_string(y) + " click 1");
+  };
+  // The phase starts from the dashboard too; the questionnaire follows the block's score.
+  std::string recording;
+  for (int i = 0; i < 60 && recording.empty(); ++i) {
+    ASSERT_EQ(click(320, 110), 0);
+    recording = wait_for_recording(
+        data,
+        [](const Recorder& r) {
+          const auto blocks = r.blocks();
+          return !blocks.empty() && blocks[0].mi.has_value();
+        },
+        3);
+  }
+  ASSERT_FALSE(recording.empty()) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // Where the 640x900 dashboard draws the form: a row of seven choices under each statement, the
+  // strategy box, Submit.
+  const auto likert = [&](int row, int value) {
+    return click(32 + (value - 1) * 57, 174 + 68 * row);
+  };
+  for (const auto& [row, value] : {std::pair{0, 2}, {1, 3}, {2, 4}}) {
+    ASSERT_EQ(likert(row, value), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  }
+  ASSERT_EQ(click(320, 524), 0);  // Submit with the last statement unanswered: nothing happens
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  EXPECT_TRUE(Recorder::open(recording).questionnaires().empty());
+  ASSERT_EQ(likert(3, 1), 0);
+  // The keyboard goes to the window with the focus, which a window manager gives on a click.
+  ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' windowfocus --sync %1"), 0);
+  ASSERT_EQ(click(320, 465), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(app.xdotool("type --delay 40 'it blinked twice'"), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(click(320, 524), 0);
+  const std::string answered =
+      wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
+  EXPECT_TRUE(app.close());
+  ASSERT_FALSE(answered.empty()) << "no questionnaire recorded: " << app.output();
+  const Recorder r = Recorder::open(answered);
+  const QuestionnaireRecord q = r.questionnaires().at(0);
+  EXPECT_EQ(q.phase, "A");
+  EXPECT_EQ(q.likert, (std::vector<int>{2, 3, 4, 1}));
+  EXPECT_EQ(q.text, "it blinked twice");
+  std::vector<std::string> phases;
+  for (const auto& [kind, detail] : r.events())
+    if (kind == "experimenter_questionnaire")
+      phases.push_back(nlohmann::json::parse(detail)["phase"]);
+  EXPECT_EQ(phases, (std::vector<std::string>{"A"}));
+}
+
 // A person ends the rest with the space bar, but not before the config's rest_min_seconds.
 TEST(StudyGui, APersonEndsARestWithTheSpaceBarOnceItsShortestLengthHasPassed) {
   VirtualDisplay display;
