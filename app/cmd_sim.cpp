@@ -79,6 +79,7 @@ int run_sim(const SimOptions& o) {
   if (exists && !o.force)
     throw UsageError("--out " + o.out +
                      " exists; pass --resume to continue it or --force to replace it");
+  if (!o.force) require_new_recording_path(o.out);
   require_folder_of("--out", o.out);
   // Everything a new session is made of is checked before its log file is opened, so that bad
   // input leaves no file behind.
@@ -102,7 +103,7 @@ int run_sim(const SimOptions& o) {
       make_sim_source(task, user, o.intuitive_angle, user_seed);
   // Claimed before an old recording is removed, so that no other session slips in between.
   RecordingLock lock(o.out);
-  if (exists) remove_recording(o.out);
+  if (o.force) remove_recording(o.out);  // and the WAL of one deleted without it
   SessionLog log(o.out);
   if (o.resume) spdlog::info("{} does not exist yet: starting it", o.out);
   warn_if_disk_is_nearly_full(o.out, task, false);

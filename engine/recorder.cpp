@@ -180,9 +180,19 @@ void Recorder::rollback() noexcept {
   if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
-Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
+void require_new_recording_path(const std::string& path) {
   if (std::filesystem::exists(path))
     throw std::invalid_argument("recording " + path + " already exists");
+  // Those files hold the deleted recording's last pages: they are kept, and named.
+  for (const char* suffix : {"-wal", "-journal"})
+    if (std::filesystem::exists(path + suffix))
+      throw std::invalid_argument(path + suffix + " is left from a recording deleted without it: " +
+                                  "move it away (or delete it) to record to " + path);
+}
+
+Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
+  require_new_recording_path(path);
+  std::filesystem::remove(path + "-shm");  // an index left beside no WAL holds nothing
   // The new file is built beside its final name and renamed once its session row is committed,
   // so a process killed meanwhile leaves no half-made recording under that name.
   const std::string building = path + ".creating";

@@ -98,6 +98,10 @@ struct QuestionnaireRecord {
   std::string question(std::size_t item) const;  // items 0..3 the statements, 4 the question
 };
 
+// Throws std::invalid_argument unless a new recording may be made at path: none is there, nor
+// the WAL or journal of one deleted without them (SQLite would read its pages into the new file).
+void require_new_recording_path(const std::string& path);
+
 class Recorder {
  public:
   // Creates a new recording; throws std::invalid_argument if path exists or cannot be written.

@@ -192,8 +192,7 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
   r->path = (std::filesystem::path(dir) / ("p" + std::to_string(form.participant) + "_" +
                                            form.task + "_" + timestamp() + ".sqlite"))
                 .string();
-  if (std::filesystem::exists(r->path))
-    throw std::invalid_argument("a recording named " + r->path + " exists already");
+  require_new_recording_path(r->path);
   r->device = form.device;
   if (form.device == "sim") {
     const std::string user =

@@ -62,6 +62,24 @@ TEST(SimCli, RefusesToOverwriteUnlessForced) {
   EXPECT_NE(testing::recording_text(out), before);
 }
 
+// A recording deleted without its WAL: a new one of its name is refused (the WAL is kept and
+// nothing is written) until --force replaces the leftovers too.
+TEST(SimCli, AWalLeftByADeletedRecordingIsRefusedUnlessForced) {
+  const auto dir = testing::scratch_dir("sim_orphan_wal");
+  const std::string config = write_short_config(dir), out = (dir / "s.sqlite").string();
+  std::ofstream(out + "-wal") << "pages of a recording deleted without its WAL";
+  auto r = run_mimi("sim --config " + config + " --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(out + "-wal"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir / "s.log"));
+  r = run_mimi("sim --config " + config + " --out " + out + " --force");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Recorder::open(out).episode_count(), 20);
+}
+
 TEST(SimCli, BadInputIsOneLineAndExit2) {
   const auto dir = testing::scratch_dir("sim_bad");
   std::ofstream(dir / "typo.json") << R"({"phase_b_interfaces": 3, "episodes_per_blok": 4})";

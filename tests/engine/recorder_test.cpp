@@ -117,6 +117,33 @@ TEST(Recorder, ALeftoverOfAKilledCreationIsReplaced) {
   EXPECT_EQ(Recorder::open(path).session().participant, 7);
 }
 
+// A recording deleted without its WAL leaves pages of its own there, which SQLite would read into
+// a new recording of that name: that is refused, naming the file, and the WAL is kept.
+TEST(Recorder, AWalLeftByADeletedRecordingIsRefusedAndKept) {
+  const auto dir = testing::scratch_dir("recorder_orphan_wal");
+  const std::string old_path = (dir / "old.sqlite").string(), path = (dir / "r.sqlite").string();
+  {
+    Recorder old = Recorder::create(old_path, session_record());
+    EpisodeRecord e = episode(0, 0);
+    e.block_id = old.add_block(BlockRecord{});
+    old.add_episode(e);
+    std::filesystem::copy_file(old_path + "-wal",
+                               path + "-wal");  // its pages, not yet checkpointed
+  }
+  try {
+    Recorder::create(path, session_record());
+    ADD_FAILURE() << "a recording was made over a WAL left by another";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(path + "-wal"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::exists(path + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(path));
+  // Once it is moved away, the name records afresh.
+  std::filesystem::rename(path + "-wal", (dir / "kept-wal").string());
+  Recorder::create(path, session_record());
+  EXPECT_EQ(Recorder::open(path).episode_count(), 0);
+}
+
 TEST(Recorder, RefusesToOverwrite) {
   const auto dir = testing::scratch_dir("recorder_exists");
   const std::string path = (dir / "r.sqlite").string();
