@@ -1,5 +1,6 @@
 #include "engine/recorder.h"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -61,7 +62,10 @@ std::string cannot_write(const std::string& file, const std::string& why) {
 
 // SQLite's last error on db as an exception, naming the file: the environment's failures (a full
 // disk, an I/O error, a read-only or vanished file) are RecordingWriteErrors, anything else a bug.
-[[noreturn]] void throw_sqlite_error(sqlite3* db, const std::string& message) {
+[[noreturn]] void throw_sqlite_error(sqlite3* db, std::string message) {
+  // SQLite quotes what it could not parse, which in a damaged file are damaged bytes.
+  for (char& c : message)
+    if (c < 0x20 || c > 0x7e) c = '?';
   const char* file = sqlite3_db_filename(db, "main");
   const std::string where = file && *file ? std::string(file) : std::string("the recording");
   switch (sqlite3_errcode(db) & 0xff) {
@@ -132,13 +136,33 @@ std::string vector_json(const Eigen::VectorXd& v) {
   return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size())).dump();
 }
 
-Eigen::VectorXd parse_vector(const std::string& text) {
-  const auto values = nlohmann::json::parse(text).get<std::vector<double>>();
+// Stored values are read back as they were written; one that is not (a damaged file: a flipped
+// byte passes SQLite's checks when it falls inside a value) is a clear error naming the recording
+// and the column, never the damaged bytes.
+std::invalid_argument damaged(const std::string& path, const char* column, const char* what) {
+  return std::invalid_argument("recording " + path + " is damaged: its " + column + " " + what);
+}
+
+nlohmann::json parse_json(const std::string& text, const std::string& path, const char* column) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception&) {
+    throw damaged(path, column, "is not valid JSON");
+  }
+}
+
+Eigen::VectorXd parse_vector(const std::string& text, const std::string& path, const char* column) {
+  const nlohmann::json j = parse_json(text, path, column);
+  if (!j.is_array() ||
+      !std::all_of(j.begin(), j.end(), [](const auto& v) { return v.is_number(); }))
+    throw damaged(path, column, "is not a list of numbers");
+  const auto values = j.get<std::vector<double>>();
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<long>(values.size()));
 }
 
-nlohmann::json parse_json_or_null(const std::string& text) {
-  return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
+nlohmann::json parse_json_or_null(const std::string& text, const std::string& path,
+                                  const char* column) {
+  return text.empty() ? nlohmann::json() : parse_json(text, path, column);
 }
 
 sqlite3* open_db(const std::string& path, int flags) {
@@ -290,11 +314,11 @@ SessionRecord Recorder::session() const {
   if (!q.step()) throw std::invalid_argument("recording " + path_ + " has no session row");
   SessionRecord s;
   s.task = q.text(0);
-  s.config = nlohmann::json::parse(q.text(1));
+  s.config = parse_json(q.text(1), path_, "session.config");
   s.seed = static_cast<std::uint64_t>(q.integer(2));
   s.participant = static_cast<int>(q.integer(3));
   s.phase_order = q.text(4);
-  s.source = nlohmann::json::parse(q.text(5));
+  s.source = parse_json(q.text(5), path_, "session.source");
   s.app_version = q.text(6);
   s.started_at = q.text(7);
   s.ended_at = q.text(8);
@@ -444,11 +468,11 @@ std::vector<BlockRecord> Recorder::blocks() const {
     b.id = static_cast<int>(q.integer(0));
     b.phase = q.text(1);
     b.phase_index = static_cast<int>(q.integer(2));
-    b.params = parse_vector(q.text(3));
+    b.params = parse_vector(q.text(3), path_, "blocks.params");
     b.acquisition = q.text(4);
     b.predicted_mean = q.optional_real(5);
     b.predicted_std = q.optional_real(6);
-    b.optimizer_state = parse_json_or_null(q.text(7));
+    b.optimizer_state = parse_json_or_null(q.text(7), path_, "blocks.optimizer_state");
     b.proposal_seconds = q.real(8);
     b.mi = q.optional_real(9);
     b.mi_std = q.optional_real(10);
@@ -480,21 +504,24 @@ std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) con
     e.block_id = block_id;
     e.index = static_cast<int>(q.integer(1));
     e.seed = static_cast<std::uint64_t>(q.integer(2));
-    e.goal = parse_vector(q.text(3));
+    e.goal = parse_vector(q.text(3), path_, "episodes.goal");
     e.success = q.integer(4) != 0;
     e.true_reward = q.real(5);
     e.length = static_cast<int>(q.integer(6));
-    e.final_state = parse_vector(q.text(7));
-    e.source_state = parse_json_or_null(q.text(8));
+    e.final_state = parse_vector(q.text(7), path_, "episodes.final_state");
+    e.source_state = parse_json_or_null(q.text(8), path_, "episodes.source_state");
     e.started_at = q.text(9);
     e.ended_at = q.text(10);
     if (with_steps) {
       steps.bind(1, q.integer(0));
       while (steps.step())
-        e.steps.push_back(
-            {static_cast<int>(steps.integer(0)), steps.real(1), parse_vector(steps.text(2)),
-             parse_vector(steps.text(3)), parse_vector(steps.text(4)),
-             steps.is_null(5) ? nlohmann::json() : parse_json_or_null(steps.text(5))});
+        e.steps.push_back({static_cast<int>(steps.integer(0)), steps.real(1),
+                           parse_vector(steps.text(2), path_, "steps.state"),
+                           parse_vector(steps.text(3), path_, "steps.command"),
+                           parse_vector(steps.text(4), path_, "steps.action"),
+                           steps.is_null(5)
+                               ? nlohmann::json()
+                               : parse_json_or_null(steps.text(5), path_, "steps.device")});
       steps.reset();
     }
     out.push_back(std::move(e));

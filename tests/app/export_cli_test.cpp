@@ -211,6 +211,15 @@ TEST(ExportCli, BadInputIsOneLineAndExit2) {
   std::ofstream(dir / "text.sqlite") << "not a database";
   std::ofstream(dir / "a_file") << "x";
   const std::string rec = testing::simulate_short_session(dir, "s", 1);
+  // A byte flipped inside a stored value, which SQLite's checks pass.
+  const std::string damaged = (dir / "damaged.sqlite").string();
+  std::filesystem::copy_file(rec, damaged);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(damaged.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE steps SET command = '[0.5, 0' || char(2) || ']' WHERE t = 3",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
   struct Case {
     std::string args, mentions;
   };
@@ -219,6 +228,8 @@ TEST(ExportCli, BadInputIsOneLineAndExit2) {
              "none.sqlite"},
         Case{"export " + (dir / "text.sqlite").string() + " --out " + (dir / "o2").string(),
              "text.sqlite"},
+        Case{"export " + damaged + " --out " + (dir / "o3").string(),
+             "damaged.sqlite is damaged: its steps.command is not valid JSON"},
         Case{"export " + rec + " --out " + (dir / "a_file").string(), "a_file"},
         Case{"export " + rec, "--out"}}) {
     const auto r = run_mimi(c.args);
@@ -229,6 +240,7 @@ TEST(ExportCli, BadInputIsOneLineAndExit2) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "o1"));
   EXPECT_FALSE(std::filesystem::exists(dir / "o2"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "o3"));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "support/run_mimi.h"
 
@@ -106,6 +107,53 @@ TEST(Recorder, UsesWal) {
   EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(q, 0)), "wal");
   sqlite3_finalize(q);
   sqlite3_close(db);
+}
+
+// A byte flipped inside a stored value passes SQLite's checks: reading it back is a clear error
+// naming the recording and the column, without the damaged bytes.
+TEST(Recorder, ADamagedStoredValueIsAClearErrorNamingItsColumn) {
+  const auto dir = testing::scratch_dir("recorder_damaged_value");
+  const std::string path = (dir / "r.sqlite").string();
+  {
+    Recorder r = Recorder::create(path, session_record());
+    EpisodeRecord e = episode(0, 0);
+    e.block_id = r.add_block(BlockRecord{});
+    r.add_episode(e);
+  }
+  const auto damage = [&](const std::string& sql) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  };
+  const auto error_of = [&](const std::function<void(const Recorder&)>& read) {
+    try {
+      read(Recorder::open(path));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  damage("UPDATE steps SET command = '[0.5, 0' || char(2) || ']' WHERE t = 1");
+  std::string why = error_of([](const Recorder& r) { r.episodes(r.blocks().at(0).id, true); });
+  EXPECT_EQ(why, "recording " + path + " is damaged: its steps.command is not valid JSON");
+  EXPECT_NO_THROW(Recorder::open(path).episodes(1, false));  // the rest still reads
+
+  damage("UPDATE blocks SET params = '{\"a\": 1}'");
+  why = error_of([](const Recorder& r) { r.blocks(); });
+  EXPECT_EQ(why, "recording " + path + " is damaged: its blocks.params is not a list of numbers");
+
+  damage("UPDATE session SET config = '{\"task\": \"cur'");
+  why = error_of([](const Recorder& r) { r.session(); });
+  EXPECT_EQ(why, "recording " + path + " is damaged: its session.config is not valid JSON");
+
+  // SQLite quotes the damaged bytes of a schema it cannot parse; the message does not.
+  damage(
+      "PRAGMA writable_schema=ON; UPDATE sqlite_master SET sql = 'CREATE TABLE events(' || "
+      "char(2) || ')' WHERE name = 'events'");
+  why = error_of([](const Recorder&) {});
+  EXPECT_NE(why.find("is damaged or not a MIMI recording"), std::string::npos) << "[" << why << "]";
+  EXPECT_EQ(why.find('\x02'), std::string::npos) << why;
 }
 
 TEST(Recorder, ALeftoverOfAKilledCreationIsReplaced) {
