@@ -30,6 +30,10 @@ mimi_add_test_suite(engine engine)
 mimi_add_test_suite(app mimi_cli)
 mimi_add_test_suite(session_link session_link)
 mimi_add_test_suite(gui mimi_cli)
+# The GUI tests close windows as a window manager would (Xvfb has none).
+find_package(X11 REQUIRED)
+target_sources(gui_tests PRIVATE support/window_close.cpp)
+target_link_libraries(gui_tests PRIVATE X11::X11)
 mimi_add_test_suite(vision vision)
 
 # The hand-model converter against its numpy reference (skips when models/hands is not built).

@@ -117,6 +117,9 @@ void GuiWindow::open(const std::string& title, int width, int height, int displa
   const auto unset = [](const char* name) { return !std::getenv(name) || !*std::getenv(name); };
   if (unset("DISPLAY") && unset("WAYLAND_DISPLAY") && unset("SDL_VIDEODRIVER"))
     throw std::runtime_error("no display: DISPLAY is not set (run it on a desktop, or under Xvfb)");
+  // A window's close button is that window's close request alone (the app may ask first), and
+  // SDL_QUIT means a signal: the system or a script ending the app.
+  SDL_SetHint(SDL_HINT_QUIT_ON_LAST_WINDOW_CLOSE, "0");
   // SDL counts its initialisations: each window takes one and gives it back when it closes.
   if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_TIMER) != 0)
     throw std::runtime_error(std::string("no display: ") + SDL_GetError());

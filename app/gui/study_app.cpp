@@ -173,6 +173,23 @@ void change_text_scale(RunningSession& r, double scale, const std::string& by) {
   r.text_scale = scale;
 }
 
+// Asked when the participant's window is closed by hand during a session: true when it is to
+// close (the session stops as an abort does; it can be resumed).
+bool draw_close_question() {
+  ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing,
+                          ImVec2(0.5f, 0.5f));
+  if (!ImGui::BeginPopupModal("Stop the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize))
+    return false;
+  ImGui::TextUnformatted("A session is running, and closing this window stops it.");
+  ImGui::TextUnformatted("The episode in progress is dropped; every finished episode stays");
+  ImGui::TextUnformatted("recorded, and the session can be resumed from the setup screen.");
+  const bool close = ImGui::Button("Stop the session and close", ImVec2(260, 0));
+  ImGui::SameLine();
+  if (ImGui::Button("Keep running", ImVec2(160, 0)) || close) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+  return close;
+}
+
 std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppOptions& o) {
   auto r = std::make_unique<RunningSession>();
   SessionSetup setup;
@@ -467,6 +484,7 @@ int run_study_app(const StudyAppOptions& o) {
   int last_block_posted = -1;
   const RunningSession* texts_checked = nullptr;  // the session whose texts were checked
   bool open = true;
+  bool ask_to_close = false;
   const auto submit_questionnaire = [&] {
     QuestionnaireAnswers answers;
     answers.likert = questionnaire.likert;
@@ -524,9 +542,14 @@ int run_study_app(const StudyAppOptions& o) {
 
   while (open) {
     bool space_pressed = false, enter_pressed = false, move_dashboard = false;
+    bool closed_by_hand = false, quit = false;
     std::vector<GuiWindow*> windows = {&window};
     if (dash_window) windows.push_back(dash_window.get());
     open = poll_events(windows, [&](const SDL_Event& e) {
+      if (e.type == SDL_QUIT) quit = true;
+      if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE &&
+          e.window.windowID == window.id())
+        closed_by_hand = true;
       if (dash_window && e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE &&
           e.window.windowID == dash_window->id())
         show_dashboard(false);                                          // F2 brings it back
@@ -543,6 +566,12 @@ int run_study_app(const StudyAppOptions& o) {
       if (e.key.keysym.sym == SDLK_F11) window.set_fullscreen(!window.fullscreen());
       if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen()) window.set_fullscreen(false);
     });
+    // The participant's window closed by hand (its close button, Alt+F4) while a session runs:
+    // ask first, since closing stops the session. A signal (SDL_QUIT) closes at once.
+    if (!open && closed_by_hand && !quit && running && ended_at < 0) {
+      open = true;
+      ask_to_close = true;
+    }
     if (move_dashboard) own_dashboard_window(!dash_window);
     std::optional<LiveView> dash_view;  // what the dashboard's own window shows this frame
     const bool new_texts = running && texts_checked != running.get();
@@ -683,6 +712,11 @@ int run_study_app(const StudyAppOptions& o) {
         open = false;  // the session has ended: the screen cannot show again
       }
     }
+    if (ask_to_close) {
+      ImGui::OpenPopup("Stop the session?");
+      ask_to_close = false;
+    }
+    if (draw_close_question()) open = false;
     // The strategy answer, written right to left, is being typed in.
     window.mirror_arrow_keys(screen == "questionnaire" && questionnaire.typing_right_to_left);
     window.present();

@@ -24,6 +24,7 @@
 #include "support/run_mimi.h"
 #include "support/small_disk.h"
 #include "support/virtual_display.h"
+#include "support/window_close.h"
 #include "vision/vision_test_data.h"
 
 namespace mimi {
@@ -88,6 +89,15 @@ class BackgroundStudy {
                            .c_str());
   }
   // True when the app exited within 15 s of SIGTERM (else it is killed).
+  bool running() const { return pid_ > 0 && ::kill(pid_, 0) == 0; }
+  // True once the app has ended by itself, within 10 s.
+  bool exits() const {
+    for (int i = 0; i < 100; ++i) {
+      if (!running()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }
   bool close() {
     if (pid_ <= 0) return true;
     ::kill(pid_, SIGTERM);
@@ -1432,6 +1442,54 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   for (const BlockRecord& b : r.blocks())
     for (const EpisodeRecord& e : r.episodes(b.id, false))
       EXPECT_LE(e.ended_at, failed) << "block " << b.id << " episode " << e.index;
+}
+
+// The participant's window closed by hand (its close button, as a window manager sends it) while
+// a session runs asks first: Keep running keeps it, and Stop closes the app with the session
+// aborted and its episodes kept.
+TEST(StudyGui, ClosingTheParticipantsWindowDuringASessionAsksFirst) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_close_asks");
+  const auto data = dir / "data";
+  BackgroundStudy app(display, dir,
+                      phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 2)"));
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const std::string id = app.xdotool_output("search --name '^MIMI Studio$'");
+  const auto click = [&](int x, int y) {
+    return app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 " + std::to_string(x) +
+                       " " + std::to_string(y) + " click 1");
+  };
+  // Where the question's buttons are in the 1280x800 window.
+  constexpr int kStopX = 485, kKeepX = 705, kButtonsY = 458;
+  ASSERT_TRUE(testing::request_window_close(display.name(), id)) << id;
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(app.running()) << "the window closed without asking: " << app.output();
+  ASSERT_EQ(click(kKeepX, kButtonsY), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Kept running: the phase starts, and its first block's episode is recorded.
+  ASSERT_EQ(app.xdotool("key space"), 0);
+  const std::string recording = wait_for_committed_episode(data);
+  ASSERT_FALSE(recording.empty()) << app.output();
+  ASSERT_TRUE(app.running());
+  ASSERT_TRUE(testing::request_window_close(display.name(), id));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(app.running());
+  ASSERT_EQ(click(kStopX, kButtonsY), 0);
+  EXPECT_TRUE(app.exits()) << app.output();
+  const Recorder r = Recorder::open(recording);
+  EXPECT_EQ(r.session().status, "aborted");
+  EXPECT_GE(r.episode_count(), 1);
+
+  // With no session running (the setup screen) there is nothing to ask.
+  BackgroundStudy setup(display, dir, "--data-dir " + data.string());
+  ASSERT_TRUE(setup.wait_for_window("mousemove --window %1 10 10")) << setup.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(testing::request_window_close(display.name(),
+                                            setup.xdotool_output("search --name '^MIMI Studio$'")));
+  EXPECT_TRUE(setup.exits()) << setup.output();
 }
 
 TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
