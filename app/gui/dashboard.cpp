@@ -92,14 +92,14 @@ bool draw_questionnaire_form(QuestionnaireForm& form) {
                      form.phase.c_str());
   for (int item = 0; item < 4; ++item) {
     ImGui::PushID(item);
-    ImGui::TextUnformatted(kLikertItems[item]);
+    ImGui::TextWrapped("%s", kLikertItems[item]);
     for (int v = 1; v <= 7; ++v) {
       if (v > 1) ImGui::SameLine();
       ImGui::RadioButton(std::to_string(v).c_str(), &form.likert[item], v);
     }
     ImGui::PopID();
   }
-  ImGui::TextUnformatted(kStrategyQuestion);
+  ImGui::TextWrapped("%s", kStrategyQuestion);
   ImGui::InputTextMultiline("##strategy", form.strategy.data(), form.strategy.size(),
                             ImVec2(-1, ImGui::GetTextLineHeight() * 3.5f));
   ImGui::BeginDisabled(!form.complete());
