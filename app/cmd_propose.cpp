@@ -96,6 +96,9 @@ std::vector<Observation> read_history(const std::string& path, const ParamSpace&
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end())
       throw UsageError(path + ": missing column '" + name + "' in the header");
+    if (std::find(it + 1, header.end(), name) != header.end())
+      throw UsageError(path + ": column '" + name +
+                       "' appears more than once in the header: which one is meant?");
     column.push_back(static_cast<int>(it - header.begin()));
   }
 

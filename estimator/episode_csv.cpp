@@ -1,5 +1,6 @@
 #include "estimator/episode_csv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -87,6 +88,9 @@ std::vector<Column> find_columns(const std::vector<std::string>& header,
       throw std::invalid_argument(path + ": column '" + name + "' not found (columns: " + all +
                                   ")");
     }
+    if (std::find(header.begin() + i + 1, header.end(), name) != header.end())
+      throw std::invalid_argument(path + ": column '" + name +
+                                  "' appears more than once in the header: which one is meant?");
     out.push_back({name, i});
   }
   return out;

@@ -134,6 +134,10 @@ TEST(EpisodeCsv, ErrorsNameTheLineAndColumn) {
   EXPECT_NE(csv_error("episode,px,py,cx,cy\na,1,1,1\n").find("line 2: 4 cells"), std::string::npos);
   EXPECT_NE(csv_error("episode,px,py,cx,cy\na,1,1,1,1\nb,1,1,1,1\na,1,1,1,1\n").find("contiguous"),
             std::string::npos);
+  // Two columns of one name: neither is picked silently.
+  EXPECT_NE(csv_error("episode,px,py,cx,cx\na,1,1,1,1\n", {"cx"})
+                .find("column 'cx' appears more than once in the header"),
+            std::string::npos);
   EXPECT_NE(csv_error("").find("empty file"), std::string::npos);
   EXPECT_NE(csv_error("episode,px,py,cx,cy\n").find("no data rows"), std::string::npos);
   EXPECT_THROW(read_episode_csv("/nonexistent/x.csv", {"a"}, {"b"}, "episode"),

@@ -132,6 +132,8 @@ TEST_F(ProposeCli, BadInputIsOneLineAndExitStatusTwo) {
 
   write("h.csv", "w,reward\n0.5,0.3\n");
   expect_usage_error(standard_args("h.csv"), "missing column 'theta'");
+  write("h.csv", "theta,w,reward,theta\n1,0.5,0.3,2\n");
+  expect_usage_error(standard_args("h.csv"), "column 'theta' appears more than once");
   write("h.csv", "theta,w,score\n1,0.5,0.3\n");
   expect_usage_error(standard_args("h.csv"), "missing column 'reward'");
   write("h.csv", "theta,w,reward\n1,0.5,0.3\n2,0.1,abc\n");
