@@ -531,6 +531,42 @@ std::string phase_a_with_a_person(const std::filesystem::path& dir,
   return "--start --device mouse --config " + config + " --data-dir " + data.string();
 }
 
+// Where a questionnaire form is drawn in a window (named for xdotool's search).
+struct FormPlaces {
+  std::string window;
+  std::function<std::pair<int, int>(int row, int value)> choice;
+  std::pair<int, int> strategy, submit;
+};
+
+// Answers the questionnaire showing in places with the pointer and keyboard, as a person does:
+// the four statements' answers, the last after a Submit of the form without it (which must not
+// be recorded), then the strategy typed in and Submit. Returns the recording, once it holds the
+// answers ("" if it does not within 10 s).
+std::string answer_questionnaire(const BackgroundStudy& app, const std::filesystem::path& data,
+                                 const std::string& recording, const FormPlaces& form,
+                                 const std::array<int, 4>& likert, const std::string& strategy) {
+  const auto click = [&](std::pair<int, int> at) {
+    return app.xdotool("search --name '" + form.window + "' mousemove --window %1 " +
+                       std::to_string(at.first) + " " + std::to_string(at.second) + " click 1");
+  };
+  for (int row = 0; row < 3; ++row) {
+    EXPECT_EQ(click(form.choice(row, likert[row])), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  }
+  EXPECT_EQ(click(form.submit), 0);  // the last statement unanswered: nothing happens
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  EXPECT_TRUE(Recorder::open(recording).questionnaires().empty());
+  EXPECT_EQ(click(form.choice(3, likert[3])), 0);
+  // The keyboard goes to the window with the focus, which a window manager gives on a click.
+  EXPECT_EQ(app.xdotool("search --name '" + form.window + "' windowfocus --sync %1"), 0);
+  EXPECT_EQ(click(form.strategy), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(app.xdotool("type --delay 40 '" + strategy + "'"), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(click(form.submit), 0);
+  return wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
+}
+
 // A person answers the questionnaire with the real pointer and keyboard: a form missing an answer
 // is not submitted, a whole one is recorded as given.
 TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
@@ -553,29 +589,15 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
   ASSERT_FALSE(recording.empty()) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   // Where the 1280x800 window draws the form: the Likert rows, the strategy box, Submit.
-  const auto click = [&](int x, int y) {
-    return app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 " + std::to_string(x) +
-                       " " + std::to_string(y) + " click 1");
-  };
-  const auto likert = [&](int row, int value) {
-    constexpr int kRowY[4] = {176, 241, 319, 384};
-    return click(808 + (value - 1) * 59, kRowY[row]);
-  };
-  for (const auto& [row, value] : {std::pair{0, 7}, {1, 5}, {2, 2}}) {
-    ASSERT_EQ(likert(row, value), 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  }
-  ASSERT_EQ(click(640, 620), 0);  // Submit with the last statement unanswered: nothing happens
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  EXPECT_TRUE(Recorder::open(recording).questionnaires().empty());
-  ASSERT_EQ(likert(3, 6), 0);
-  ASSERT_EQ(click(640, 520), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_EQ(app.xdotool("type --delay 40 'straight at it'"), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_EQ(click(640, 620), 0);
+  const FormPlaces form{"^MIMI Studio$",
+                        [](int row, int value) {
+                          constexpr int kRowY[4] = {176, 241, 319, 384};
+                          return std::pair{808 + (value - 1) * 59, kRowY[row]};
+                        },
+                        {640, 520},
+                        {640, 620}};
   const std::string answered =
-      wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
+      answer_questionnaire(app, data, recording, form, {7, 5, 2, 6}, "straight at it");
   EXPECT_TRUE(app.close());
   ASSERT_FALSE(answered.empty()) << "no questionnaire recorded: " << app.output();
   const QuestionnaireRecord q = Recorder::open(answered).questionnaires().at(0);
@@ -652,26 +674,14 @@ TEST(StudyGui, TheExperimenterAnswersTheQuestionnaireForTheParticipantFromTheDas
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   // Where the 640x900 dashboard draws the form: a row of seven choices under each statement, the
   // strategy box, Submit.
-  const auto likert = [&](int row, int value) {
-    return click(32 + (value - 1) * 57, 174 + 68 * row);
-  };
-  for (const auto& [row, value] : {std::pair{0, 2}, {1, 3}, {2, 4}}) {
-    ASSERT_EQ(likert(row, value), 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  }
-  ASSERT_EQ(click(320, 524), 0);  // Submit with the last statement unanswered: nothing happens
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  EXPECT_TRUE(Recorder::open(recording).questionnaires().empty());
-  ASSERT_EQ(likert(3, 1), 0);
-  // The keyboard goes to the window with the focus, which a window manager gives on a click.
-  ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' windowfocus --sync %1"), 0);
-  ASSERT_EQ(click(320, 465), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_EQ(app.xdotool("type --delay 40 'it blinked twice'"), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_EQ(click(320, 524), 0);
+  const FormPlaces form{"experimenter dashboard",
+                        [](int row, int value) {
+                          return std::pair{32 + (value - 1) * 57, 174 + 68 * row};
+                        },
+                        {320, 465},
+                        {320, 524}};
   const std::string answered =
-      wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
+      answer_questionnaire(app, data, recording, form, {2, 3, 4, 1}, "it blinked twice");
   EXPECT_TRUE(app.close());
   ASSERT_FALSE(answered.empty()) << "no questionnaire recorded: " << app.output();
   const Recorder r = Recorder::open(answered);
