@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <optional>
+#include <set>
 #include <unordered_map>
 #include <utility>
 
@@ -236,14 +237,25 @@ CsvTable steps_table(const std::vector<BlockData>& data) {
 }
 
 // Long format, as stored: items 0..3 the Likert answers (1..7), item 4 the free text.
-CsvTable questionnaire_table(const std::vector<QuestionnaireRecord>& answers) {
+// submitted_by: "experimenter" when the dashboard's Submit gave the phase's answers (its
+// experimenter_questionnaire event), else "participant".
+CsvTable questionnaire_table(const std::vector<QuestionnaireRecord>& answers,
+                             const std::vector<EventRecord>& events) {
+  std::set<std::string> from_dashboard;
+  for (const EventRecord& e : events)
+    if (e.kind == "experimenter_questionnaire") {
+      const nlohmann::json detail = nlohmann::json::parse(e.detail, nullptr, false);
+      if (detail.is_object() && detail.value("phase", nlohmann::json()).is_string())
+        from_dashboard.insert(detail["phase"].get<std::string>());
+    }
   Table t("questionnaire.csv");
-  t.header({"phase", "item", "question", "likert", "text"});
+  t.header({"phase", "item", "question", "likert", "text", "submitted_by"});
   for (const QuestionnaireRecord& q : answers) {
+    const std::string by = from_dashboard.count(q.phase) ? "experimenter" : "participant";
     for (std::size_t i = 0; i < q.likert.size() && i < kLikertItems.size(); ++i)
-      t.add({q.phase, std::to_string(i), q.question(i), std::to_string(q.likert[i]), ""});
+      t.add({q.phase, std::to_string(i), q.question(i), std::to_string(q.likert[i]), "", by});
     t.add({q.phase, std::to_string(kLikertItems.size()), q.question(kLikertItems.size()), "",
-           q.text});
+           q.text, by});
   }
   return t.done();
 }
@@ -311,8 +323,9 @@ std::vector<CsvTable> export_tables(const Recorder& recorder) {
   out.push_back(blocks_table(data));
   out.push_back(episodes_table(data));
   out.push_back(steps_table(data));
-  out.push_back(questionnaire_table(recorder.questionnaires()));
-  out.push_back(events_table(recorder.event_records()));
+  const std::vector<EventRecord> events = recorder.event_records();
+  out.push_back(questionnaire_table(recorder.questionnaires(), events));
+  out.push_back(events_table(events));
   out.push_back(notes_table(notes_of(recorder)));
   return out;
 }

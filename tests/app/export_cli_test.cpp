@@ -127,6 +127,7 @@ TEST(ExportCli, TablesHoldWhatTheRecordingHolds) {
     for (std::size_t item = 0; item < 4; ++item) {
       EXPECT_EQ(answers.at(5 * q + item, "phase"), questionnaires[q].phase);
       EXPECT_EQ(answers.at(5 * q + item, "likert"), std::to_string(questionnaires[q].likert[item]));
+      EXPECT_EQ(answers.at(5 * q + item, "submitted_by"), "participant");
     }
     EXPECT_EQ(answers.at(5 * q + 4, "text"), questionnaires[q].text);
     EXPECT_EQ(answers.at(5 * q + 4, "likert"), "");

@@ -20,6 +20,7 @@
 #include "app/gui/setup_screen.h"
 #include "engine/recorder.h"
 #include "engine/session_notes.h"
+#include "support/csv_table.h"
 #include "support/loopback_udp.h"
 #include "support/run_mimi.h"
 #include "support/small_disk.h"
@@ -694,6 +695,13 @@ TEST(StudyGui, TheExperimenterAnswersTheQuestionnaireForTheParticipantFromTheDas
     if (kind == "experimenter_questionnaire")
       phases.push_back(nlohmann::json::parse(detail)["phase"]);
   EXPECT_EQ(phases, (std::vector<std::string>{"A"}));
+  // The exported answers say who gave them.
+  const auto exported = run_mimi("export " + answered + " --out " + (dir / "csv").string());
+  ASSERT_EQ(exported.status, 0) << exported.err;
+  const testing::CsvTable answers = testing::read_csv(dir / "csv" / "questionnaire.csv");
+  ASSERT_EQ(answers.rows.size(), 5u);
+  for (std::size_t row = 0; row < 5; ++row)
+    EXPECT_EQ(answers.at(row, "submitted_by"), "experimenter");
 }
 
 // A person ends the rest with the space bar, but not before the config's rest_min_seconds.
