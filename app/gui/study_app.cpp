@@ -173,21 +173,25 @@ void change_text_scale(RunningSession& r, double scale, const std::string& by) {
   r.text_scale = scale;
 }
 
-// Asked when the participant's window is closed by hand during a session: true when it is to
-// close (the session stops as an abort does; it can be resumed).
-bool draw_close_question() {
+enum class CloseAnswer { kNone, kStop, kKeep };
+
+// Asked when the participant's window is closed by hand during a session. kStop: close (the
+// session stops as an abort does; it can be resumed).
+CloseAnswer draw_close_question() {
   ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing,
                           ImVec2(0.5f, 0.5f));
   if (!ImGui::BeginPopupModal("Stop the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize))
-    return false;
+    return CloseAnswer::kNone;
   ImGui::TextUnformatted("A session is running, and closing this window stops it.");
   ImGui::TextUnformatted("The episode in progress is dropped; every finished episode stays");
   ImGui::TextUnformatted("recorded, and the session can be resumed from the setup screen.");
-  const bool close = ImGui::Button("Stop the session and close", ImVec2(260, 0));
+  CloseAnswer answer = CloseAnswer::kNone;
+  if (ImGui::Button("Stop the session and close", ImVec2(260, 0))) answer = CloseAnswer::kStop;
   ImGui::SameLine();
-  if (ImGui::Button("Keep running", ImVec2(160, 0)) || close) ImGui::CloseCurrentPopup();
+  if (ImGui::Button("Keep running", ImVec2(160, 0))) answer = CloseAnswer::kKeep;
+  if (answer != CloseAnswer::kNone) ImGui::CloseCurrentPopup();
   ImGui::EndPopup();
-  return close;
+  return answer;
 }
 
 std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppOptions& o) {
@@ -571,6 +575,11 @@ int run_study_app(const StudyAppOptions& o) {
     if (!open && closed_by_hand && !quit && running && ended_at < 0) {
       open = true;
       ask_to_close = true;
+      // The session waits meanwhile: the pointer is on the question, not on the task.
+      if (!running->paused) {
+        running->paused = true;
+        running->session->set_paused(true, PausedBy::kWindowClose);
+      }
     }
     if (move_dashboard) own_dashboard_window(!dash_window);
     std::optional<LiveView> dash_view;  // what the dashboard's own window shows this frame
@@ -716,7 +725,13 @@ int run_study_app(const StudyAppOptions& o) {
       ImGui::OpenPopup("Stop the session?");
       ask_to_close = false;
     }
-    if (draw_close_question()) open = false;
+    const CloseAnswer close_answer = draw_close_question();
+    if (close_answer == CloseAnswer::kStop) open = false;
+    if (close_answer == CloseAnswer::kKeep && running && running->paused &&
+        running->session->paused_by() == PausedBy::kWindowClose) {
+      running->paused = false;
+      running->session->set_paused(false, PausedBy::kWindowClose);
+    }
     // The strategy answer, written right to left, is being typed in.
     window.mirror_arrow_keys(screen == "questionnaire" && questionnaire.typing_right_to_left);
     window.present();

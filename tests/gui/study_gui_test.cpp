@@ -539,13 +539,16 @@ struct FormPlaces {
   std::pair<int, int> strategy, submit;
 };
 
-// Answers the questionnaire showing in places with the pointer and keyboard, as a person does:
-// the four statements' answers, the last after a Submit of the form without it (which must not
-// be recorded), then the strategy typed in and Submit. Returns the recording, once it holds the
-// answers ("" if it does not within 10 s).
+// Answers the questionnaire with the pointer and keyboard, as a person does, once recording's
+// block has its score: the four statements' answers, the last after a Submit of the form without
+// it (which must not be recorded), then the strategy typed in and Submit. Returns the recording,
+// once it holds the answers ("" if it does not within 10 s).
 std::string answer_questionnaire(const BackgroundStudy& app, const std::filesystem::path& data,
                                  const std::string& recording, const FormPlaces& form,
                                  const std::array<int, 4>& likert, const std::string& strategy) {
+  // The form shows after the between-block screen (0.5 s), which may outlast the scoring, and
+  // from its second frame (slow under ASan).
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const auto click = [&](std::pair<int, int> at) {
     return app.xdotool("search --name '" + form.window + "' mousemove --window %1 " +
                        std::to_string(at.first) + " " + std::to_string(at.second) + " click 1");
@@ -588,7 +591,6 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
     return !blocks.empty() && blocks[0].mi.has_value();
   });
   ASSERT_FALSE(recording.empty()) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   // Where the 1280x800 window draws the form: the Likert rows, the strategy box, Submit.
   const FormPlaces form{"^MIMI Studio$",
                         [](int row, int value) {
@@ -672,7 +674,6 @@ TEST(StudyGui, TheExperimenterAnswersTheQuestionnaireForTheParticipantFromTheDas
         3);
   }
   ASSERT_FALSE(recording.empty()) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
   // Where the 640x900 dashboard draws the form: a row of seven choices under each statement, the
   // strategy box, Submit.
   const FormPlaces form{"experimenter dashboard",
@@ -1463,8 +1464,8 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
 }
 
 // The participant's window closed by hand (its close button, as a window manager sends it) while
-// a session runs asks first: Keep running keeps it, and Stop closes the app with the session
-// aborted and its episodes kept.
+// a session runs asks first, the session paused meanwhile: Keep running resumes it, and Stop
+// closes the app with the session aborted and its episodes kept.
 TEST(StudyGui, ClosingTheParticipantsWindowDuringASessionAsksFirst) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
@@ -1500,6 +1501,13 @@ TEST(StudyGui, ClosingTheParticipantsWindowDuringASessionAsksFirst) {
   const Recorder r = Recorder::open(recording);
   EXPECT_EQ(r.session().status, "aborted");
   EXPECT_GE(r.episode_count(), 1);
+  // The session waited while each question showed.
+  std::vector<std::string> pauses;
+  for (const auto& [kind, detail] : r.events())
+    if (kind == "pause" || kind == "resume") pauses.push_back(kind + " " + detail);
+  EXPECT_EQ(pauses,
+            (std::vector<std::string>{"pause by closing the window", "resume by closing the window",
+                                      "pause by closing the window"}));
 
   // With no session running (the setup screen) there is nothing to ask.
   BackgroundStudy setup(display, dir, "--data-dir " + data.string());
