@@ -90,6 +90,11 @@ class BackgroundStudy {
                            .c_str());
   }
   // True when the app exited within 15 s of SIGTERM (else it is killed).
+  // A click of the real pointer at (x, y) in the window whose name matches window (a regex).
+  int click(const std::string& window, int x, int y) const {
+    return xdotool("search --name '" + window + "' mousemove --window %1 " + std::to_string(x) +
+                   " " + std::to_string(y) + " click 1");
+  }
   bool running() const { return pid_ > 0 && ::kill(pid_, 0) == 0; }
   // True once the app has ended by itself, within 10 s.
   bool exits() const {
@@ -550,8 +555,7 @@ std::string answer_questionnaire(const BackgroundStudy& app, const std::filesyst
   // from its second frame (slow under ASan).
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const auto click = [&](std::pair<int, int> at) {
-    return app.xdotool("search --name '" + form.window + "' mousemove --window %1 " +
-                       std::to_string(at.first) + " " + std::to_string(at.second) + " click 1");
+    return app.click(form.window, at.first, at.second);
   };
   for (int row = 0; row < 3; ++row) {
     EXPECT_EQ(click(form.choice(row, likert[row])), 0);
@@ -627,9 +631,7 @@ TEST(StudyGui, TheExperimenterStartsThePhaseAndEndsTheRestFromTheDashboard) {
   std::string recording;
   for (int i = 0; i < 60 && recording.empty(); ++i) {
     // The button under the dashboard's note line, there while the participant's Start is.
-    ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' mousemove --window %1 320 110 "
-                          "click 1"),
-              0);
+    ASSERT_EQ(app.click("experimenter dashboard", 320, 110), 0);
     recording = wait_for_recording(
         data, [](const Recorder& r) { return r.episode_count() >= 2; }, 3);
   }
@@ -657,14 +659,10 @@ TEST(StudyGui, TheExperimenterAnswersTheQuestionnaireForTheParticipantFromTheDas
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 100 100")) << app.output();
   ASSERT_EQ(app.xdotool("search --sync --name 'experimenter dashboard'", 20), 0) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  const auto click = [&](int x, int y) {
-    return app.xdotool("search --name 'experimenter dashboard' mousemove --window %1 " +
-                       std::to_string(x) + " " + std::to_string(y) + " click 1");
-  };
   // The phase starts from the dashboard too; the questionnaire follows the block's score.
   std::string recording;
   for (int i = 0; i < 60 && recording.empty(); ++i) {
-    ASSERT_EQ(click(320, 110), 0);
+    ASSERT_EQ(app.click("experimenter dashboard", 320, 110), 0);
     recording = wait_for_recording(
         data,
         [](const Recorder& r) {
@@ -1027,25 +1025,21 @@ TEST(StudyGui, TheSetupScreenAsksBeforeAParticipantIdIsUsedAgain) {
     };
   };
   const std::string args = "--participant 3 --config " + config + " --data-dir " + data.string();
-  const auto click = [](BackgroundStudy& app, int x, int y) {
-    return app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 " + std::to_string(x) +
-                       " " + std::to_string(y) + " click 1");
-  };
   {
     BackgroundStudy app(display, dir, args);
     // Start, under the warning and its box (1280x800 window), clicked once the app draws at its
     // pace: ImGui's first frames take a quarter of a second each under ASan.
     ASSERT_TRUE(app.wait_for_window("mousemove --window %1 260 667")) << app.output();
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    ASSERT_EQ(click(app, 260, 667), 0);
+    ASSERT_EQ(app.click("^MIMI Studio$", 260, 667), 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
     int recordings = 0;
     for (const auto& f : std::filesystem::directory_iterator(data))
       recordings += f.path().extension() == ".sqlite";
     EXPECT_EQ(recordings, 1) << "Start began a second session of participant 3 unasked";
-    ASSERT_EQ(click(app, 655, 148), 0);  // "Next unused: 4"
+    ASSERT_EQ(app.click("^MIMI Studio$", 655, 148), 0);  // "Next unused: 4"
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
-    ASSERT_EQ(click(app, 260, 572), 0);  // Start, with no warning above it now
+    ASSERT_EQ(app.click("^MIMI Studio$", 260, 572), 0);  // Start, with no warning above it now
     EXPECT_FALSE(wait_for_recording(data, participant_is(4)).empty()) << app.output();
     EXPECT_TRUE(app.close());
   }
@@ -1053,9 +1047,10 @@ TEST(StudyGui, TheSetupScreenAsksBeforeAParticipantIdIsUsedAgain) {
     BackgroundStudy app(display, dir, args);
     ASSERT_TRUE(app.wait_for_window("mousemove --window %1 181 236")) << app.output();
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    ASSERT_EQ(click(app, 181, 236), 0);  // "Record a new session for participant 3 all the same"
+    ASSERT_EQ(app.click("^MIMI Studio$", 181, 236),
+              0);  // "Record a new session for participant 3 all the same"
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
-    ASSERT_EQ(click(app, 260, 667), 0);
+    ASSERT_EQ(app.click("^MIMI Studio$", 260, 667), 0);
     EXPECT_FALSE(wait_for_recording(data, participant_is(3)).empty()) << app.output();
     EXPECT_TRUE(app.close());
   }
@@ -1477,16 +1472,12 @@ TEST(StudyGui, ClosingTheParticipantsWindowDuringASessionAsksFirst) {
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   const std::string id = app.xdotool_output("search --name '^MIMI Studio$'");
-  const auto click = [&](int x, int y) {
-    return app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 " + std::to_string(x) +
-                       " " + std::to_string(y) + " click 1");
-  };
   // Where the question's buttons are in the 1280x800 window.
   constexpr int kStopX = 485, kKeepX = 705, kButtonsY = 458;
   ASSERT_TRUE(testing::request_window_close(display.name(), id)) << id;
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   ASSERT_TRUE(app.running()) << "the window closed without asking: " << app.output();
-  ASSERT_EQ(click(kKeepX, kButtonsY), 0);
+  ASSERT_EQ(app.click("^MIMI Studio$", kKeepX, kButtonsY), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   // Kept running: the phase starts, and its first block's episode is recorded.
   ASSERT_EQ(app.xdotool("key space"), 0);
@@ -1496,7 +1487,7 @@ TEST(StudyGui, ClosingTheParticipantsWindowDuringASessionAsksFirst) {
   ASSERT_TRUE(testing::request_window_close(display.name(), id));
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   ASSERT_TRUE(app.running());
-  ASSERT_EQ(click(kStopX, kButtonsY), 0);
+  ASSERT_EQ(app.click("^MIMI Studio$", kStopX, kButtonsY), 0);
   EXPECT_TRUE(app.exits()) << app.output();
   const Recorder r = Recorder::open(recording);
   EXPECT_EQ(r.session().status, "aborted");
