@@ -90,6 +90,14 @@ class BackgroundStudy {
                            .c_str());
   }
   // True when the app exited within 15 s of SIGTERM (else it is killed).
+  // Waits for the participant's window, then for the dashboard's own, which opens after it (a
+  // while later under ASan), and for the dashboard's first frames.
+  bool wait_for_dashboard_window() {
+    if (!wait_for_window("mousemove --window %1 100 100")) return false;
+    if (xdotool("search --sync --name 'experimenter dashboard'", 20) != 0) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    return true;
+  }
   // A click of the real pointer at (x, y) in the window whose name matches window (a regex).
   int click(const std::string& window, int x, int y) const {
     return xdotool("search --name '" + window + "' mousemove --window %1 " + std::to_string(x) +
@@ -624,10 +632,7 @@ TEST(StudyGui, TheExperimenterStartsThePhaseAndEndsTheRestFromTheDashboard) {
   BackgroundStudy app(
       display, dir,
       phase_a_with_a_person(dir, data, R"(, "rest_every_blocks": 1)") + " --dashboard-window");
-  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 100 100")) << app.output();
-  // The dashboard's window opens after the participant's (a while later under ASan).
-  ASSERT_EQ(app.xdotool("search --sync --name 'experimenter dashboard'", 20), 0) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(app.wait_for_dashboard_window()) << app.output();
   std::string recording;
   for (int i = 0; i < 60 && recording.empty(); ++i) {
     // The button under the dashboard's note line, there while the participant's Start is.
@@ -656,9 +661,7 @@ TEST(StudyGui, TheExperimenterAnswersTheQuestionnaireForTheParticipantFromTheDas
       display, dir,
       phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 1, "order": "AB")") +
           " --dashboard-window");
-  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 100 100")) << app.output();
-  ASSERT_EQ(app.xdotool("search --sync --name 'experimenter dashboard'", 20), 0) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(app.wait_for_dashboard_window()) << app.output();
   // The phase starts from the dashboard too; the questionnaire follows the block's score.
   std::string recording;
   for (int i = 0; i < 60 && recording.empty(); ++i) {
