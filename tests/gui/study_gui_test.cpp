@@ -89,7 +89,6 @@ class BackgroundStudy {
                         " >>" + (dir_ / "xdotool.txt").string() + " 2>&1")
                            .c_str());
   }
-  // True when the app exited within 15 s of SIGTERM (else it is killed).
   // Waits for the participant's window, then for the dashboard's own, which opens after it (a
   // while later under ASan), and for the dashboard's first frames.
   bool wait_for_dashboard_window() {
@@ -104,14 +103,15 @@ class BackgroundStudy {
                    " " + std::to_string(y) + " click 1");
   }
   bool running() const { return pid_ > 0 && ::kill(pid_, 0) == 0; }
-  // True once the app has ended by itself, within 10 s.
-  bool exits() const {
-    for (int i = 0; i < 100; ++i) {
+  // True once the app has ended by itself, within `seconds`.
+  bool exits(int seconds = 10) const {
+    for (int i = 0; i < seconds * 10; ++i) {
       if (!running()) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     return false;
   }
+  // True when the app exited within 15 s of SIGTERM (else it is killed).
   bool close() {
     if (pid_ <= 0) return true;
     ::kill(pid_, SIGTERM);
@@ -1411,10 +1411,12 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   REQUIRE_DISPLAY(display);
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_camera_stops");
-  // A camera that stops after 2 s, mostly in the middle of the first episode; an episode that a
-  // slow start lets end before the camera stops is rightly kept, and the times tell them apart.
+  // A camera that stops after 8 s: well after the calibration has ended, even on a loaded
+  // machine, and during the practice, its between-block screen or the next phase's instructions,
+  // each of which shows the Paused screen. An episode that ends before the camera stops is
+  // rightly kept, and the times tell them apart.
   const auto video = dir / "short.avi";
-  ASSERT_TRUE(vision::testing::write_synthetic_video(video, 60));
+  ASSERT_TRUE(vision::testing::write_synthetic_video(video, 240));
   std::ofstream(dir / "lander.json")
       << R"({"task": "lander", "practice_episodes": 2, "episodes_per_block": 1,
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
@@ -1429,7 +1431,8 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
                           dashboard_png.string());
   ASSERT_TRUE(app.wait_for_window("windowfocus --sync %1")) << app.output();
   ASSERT_TRUE(calibrate_and_start(app, std::chrono::milliseconds(500))) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(5000));  // the video has ended by now
+  // The app ends by itself once it has taken the Paused screen's picture.
+  EXPECT_TRUE(app.exits(30)) << "no paused screen within 30 s: " << app.output();
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
   EXPECT_GT(count_bright(cv::imread(paused_png.string())), 500) << "no paused screen";
   // The dashboard holds Resume back until the camera is restarted, and says why in amber under
