@@ -65,7 +65,6 @@ struct RunningSession {
   // written while the session holds the recording.
   std::unique_ptr<NoteWriter> notes;
   std::thread runner;
-  bool paused = false;
   int frames_posted = 0;  // frame intervals already summarised into events
   double text_scale = 1;  // the participant screens' text size now (text_scale_now)
 
@@ -319,8 +318,8 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
     r.stream_interleaving_reported = true;
   }
   const bool silent = s.seconds_since_last < 0 || s.seconds_since_last > 1.0;
-  const bool in_episode =
-      view.started && !view.ended && !r.paused && view.progress.stage == SessionStage::kEpisode;
+  const bool in_episode = view.started && !view.ended && !r.session->paused() &&
+                          view.progress.stage == SessionStage::kEpisode;
   if (silent && in_episode && !r.stream_lost) {
     spdlog::warn("UDP {}: {}", r.udp->address(),
                  s.received ? "no command for over a second" : "no command yet");
@@ -512,11 +511,11 @@ int run_study_app(const StudyAppOptions& o) {
                               ? "The camera has failed: restart it (Camera) to resume."
                               : "";
     switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
-                           running->paused, seconds(), *running->notes, camera_section)) {
+                           running->session->paused(), seconds(), *running->notes,
+                           camera_section)) {
       case DashboardAction::kPause:
       case DashboardAction::kResume:
-        running->paused = !running->paused;
-        running->session->set_paused(running->paused);
+        running->session->set_paused(!running->session->paused());
         break;
       case DashboardAction::kAbort:
         running->session->request_abort();
@@ -576,10 +575,7 @@ int run_study_app(const StudyAppOptions& o) {
       open = true;
       ask_to_close = true;
       // The session waits meanwhile: the pointer is on the question, not on the task.
-      if (!running->paused) {
-        running->paused = true;
-        running->session->set_paused(true, PausedBy::kWindowClose);
-      }
+      if (!running->session->paused()) running->session->set_paused(true, PausedBy::kWindowClose);
     }
     if (move_dashboard) own_dashboard_window(!dash_window);
     std::optional<LiveView> dash_view;  // what the dashboard's own window shows this frame
@@ -626,8 +622,7 @@ int run_study_app(const StudyAppOptions& o) {
       }
       WebcamInput* webcam = running->webcam.get();
       if (webcam) {
-        webcam->poll(*running->session);
-        running->paused = running->session->paused();  // a failed camera pauses the session
+        webcam->poll(*running->session);  // a failed camera pauses the session
       } else if (running->udp) {
         watch_stream(*running, view, dash);
       } else if (running->feed && running->device == "keyboard") {
@@ -643,8 +638,8 @@ int run_study_app(const StudyAppOptions& o) {
       const ParticipantTexts& texts = running->session->setup().config.texts;
       screen = screen_of(view);
       if (webcam && webcam->calibrating() && screen == "instructions") screen = "calibration";
-      if (running->paused && (screen == "instructions" || screen == "task" ||
-                              screen == "between_blocks" || screen == "rest"))
+      if (running->session->paused() && (screen == "instructions" || screen == "task" ||
+                                         screen == "between_blocks" || screen == "rest"))
         screen = "paused";
       if (screen == "calibration") {
         const vision::HandSnapshot& hand = webcam->snapshot();
@@ -727,11 +722,9 @@ int run_study_app(const StudyAppOptions& o) {
     }
     const CloseAnswer close_answer = draw_close_question();
     if (close_answer == CloseAnswer::kStop) open = false;
-    if (close_answer == CloseAnswer::kKeep && running && running->paused &&
-        running->session->paused_by() == PausedBy::kWindowClose) {
-      running->paused = false;
+    if (close_answer == CloseAnswer::kKeep && running && running->session->paused() &&
+        running->session->paused_by() == PausedBy::kWindowClose)
       running->session->set_paused(false, PausedBy::kWindowClose);
-    }
     // The strategy answer, written right to left, is being typed in.
     window.mirror_arrow_keys(screen == "questionnaire" && questionnaire.typing_right_to_left);
     window.present();
