@@ -2,6 +2,7 @@
 # by OpenCV dnn), the finger-distance command and the capture/tracking threads. No GUI code.
 add_library(vision STATIC
   camera_capture.cpp
+  camera_video_writer.cpp
   command_features.cpp
   hand_models.cpp
   hand_roi.cpp

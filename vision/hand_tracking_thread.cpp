@@ -1,8 +1,8 @@
 #include "vision/hand_tracking_thread.h"
 
 #include <deque>
+#include <memory>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "vision/hand_skeleton.h"
 
@@ -115,7 +115,7 @@ void HandTrackingThread::run() {
   std::deque<Clock::time_point> recent;  // publication times within the last second
   double latency_sum = 0.0;
   std::int64_t last_index = -1;
-  cv::VideoWriter video;
+  std::unique_ptr<CameraVideoWriter> video;  // once the first frame gives its size
   try {
     while (!stop_requested_) {
       std::optional<CapturedFrame> frame =
@@ -135,14 +135,18 @@ void HandTrackingThread::run() {
       }
       last_index = frame->index;
       const HandObservation obs = tracker_.process(frame->image);
-      if (!options_.save_video.empty()) {
-        if (!video.isOpened() &&
-            !video.open(options_.save_video.string(), cv::CAP_OPENCV_MJPEG,
-                        cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
-                        capture_->source_fps() > 0 ? capture_->source_fps() : 30.0,
-                        frame->image.size()))
-          throw std::runtime_error("cannot write the camera video " + options_.save_video.string());
-        video.write(frame->image);
+      if (!options_.save_video_beside.empty()) {
+        // On disk before any step can name it; a full file (or none yet) makes way for the next.
+        if (!video || !video->write(frame->image)) {
+          video = std::make_unique<CameraVideoWriter>(
+              next_camera_video_path(options_.save_video_beside), frame->image.size(),
+              capture_->source_fps() > 0 ? capture_->source_fps() : 30.0,
+              options_.video_file_bytes);
+          state.video_file = video->path().filename().string();
+          state.video_frame = -1;
+          if (!video->write(frame->image))
+            throw std::runtime_error("a camera frame is larger than a whole video file");
+        }
         ++state.video_frame;
       }
 

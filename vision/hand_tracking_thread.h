@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "vision/camera_capture.h"
+#include "vision/camera_video_writer.h"
 #include "vision/command_features.h"
 #include "vision/hand_roi.h"
 #include "vision/hand_tracker.h"
@@ -51,6 +52,7 @@ struct HandSnapshot {
   std::int64_t palm_detections = 0;  // frames on which the palm detector ran
   std::int64_t frames_dropped = 0;   // captured frames replaced before the tracker took them
   std::int64_t video_frame = -1;     // the newest frame's number in the saved video; -1: not saved
+  std::string video_file;            // that video's file name (no folder); empty: not saved
   cv::Mat preview;             // small BGR image with the skeleton drawn; empty before a frame
   std::uint64_t sequence = 0;  // increases with each publication
 };
@@ -61,9 +63,12 @@ struct HandTrackingOptions {
   float min_span = 40.0f;      // FingerRangeNormaliser's narrowest range, pixels
   int preview_width = 320;     // 0: no preview
   bool mirror_preview = true;  // a selfie view, as a participant expects
-  // Non-empty: every tracked frame is also written to this motion-JPEG AVI, in order (the
-  // snapshot's video_frame is its number there), for studies that keep the raw camera images.
-  std::filesystem::path save_video;
+  // Non-empty (a recording's path): every tracked frame is also written, in order and before its
+  // snapshot is published, to RECORDING.camera-N.avi (CameraVideoWriter), N the first free
+  // number, and on in the next such file when one is full; the snapshot's video_file and
+  // video_frame say where. For studies that keep the raw camera images.
+  std::string save_video_beside;
+  std::uint64_t video_file_bytes = CameraVideoWriter::kMaxFileBytes;  // a file's most
 };
 
 class HandTrackingThread {

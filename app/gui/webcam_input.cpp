@@ -29,7 +29,10 @@ nlohmann::json step_reading(const vision::HandSnapshot& s) {
                             {"presence", rounded(s.presence)},
                             {"landmarks", landmarks},
                             {"distances", distances}};
-  if (s.video_frame >= 0) reading["video_frame"] = s.video_frame;
+  if (s.video_frame >= 0) {
+    reading["video_file"] = s.video_file;
+    reading["video_frame"] = s.video_frame;
+  }
   return reading;
 }
 
@@ -93,11 +96,9 @@ void WebcamInput::start_tracking() {
   options.tracker.variant =
       settings_.full_models ? vision::ModelVariant::full : vision::ModelVariant::lite;
   if (settings_.save_video) {
-    for (int n = 1; options.save_video.empty(); ++n) {
-      const std::string path = recording_ + ".camera-" + std::to_string(n) + ".avi";
-      if (!std::filesystem::exists(path)) options.save_video = path;
-    }
-    spdlog::info("camera frames go to {}", options.save_video.string());
+    options.save_video_beside = recording_;
+    spdlog::info("camera frames go to {}",
+                 vision::next_camera_video_path(recording_).filename().string());
   }
   tracking_ = std::make_unique<vision::HandTrackingThread>(options);  // loads the models, or throws
   const nlohmann::json stored = feed_.save_state();

@@ -124,6 +124,14 @@ class BackgroundStudy {
     pid_ = -1;
     return exited;
   }
+  // Ends the app as a power cut or a crash would, with no chance to finish anything.
+  void kill() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    for (int i = 0; i < 100 && running(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    pid_ = -1;
+  }
   // What an xdotool command prints (its stdout), empty if it failed.
   std::string xdotool_output(const std::string& command) const {
     const auto out = dir_ / "xdotool_out.txt";
@@ -1369,7 +1377,8 @@ TEST(StudyGui, WebcamHandDrivesTheLanderAndIsRecorded) {
   ASSERT_TRUE(calibrate_and_start(app, std::chrono::milliseconds(1500)))
       << app.output();  // while the hand moves
   const std::string recording = wait_for_committed_episode(data);
-  EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
+  // Killed, so the camera's video is never finished either: what was recorded must still read.
+  app.kill();
   ASSERT_FALSE(recording.empty()) << app.output();
 
   const Recorder r = Recorder::open(recording);
@@ -1391,10 +1400,14 @@ TEST(StudyGui, WebcamHandDrivesTheLanderAndIsRecorded) {
   }
   EXPECT_GT(with_hand, static_cast<int>(e.steps.size()) * 9 / 10);  // the hand is in every frame
   EXPECT_GT(largest, 0.05);  // the moving hand moves the command
-  // The camera's frames were kept, and each step names its frame there.
+  // The camera's frames were kept, and each step names its frame there. A killed app's video has
+  // no index (it is written on closing), so its frames are counted by reading them.
+  EXPECT_EQ(e.steps.back().device["video_file"],
+            std::filesystem::path(recording).filename().string() + ".camera-1.avi");
   cv::VideoCapture kept(recording + ".camera-1.avi");
   ASSERT_TRUE(kept.isOpened());
-  const auto kept_frames = static_cast<long>(kept.get(cv::CAP_PROP_FRAME_COUNT));
+  long kept_frames = 0;
+  for (cv::Mat frame; kept.read(frame) && !frame.empty();) ++kept_frames;
   const long last_frame = e.steps.back().device["video_frame"].get<long>();
   EXPECT_GE(last_frame, 0);
   EXPECT_LT(last_frame, kept_frames);
@@ -1422,13 +1435,13 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
   const auto data = dir / "data";
   const auto paused_png = dir / "paused.png", dashboard_png = dir / "dashboard.png";
-  BackgroundStudy app(display, dir,
-                      "--start --device webcam --camera " + video.string() + " --config " +
-                          (dir / "lander.json").string() + " --data-dir " + data.string() +
-                          " --dashboard-window --screenshot-screen paused --after-frames 3 "
-                          "--screenshot " +
-                          paused_png.string() + " --dashboard-screenshot " +
-                          dashboard_png.string());
+  BackgroundStudy app(
+      display, dir,
+      "--start --device webcam --save-camera-video --camera " + video.string() + " --config " +
+          (dir / "lander.json").string() + " --data-dir " + data.string() +
+          " --dashboard-window --screenshot-screen paused --after-frames 3 "
+          "--screenshot " +
+          paused_png.string() + " --dashboard-screenshot " + dashboard_png.string());
   ASSERT_TRUE(app.wait_for_window("windowfocus --sync %1")) << app.output();
   ASSERT_TRUE(calibrate_and_start(app, std::chrono::milliseconds(500))) << app.output();
   // The app ends by itself once it has taken the Paused screen's picture.
@@ -1462,6 +1475,10 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   for (const BlockRecord& b : r.blocks())
     for (const EpisodeRecord& e : r.episodes(b.id, false))
       EXPECT_LE(e.ended_at, failed) << "block " << b.id << " episode " << e.index;
+  // The app ended by itself, so the kept video was finished: its index counts its frames.
+  cv::VideoCapture kept(recording + ".camera-1.avi");
+  ASSERT_TRUE(kept.isOpened());
+  EXPECT_GT(kept.get(cv::CAP_PROP_FRAME_COUNT), 30);
 }
 
 // The participant's window closed by hand (its close button, as a window manager sends it) while

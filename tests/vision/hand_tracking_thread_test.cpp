@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <map>
+#include <opencv2/videoio.hpp>
 
 #include "support/run_mimi.h"
 #include "vision_test_data.h"
@@ -77,6 +79,43 @@ TEST(HandTrackingThread, TracksAVideoFileToItsEnd) {
   // The range the run built, for storing with the session.
   EXPECT_FALSE(thread.range().empty);
   EXPECT_TRUE((thread.range().max.array() > thread.range().min.array()).all());
+}
+
+// Kept frames go beside the recording, each file on from the last when it is full, and each
+// snapshot names its frame's file and number there.
+TEST(HandTrackingThread, KeptFramesGoOnInTheNextFileWhenOneIsFull) {
+  SKIP_WITHOUT_HAND_DATA();
+  const auto dir = mimi::testing::scratch_dir("tracking_thread_video");
+  const auto video = dir / "moving_hand.avi";
+  ASSERT_TRUE(testing::write_synthetic_video(video, 30));  // frames of about 30 KB
+  const std::string recording = (dir / "p1.sqlite").string();
+  HandTrackingOptions o = options_for(CaptureSource::video_file(video, true));
+  o.save_video_beside = recording;
+  o.video_file_bytes = 100'000;  // a few frames a file
+  HandTrackingThread thread(o);
+  std::vector<std::pair<std::string, std::int64_t>> named;  // on the tracking thread only
+  thread.set_snapshot_callback(
+      [&](const HandSnapshot& s) { named.emplace_back(s.video_file, s.video_frame); });
+  thread.start();
+  const HandSnapshot s = wait_until_done(thread, 20s);
+  thread.stop();
+  ASSERT_EQ(s.status, TrackingStatus::ended) << s.message;
+
+  ASSERT_EQ(static_cast<std::int64_t>(named.size()), s.frames_tracked);
+  std::map<std::string, std::int64_t> frames_in;  // file -> frames the snapshots named there
+  for (const auto& [file, frame] : named) {
+    EXPECT_EQ(frame, frames_in[file]++) << file << ": frames are numbered in order from 0";
+    EXPECT_EQ(file.rfind("p1.sqlite.camera-", 0), 0u) << file;
+  }
+  if (s.frames_tracked >= 6) {
+    EXPECT_GE(frames_in.size(), 2u);
+  }
+  for (const auto& [file, frames] : frames_in) {
+    EXPECT_LE(std::filesystem::file_size(dir / file), 100'000u) << file;
+    cv::VideoCapture kept((dir / file).string());
+    EXPECT_EQ(kept.get(cv::CAP_PROP_FRAME_COUNT), frames) << file;
+  }
+  EXPECT_EQ(named.front().first, "p1.sqlite.camera-1.avi");
 }
 
 TEST(HandTrackingThread, ACameraThatCannotOpenIsReported) {
