@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "app/cli_util.h"
 #include "app/episode_replay.h"
+#include "app/gui/camera_replay.h"
 #include "app/gui/gui_window.h"
 #include "app/gui/scene_draw.h"
 #include "app/video_export.h"
@@ -22,6 +24,7 @@ struct ReplayState {
   ReplayIndex index;
   int current = -1;  // index into index.items
   ReplayFrames frames;
+  std::vector<nlohmann::json> readings;  // per frame: the device's reading at that step
   int frame = 0;
   bool playing = false;
   double speed = 1.0;
@@ -32,7 +35,13 @@ void load_episode(ReplayState& s, const Recorder& recorder, int item) {
   if (item == s.current) return;
   const ReplayItem& it = s.index.items[item];
   for (const EpisodeRecord& e : recorder.episodes(it.block.id, true))
-    if (e.index == it.episode.index) s.frames = replay_episode(s.index.session.task, e);
+    if (e.index == it.episode.index) {
+      s.frames = replay_episode(s.index.session.task, e);
+      s.readings.clear();
+      for (const StepRecord& step : e.steps) s.readings.push_back(step.device);
+      // The final state's frame shows the last step's camera frame.
+      s.readings.push_back(e.steps.empty() ? nlohmann::json() : e.steps.back().device);
+    }
   s.current = item;
   s.frame = 0;
   s.carry = 0;
@@ -108,6 +117,22 @@ void draw_episode_list(ReplayState& s, const Recorder& recorder) {
   ImGui::EndChild();
 }
 
+// The camera frame of the step shown, its top left at `at`, `width` wide, with its file and number
+// under it, or why there is none.
+void draw_camera_frame(CameraReplay& camera, const nlohmann::json& reading, ImVec2 at, float width,
+                       ImFont* font) {
+  ImDrawList* list = ImGui::GetWindowDrawList();
+  const float line = font->FontSize;
+  if (const ImTextureID tex = camera.show(reading)) {
+    const ImVec2 max(at.x + width, at.y + width / camera.aspect());
+    list->AddImage(tex, at, max);
+    list->AddText(font, line, ImVec2(at.x, max.y + 4), IM_COL32(200, 200, 205, 255),
+                  camera.caption().c_str());
+  } else {
+    list->AddText(font, line, at, ImColor(gui_colors::kWarn), camera.why().c_str(), nullptr, width);
+  }
+}
+
 void advance(ReplayState& s, double dt, const Recorder& recorder) {
   if (!s.playing) return;
   s.carry += dt * s.speed;
@@ -141,6 +166,9 @@ int run_replay_app(const ReplayAppOptions& o) {
   s.speed = o.speed;
 
   GuiWindow window("MIMI Studio replay: " + o.recording, o.width, o.height);
+  std::optional<CameraReplay> camera;  // a webcam session's kept frames
+  const nlohmann::json& source = s.index.session.source;
+  if (source.is_object() && source.value("device", "") == "webcam") camera.emplace(o.recording);
   auto last = std::chrono::steady_clock::now();
   bool open = true;
   while (open) {
@@ -174,8 +202,14 @@ int run_replay_app(const ReplayAppOptions& o) {
     const ImVec2 at = ImGui::GetCursorScreenPos();
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const ImVec2 view(avail.x, std::max(100.0f, avail.y - controls));
-    draw_scene(ImGui::GetWindowDrawList(), s.frames.scenes[s.frame], at,
-               ImVec2(at.x + view.x, at.y + view.y), window.fonts().body);
+    // A webcam session's camera frame to the right of the task, as wide as 40 % of the view.
+    const float camera_w = camera ? std::floor(view.x * 0.4f) : 0.0f;
+    const ImVec2 scene_max(at.x + view.x - (camera ? camera_w + 8 : 0.0f), at.y + view.y);
+    draw_scene(ImGui::GetWindowDrawList(), s.frames.scenes[s.frame], at, scene_max,
+               window.fonts().body);
+    if (camera)
+      draw_camera_frame(*camera, s.readings[s.frame], ImVec2(scene_max.x + 8, at.y), camera_w,
+                        window.fonts().body);
     ImGui::Dummy(view);
     draw_vector_bars("command", s.frames.commands[s.frame], IM_COL32(240, 180, 40, 255));
     draw_vector_bars("action", s.frames.actions[s.frame], IM_COL32(90, 160, 255, 255));

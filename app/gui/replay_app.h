@@ -1,6 +1,7 @@
 // `mimi replay FILE.sqlite`: a recorded session, episode by episode. A block and episode list, the
 // task re-simulated from the recording with the command and the action drawn over it, a timeline
-// scrubber, play and pause, speed 0.25x to 8x, and the block's interface and score.
+// scrubber, play and pause, speed 0.25x to 8x, and the block's interface and score; for a webcam
+// session with kept camera frames, each step's frame with the tracked hand (CameraReplay).
 #pragma once
 
 #include <string>

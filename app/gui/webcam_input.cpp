@@ -86,7 +86,6 @@ WebcamInput::WebcamInput(const WebcamSettings& settings, LatestCommandSource& fe
 
 WebcamInput::~WebcamInput() {
   if (tracking_) tracking_->stop();
-  if (texture_) glDeleteTextures(1, &texture_);
 }
 
 void WebcamInput::start_tracking() {
@@ -163,19 +162,11 @@ bool WebcamInput::end_calibration(StudySession& session) {
 
 ImTextureID WebcamInput::preview_texture() {
   const cv::Mat& bgr = snapshot_.preview;
-  if (!bgr.empty() && (snapshot_.sequence != texture_sequence_ || !texture_)) {
-    cv::Mat rgba;
-    cv::cvtColor(bgr, rgba, cv::COLOR_BGR2RGBA);
-    if (!texture_) glGenTextures(1, &texture_);
-    glBindTexture(GL_TEXTURE_2D, texture_);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, rgba.cols, rgba.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                 rgba.data);
+  if (!bgr.empty() && (snapshot_.sequence != texture_sequence_ || !texture_.id())) {
+    texture_.upload(bgr);
     texture_sequence_ = snapshot_.sequence;
   }
-  return texture_ ? reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(texture_)) : nullptr;
+  return texture_.id();
 }
 
 float WebcamInput::preview_aspect() const {

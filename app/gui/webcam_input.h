@@ -4,13 +4,13 @@
 // when the camera fails, and to show the camera preview to the experimenter and the participant.
 #pragma once
 
-#include <GL/gl.h>
 #include <imgui.h>
 
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "app/gui/image_texture.h"
 #include "engine/command_source.h"
 #include "engine/study_session.h"
 #include "vision/hand_tracking_thread.h"
@@ -75,7 +75,7 @@ class WebcamInput {
   vision::HandSnapshot snapshot_;
   vision::TrackingStatus last_status_ = vision::TrackingStatus::starting;
   bool calibrating_ = false, calibrated_ = false;
-  GLuint texture_ = 0;
+  ImageTexture texture_;
   std::uint64_t texture_sequence_ = 0;
 };
 

@@ -1416,6 +1416,21 @@ TEST(StudyGui, WebcamHandDrivesTheLanderAndIsRecorded) {
   bool calibrated = false;
   for (const auto& [kind, detail] : r.events()) calibrated |= kind == "calibration";
   EXPECT_TRUE(calibrated);
+
+  // The replay viewer shows each step's kept camera frame right of the task, with the hand the
+  // tracker found there drawn over it (green bones); without the video, it says so in amber.
+  const auto camera_part = [](const cv::Mat& shot) {
+    return shot(cv::Rect(shot.cols * 7 / 10, 60, shot.cols * 3 / 10, shot.rows / 2));
+  };
+  const std::string replay = "replay " + recording + " --frame 20 --after-frames 5";
+  const cv::Mat with_video = screenshot(display, replay, dir / "replay.png");
+  ASSERT_FALSE(with_video.empty());
+  EXPECT_GT(count_color(camera_part(with_video), 80, 220, 80, 40), 100) << "no hand drawn";
+  std::filesystem::rename(recording + ".camera-1.avi", dir / "moved.avi");
+  const cv::Mat without = screenshot(display, replay, dir / "replay_without.png");
+  ASSERT_FALSE(without.empty());
+  EXPECT_LT(count_color(camera_part(without), 80, 220, 80, 40), 10);
+  EXPECT_GT(count_color(camera_part(without), 240, 180, 40, 30), 100) << "no word of the video";
 }
 
 TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
