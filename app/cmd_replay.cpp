@@ -37,7 +37,11 @@ int run_replay(const ReplayCliOptions& o) {
     numbers = parse_episode_list(o.episodes, count);
   const VideoReport r =
       export_replay_video(o.app.recording, index, numbers, o.video, o.video_width, o.video_height);
-  print_report({{"video", o.video}, {"episodes", r.episodes}, {"frames", r.frames}, {"fps", r.fps}},
+  print_report({{"video", o.video},
+                {"episodes", r.episodes},
+                {"frames", r.frames},
+                {"camera_frames", r.camera_frames},
+                {"fps", r.fps}},
                o.json);
   return 0;
 }

@@ -1,10 +1,13 @@
 #include "app/video_export.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 
+#include "app/camera_frames.h"
 #include "app/cli_util.h"
 #include "app/scene_raster.h"
 
@@ -32,6 +35,27 @@ std::string replay_caption(const ReplayItem& item, int frame, int frames) {
   return text;
 }
 
+namespace {
+// The camera frame a step's reading names, fitted into the top of `area` with its caption under
+// it, or why there is none; true when a frame was drawn.
+bool draw_camera_frame(CameraFrames& camera, const nlohmann::json& reading, cv::Mat& frame,
+                       cv::Rect area) {
+  cv::Mat image;
+  const cv::Point text_at(area.x + 8, area.y + 20);
+  if (!camera.read(reading, image)) {
+    cv::putText(frame, camera.why().substr(0, 48), text_at, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                {40, 180, 240}, 1, cv::LINE_AA);
+    return false;
+  }
+  const int w = area.width - 8;
+  const int h = std::min(area.height - 30, w * image.rows / image.cols);
+  cv::resize(image, frame(cv::Rect(area.x + 4, area.y, w, h)), {w, h}, 0, 0, cv::INTER_AREA);
+  cv::putText(frame, camera.caption(), {area.x + 8, area.y + h + 20}, cv::FONT_HERSHEY_SIMPLEX,
+              0.45, {200, 200, 205}, 1, cv::LINE_AA);
+  return true;
+}
+}  // namespace
+
 VideoReport export_replay_video(const std::string& recording, const ReplayIndex& index,
                                 const std::vector<int>& numbers, const std::string& out, int width,
                                 int height) {
@@ -50,6 +74,11 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
   if (!writer.isOpened())
     throw UsageError("--export-video " + out + ": cannot write a video there");
   Recorder recorder = Recorder::open(recording);
+  // A webcam session's kept camera frames go right of the task, on 40 % of the width.
+  std::optional<CameraFrames> camera;
+  const nlohmann::json& source = index.session.source;
+  if (source.is_object() && source.value("device", "") == "webcam") camera.emplace(recording);
+  const int camera_w = camera ? width * 2 / 5 : 0, scene_w = width - camera_w;
   for (int n : numbers) {
     const ReplayItem& item = index.items[n - 1];
     EpisodeRecord episode;
@@ -59,8 +88,14 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
     const int count = static_cast<int>(frames.scenes.size());
     for (int t = 0; t < count; ++t) {
       cv::Mat frame(height + header, width, CV_8UC3, cv::Scalar(24, 20, 20));
-      rasterize_scene(frames.scenes[t], width, height)
-          .copyTo(frame(cv::Rect(0, header, width, height)));
+      rasterize_scene(frames.scenes[t], scene_w, height)
+          .copyTo(frame(cv::Rect(0, header, scene_w, height)));
+      // The final state's frame shows the last step's camera frame.
+      if (camera && !episode.steps.empty()) {
+        const StepRecord& step = episode.steps[std::min<std::size_t>(t, episode.steps.size() - 1)];
+        report.camera_frames += draw_camera_frame(*camera, step.device, frame,
+                                                  cv::Rect(scene_w, header, camera_w, height));
+      }
       cv::putText(frame, replay_caption(item, t, count), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
                   {235, 235, 235}, 1, cv::LINE_AA);
       cv::putText(frame,

@@ -1,5 +1,6 @@
 // `mimi replay FILE --export-video OUT.mp4`: recorded episodes rendered without a display, with
-// the scene rasteriser and OpenCV's VideoWriter, at the task's step rate.
+// the scene rasteriser and OpenCV's VideoWriter, at the task's step rate; a webcam session's kept
+// camera frames beside the task.
 #pragma once
 
 #include <string>
@@ -11,6 +12,7 @@ namespace mimi {
 
 struct VideoReport {
   int episodes = 0, frames = 0;
+  int camera_frames = 0;  // frames that show a webcam session's kept camera frame
   double fps = 0;
 };
 

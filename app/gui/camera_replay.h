@@ -1,42 +1,31 @@
-// A webcam session's kept camera frames in the replay viewer: the frame a step names (its
-// reading's video_file and video_frame, beside the recording), with the hand the tracker found
-// in it drawn over it.
+// The replay viewer's camera frame: CameraFrames' frame of the step shown, on the GPU.
 #pragma once
 
 #include <cstdint>
-#include <filesystem>
 #include <nlohmann/json.hpp>
-#include <opencv2/videoio.hpp>
 #include <string>
 
+#include "app/camera_frames.h"
 #include "app/gui/image_texture.h"
 
 namespace mimi {
 
 class CameraReplay {
  public:
-  explicit CameraReplay(const std::string& recording);
+  explicit CameraReplay(const std::string& recording) : frames_(recording) {}
 
-  // The texture of the frame a step's reading names, decoded when it is not the one shown already
-  // (read on when it is the next in its file, sought otherwise); null when the reading names no
-  // frame or the frame cannot be read, and why() says which.
+  // The texture of the frame a step's reading names, decoded only when it is not the one shown
+  // already; null when there is none, and why() says why.
   ImTextureID show(const nlohmann::json& reading);
-  const std::string& why() const { return why_; }
-  // "FILE, frame N" for the frame shown.
-  const std::string& caption() const { return caption_; }
+  const std::string& why() const { return frames_.why(); }
+  const std::string& caption() const { return frames_.caption(); }
   float aspect() const { return texture_.aspect(); }
 
  private:
-  bool read_frame(const std::string& file, std::int64_t frame, cv::Mat& bgr);
-
-  std::filesystem::path folder_;
-  std::string open_file_;  // the video open in video_
-  cv::VideoCapture video_;
-  std::int64_t next_ = 0;  // the frame video_.read() gives next
+  CameraFrames frames_;
   std::string shown_file_;
-  std::int64_t shown_frame_ = -1;
+  std::int64_t shown_frame_ = -1;  // -1: none shown
   ImageTexture texture_;
-  std::string why_, caption_;
 };
 
 }  // namespace mimi

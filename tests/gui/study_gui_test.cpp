@@ -1426,11 +1426,28 @@ TEST(StudyGui, WebcamHandDrivesTheLanderAndIsRecorded) {
   const cv::Mat with_video = screenshot(display, replay, dir / "replay.png");
   ASSERT_FALSE(with_video.empty());
   EXPECT_GT(count_color(camera_part(with_video), 80, 220, 80, 40), 100) << "no hand drawn";
+  // The video export puts them beside the task too, one on every frame.
+  const auto exported = [&] {
+    const auto x = run_mimi("replay " + recording + " --export-video " +
+                            (dir / "replay.mp4").string() + " --json");
+    EXPECT_EQ(x.status, 0) << x.err;
+    return x.status == 0 ? nlohmann::json::parse(x.out) : nlohmann::json();
+  };
+  const nlohmann::json with_camera = exported();
+  EXPECT_GT(with_camera.value("frames", 0), 10);
+  EXPECT_EQ(with_camera["camera_frames"], with_camera["frames"]);
+  cv::VideoCapture mp4((dir / "replay.mp4").string());
+  ASSERT_TRUE(mp4.set(cv::CAP_PROP_POS_FRAMES, 20));
+  cv::Mat export_frame;
+  ASSERT_TRUE(mp4.read(export_frame));
+  EXPECT_GT(count_color(camera_part(export_frame), 80, 220, 80, 40), 100) << "none exported";
+
   std::filesystem::rename(recording + ".camera-1.avi", dir / "moved.avi");
   const cv::Mat without = screenshot(display, replay, dir / "replay_without.png");
   ASSERT_FALSE(without.empty());
   EXPECT_LT(count_color(camera_part(without), 80, 220, 80, 40), 10);
   EXPECT_GT(count_color(camera_part(without), 240, 180, 40, 30), 100) << "no word of the video";
+  EXPECT_EQ(exported()["camera_frames"], 0);  // exported all the same, saying why in its place
 }
 
 TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
