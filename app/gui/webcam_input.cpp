@@ -157,6 +157,7 @@ bool WebcamInput::end_calibration(StudySession& session) {
   const nlohmann::json normaliser = tracking_->save_normaliser();
   feed_.set_device_state({{"normaliser", normaliser}});
   session.post_event("calibration", normaliser.dump());
+  spdlog::info("calibration ended");
   return true;
 }
 

@@ -149,13 +149,18 @@ class BackgroundStudy {
   pid_t pid_ = -1;
 };
 
-// The webcam's calibration runs for `calibration`, then ends (Enter) and the practice starts
-// (space); false if a key could not be sent.
+// The webcam's calibration runs for `calibration`, then ends (Enter, again until the app says it
+// ended: it goes on while no hand has been seen, which takes a while on a loaded machine) and
+// the practice starts (space); false if a key could not be sent or it did not end in 20 s.
 bool calibrate_and_start(const BackgroundStudy& app, std::chrono::milliseconds calibration) {
   std::this_thread::sleep_for(calibration);
-  if (app.xdotool("key Return") != 0) return false;
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
-  return app.xdotool("key space") == 0;
+  bool ended = false;
+  for (int i = 0; i < 50 && !ended; ++i) {
+    if (app.xdotool("key Return") != 0) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ended = app.output().find("calibration ended") != std::string::npos;
+  }
+  return ended && app.xdotool("key space") == 0;
 }
 
 // The recording in data for which ready(recording) holds, looking `tries` times 0.1 s apart (10 s
@@ -1456,12 +1461,12 @@ TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
   REQUIRE_DISPLAY(display);
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_camera_stops");
-  // A camera that stops after 8 s: well after the calibration has ended, even on a loaded
-  // machine, and during the practice, its between-block screen or the next phase's instructions,
-  // each of which shows the Paused screen. An episode that ends before the camera stops is
-  // rightly kept, and the times tell them apart.
+  // A camera that stops after 12 s: after the calibration has ended, even on a loaded machine
+  // where the first hand is tracked seconds after the start, and during the practice, its
+  // between-block screen or the next phase's instructions, each of which shows the Paused screen.
+  // An episode that ends before the camera stops is rightly kept, and the times tell them apart.
   const auto video = dir / "short.avi";
-  ASSERT_TRUE(vision::testing::write_synthetic_video(video, 240));
+  ASSERT_TRUE(vision::testing::write_synthetic_video(video, 360));
   std::ofstream(dir / "lander.json")
       << R"({"task": "lander", "practice_episodes": 2, "episodes_per_block": 1,
     "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
