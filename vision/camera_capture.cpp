@@ -128,6 +128,10 @@ void CameraCapture::run() {
       if (!capture.open(source_.camera_index, cv::CAP_V4L2))
         return finish(CaptureState::failed,
                       name + ": cannot open " + device.string() + " (in use by another program?)");
+      // Over USB 2 a webcam's raw YUYV above 640x480 runs at 5-10 FPS (1280x720 at 30 FPS is 55
+      // MB/s); most give 30 FPS there only as motion JPEG. So ask for it; without, the default.
+      if (source_.width * source_.height > 640 * 480)
+        capture.set(cv::CAP_PROP_FOURCC, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'));
       capture.set(cv::CAP_PROP_FRAME_WIDTH, source_.width);
       capture.set(cv::CAP_PROP_FRAME_HEIGHT, source_.height);
       capture.set(cv::CAP_PROP_FPS, source_.fps);
