@@ -86,7 +86,7 @@ void draw_note_field(Dashboard& d, NoteWriter& notes, const LiveView& view, bool
 // The participant's questionnaire, as its screen shows it: the experimenter sees the answers as
 // they are given, and can give them, read out and answered by other means, for a participant
 // who cannot use the screen (the statements are the English ones). True on Submit.
-bool draw_questionnaire_form(QuestionnaireForm& form) {
+bool draw_questionnaire_form(QuestionnaireForm& form, bool& typing_right_to_left) {
   ImGui::Separator();
   ImGui::TextWrapped("Questionnaire after phase %s, as the participant answers it:",
                      form.phase.c_str());
@@ -100,8 +100,10 @@ bool draw_questionnaire_form(QuestionnaireForm& form) {
     ImGui::PopID();
   }
   ImGui::TextWrapped("%s", kStrategyQuestion);
-  ImGui::InputTextMultiline("##strategy", form.strategy.data(), form.strategy.size(),
-                            ImVec2(-1, ImGui::GetTextLineHeight() * 3.5f));
+  // Drawn in reading order when written right to left, as on the participant's screen.
+  typing_right_to_left =
+      draw_answer_field(ImGui::GetFont(), form.strategy.data(), form.strategy.size(),
+                        ImGui::GetContentRegionAvail().x, 3.5f, false);
   ImGui::BeginDisabled(!form.complete());
   const bool submit = ImGui::Button("Submit the answers for the participant", ImVec2(-1, 0));
   ImGui::EndDisabled();
@@ -267,7 +269,9 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
                                                : "Start the phase for the participant",
                     ImVec2(-1, 0)))
     action = DashboardAction::kStartForParticipant;
-  if (!view.ended && d.questionnaire && draw_questionnaire_form(*d.questionnaire))
+  d.typing_right_to_left = false;
+  if (!view.ended && d.questionnaire &&
+      draw_questionnaire_form(*d.questionnaire, d.typing_right_to_left))
     action = DashboardAction::kSubmitForParticipant;
 
   const SessionProgress& p = view.progress;

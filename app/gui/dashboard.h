@@ -53,6 +53,7 @@ struct Dashboard {
   // null otherwise): the dashboard shows the answers as they are given and can give them for a
   // participant who cannot reach the screen.
   QuestionnaireForm* questionnaire = nullptr;
+  bool typing_right_to_left = false;  // this frame: its strategy answer has the keyboard, RTL
 };
 
 // kStartForParticipant: the experimenter passes the instructions or a rest that may end, as the

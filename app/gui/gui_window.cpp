@@ -288,6 +288,12 @@ bool poll_events(const std::vector<GuiWindow*>& windows,
     for (GuiWindow* w : windows)
       if (w->id() == id) target = w;
     target->process_event(event);
+    // What is typed (an input method's Chinese, say) is drawn from the next frame on, in every
+    // window, since one can show what another was typed in (the strategy answer typed on the
+    // dashboard shows on the participant's screen); an Arabic letter in all its forms, as the
+    // next letters typed will join it.
+    if (event.type == SDL_TEXTINPUT)
+      for (GuiWindow* w : windows) w->add_glyphs(joining_forms(event.text.text));
     if (event.type == SDL_QUIT) open = false;
     if (event.type == SDL_WINDOWEVENT && event.window.event == SDL_WINDOWEVENT_CLOSE &&
         id == windows.front()->id())
@@ -327,9 +333,6 @@ void GuiWindow::set_text_scale(float scale) {
 }
 
 void GuiWindow::process_event(const SDL_Event& event) {
-  // What a participant types (an input method's Chinese, say) is drawn from the next frame on;
-  // an Arabic letter in all its forms, as the next letters typed will join it.
-  if (event.type == SDL_TEXTINPUT) add_glyphs(joining_forms(event.text.text));
   // Left and Right swapped while mirror_arrows_; a key is released as it was pressed.
   SDL_Event seen = event;
   const bool key_event = event.type == SDL_KEYDOWN || event.type == SDL_KEYUP;

@@ -65,29 +65,27 @@ int read_cursor(ImGuiInputTextCallbackData* data) {
   return 0;
 }
 
-// The strategy answer's field. ImGui draws what is typed left to right, letters unjoined: an
-// answer with a right-to-left letter is drawn over the field in reading order instead (the
-// field's own text, caret and selection made invisible), with a caret of its own while typing.
-// Returns whether it is being typed in, its caret in a paragraph written right to left.
-template <std::size_t N>
-bool answer_field(ImFont* font, std::array<char, N>& answer, float width, bool read_only) {
+}  // namespace
+
+bool draw_answer_field(ImFont* font, char* answer, std::size_t capacity, float width, float lines,
+                       bool read_only) {
   ImGui::PushFont(font);
   const float size = ImGui::GetFontSize();
   const ImU32 color = ImGui::GetColorU32(ImGuiCol_Text);
-  const bool right_to_left = has_right_to_left(answer.data());
+  const bool right_to_left = has_right_to_left(answer);
   if (right_to_left) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(0, 0, 0, 0));
     ImGui::PushStyleColor(ImGuiCol_TextSelectedBg, IM_COL32(0, 0, 0, 0));
   }
   int cursor = -1;  // set while the field is being typed in (ImGui calls back only then)
   ImGui::InputTextMultiline(
-      "##strategy", answer.data(), N, ImVec2(width, size * 2.6f),
+      "##strategy", answer, capacity, ImVec2(width, size * lines),
       (read_only ? ImGuiInputTextFlags_ReadOnly : 0) | ImGuiInputTextFlags_CallbackAlways,
       read_cursor, &cursor);
   bool caret_in_right_to_left = false;
   if (right_to_left) {
     ImGui::PopStyleColor(2);
-    const std::string typed = answer.data();
+    const std::string typed = answer;
     const ImVec2 pad = ImGui::GetStyle().FramePadding, min = ImGui::GetItemRectMin(),
                  max = ImGui::GetItemRectMax();
     const std::vector<VisualLine> lines =
@@ -117,6 +115,7 @@ bool answer_field(ImFont* font, std::array<char, N>& answer, float width, bool r
   return caret_in_right_to_left;
 }
 
+namespace {
 std::string device_instructions(const ParticipantTexts& t, const std::string& task,
                                 const std::string& device) {
   if (device == "keyboard") return t("instructions_keyboard");
@@ -362,7 +361,8 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   ImGui::PopStyleVar();
   space(fonts, 6);
   wrapped_text(fonts.large, gui_colors::kText, t("strategy_question"));
-  form.typing_right_to_left = answer_field(fonts.large, form.strategy, width, simulated);
+  form.typing_right_to_left = draw_answer_field(fonts.large, form.strategy.data(),
+                                                form.strategy.size(), width, 2.6f, simulated);
   space(fonts, 10);
   const bool submit = big_button(fonts, t("submit_button"), form.complete() && !simulated);
   space(fonts, 2);

@@ -55,6 +55,13 @@ struct QuestionnaireForm {
   bool typing_right_to_left = false;  // this frame: the answer has the keyboard, written RTL
   bool complete() const;
 };
+// A strategy answer's field, `lines` lines of font high. ImGui draws what is typed left to right,
+// letters unjoined: an answer with a right-to-left letter is drawn over the field in reading order
+// instead (the field's own text, caret and selection made invisible), with a caret of its own
+// while typing. Returns whether it is being typed in, its caret in a paragraph written right to
+// left (the window's arrow keys are then mirrored: GuiWindow::mirror_arrow_keys).
+bool draw_answer_field(ImFont* font, char* answer, std::size_t capacity, float width, float lines,
+                       bool read_only);
 // Returns true when the participant submits a complete form.
 bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& texts,
                         QuestionnaireForm& form, const std::string& title, bool simulated);

@@ -725,8 +725,12 @@ int run_study_app(const StudyAppOptions& o) {
     if (close_answer == CloseAnswer::kKeep && running && running->session->paused() &&
         running->session->paused_by() == PausedBy::kWindowClose)
       running->session->set_paused(false, PausedBy::kWindowClose);
-    // The strategy answer, written right to left, is being typed in.
-    window.mirror_arrow_keys(screen == "questionnaire" && questionnaire.typing_right_to_left);
+    // The strategy answer, written right to left, is being typed in, on the participant's screen
+    // or on the dashboard (in the window that has it).
+    const bool dashboard_rtl = dash.visible && dash.typing_right_to_left;
+    window.mirror_arrow_keys((screen == "questionnaire" && questionnaire.typing_right_to_left) ||
+                             (!dash_window && dashboard_rtl));
+    if (dash_window) dash_window->mirror_arrow_keys(dashboard_rtl);
     window.present();
     if (dash_window && dash.visible) {
       dash_window->begin_frame();

@@ -719,6 +719,76 @@ TEST(StudyGui, TheExperimenterAnswersTheQuestionnaireForTheParticipantFromTheDas
     EXPECT_EQ(answers.at(row, "submitted_by"), "experimenter");
 }
 
+// The column ranges of img that hold bright pixels, a gap narrower than min_gap joined: the words
+// of a line of text.
+std::vector<cv::Range> bright_runs(const cv::Mat& img, int min_gap) {
+  std::vector<cv::Range> runs;
+  for (int x = 0; x < img.cols; ++x) {
+    if (count_bright(img.col(x)) == 0) continue;
+    if (!runs.empty() && x - runs.back().end < min_gap)
+      runs.back().end = x + 1;
+    else
+      runs.push_back({x, x + 1});
+  }
+  return runs;
+}
+
+// A strategy typed right to left on the dashboard reads right to left there, as on the
+// participant's screen: both draw it from the right edge of the box, in its own letters (a
+// glyph the participant's font lacked would be a '?').
+TEST(StudyGui, AStrategyTypedRightToLeftOnTheDashboardReadsRightToLeftOnBothScreens) {
+  VirtualDisplay display(1920, 1080);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_dashboard_rtl");
+  const auto data = dir / "data";
+  const auto participant_png = dir / "participant.png", dashboard_png = dir / "dashboard.png";
+  // The pictures are taken once the questionnaire has shown for 300 frames (seconds): time to
+  // type the answer.
+  BackgroundStudy app(display, dir,
+                      phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 1)") +
+                          " --dashboard-window --screenshot-screen questionnaire --after-frames "
+                          "300 --screenshot " +
+                          participant_png.string() + " --dashboard-screenshot " +
+                          dashboard_png.string());
+  ASSERT_TRUE(app.wait_for_dashboard_window()) << app.output();
+  std::string recording;
+  for (int i = 0; i < 60 && recording.empty(); ++i) {
+    ASSERT_EQ(app.click("experimenter dashboard", 320, 110), 0);  // Start, for the participant
+    recording = wait_for_recording(
+        data, [](const Recorder& r) { return r.episode_count() >= 1; }, 3);
+  }
+  ASSERT_FALSE(recording.empty()) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the form shows
+  ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' windowfocus --sync %1"), 0);
+  ASSERT_EQ(app.click("experimenter dashboard", 320, 465), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(app.xdotool("type --delay 200 'שלום \?\?\?\?'"), 0);
+  EXPECT_TRUE(app.exits(60)) << "no pictures within 60 s: " << app.output();
+  // Bright text pixels of a box: left half, right half.
+  const auto halves = [](const cv::Mat& box) {
+    return std::pair{count_bright(box(cv::Rect(0, 0, box.cols / 2, box.rows))),
+                     count_bright(box(cv::Rect(box.cols / 2, 0, box.cols / 2, box.rows)))};
+  };
+  const cv::Mat dashboard = cv::imread(dashboard_png.string());
+  ASSERT_FALSE(dashboard.empty()) << app.output();
+  const auto [dash_left, dash_right] = halves(dashboard(cv::Rect(20, 435, 590, 60)));
+  EXPECT_GT(dash_right, 20) << "nothing typed on the dashboard";
+  EXPECT_EQ(dash_left, 0) << "drawn from the left";
+  const cv::Mat participant = cv::imread(participant_png.string());
+  ASSERT_FALSE(participant.empty());
+  const cv::Mat box = participant(cv::Rect(100, 480, 1090, 80));
+  const auto [left, right] = halves(box);
+  EXPECT_GT(right, 20) << "the participant's screen does not show it";
+  EXPECT_EQ(left, 0);
+  // Two words: the Hebrew one must not look like the question marks (as '?' the two drew 181
+  // and 180 bright pixels; as typed, 236 and 181).
+  const std::vector<cv::Range> words = bright_runs(box, 8);
+  ASSERT_EQ(words.size(), 2u);
+  const int a = count_bright(box.colRange(words[0])), b = count_bright(box.colRange(words[1]));
+  EXPECT_GT(std::abs(a - b), std::max(a, b) / 10) << "its letters are drawn as '?'";
+}
+
 // A person ends the rest with the space bar, but not before the config's rest_min_seconds.
 TEST(StudyGui, APersonEndsARestWithTheSpaceBarOnceItsShortestLengthHasPassed) {
   VirtualDisplay display;
