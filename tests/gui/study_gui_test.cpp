@@ -743,12 +743,12 @@ TEST(StudyGui, AStrategyTypedRightToLeftOnTheDashboardReadsRightToLeftOnBothScre
   const auto dir = scratch_dir("gui_dashboard_rtl");
   const auto data = dir / "data";
   const auto participant_png = dir / "participant.png", dashboard_png = dir / "dashboard.png";
-  // The pictures are taken once the questionnaire has shown for 300 frames (seconds): time to
-  // type the answer.
+  // The pictures are taken once the questionnaire has shown for 600 frames (10 s or more): time
+  // to type the answer.
   BackgroundStudy app(display, dir,
                       phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 1)") +
                           " --dashboard-window --screenshot-screen questionnaire --after-frames "
-                          "300 --screenshot " +
+                          "600 --screenshot " +
                           participant_png.string() + " --dashboard-screenshot " +
                           dashboard_png.string());
   ASSERT_TRUE(app.wait_for_dashboard_window()) << app.output();
@@ -756,15 +756,21 @@ TEST(StudyGui, AStrategyTypedRightToLeftOnTheDashboardReadsRightToLeftOnBothScre
   for (int i = 0; i < 60 && recording.empty(); ++i) {
     ASSERT_EQ(app.click("experimenter dashboard", 320, 110), 0);  // Start, for the participant
     recording = wait_for_recording(
-        data, [](const Recorder& r) { return r.episode_count() >= 1; }, 3);
+        data,
+        [](const Recorder& r) {
+          const auto blocks = r.blocks();
+          return !blocks.empty() && blocks[0].mi.has_value();
+        },
+        3);
   }
   ASSERT_FALSE(recording.empty()) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the form shows
+  // The form shows after the block's score and the between-block screen.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' windowfocus --sync %1"), 0);
   ASSERT_EQ(app.click("experimenter dashboard", 320, 465), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ASSERT_EQ(app.xdotool("type --delay 200 'שלום \?\?\?\?'"), 0);
-  EXPECT_TRUE(app.exits(60)) << "no pictures within 60 s: " << app.output();
+  EXPECT_TRUE(app.exits(90)) << "no pictures within 90 s: " << app.output();
   // Bright text pixels of a box: left half, right half.
   const auto halves = [](const cv::Mat& box) {
     return std::pair{count_bright(box(cv::Rect(0, 0, box.cols / 2, box.rows))),
