@@ -558,6 +558,25 @@ std::string phase_a_with_a_person(const std::filesystem::path& dir,
   return "--start --device mouse --config " + config + " --data-dir " + data.string();
 }
 
+// Clicks the dashboard's Start for the participant (its own 640-wide window) until the phase's
+// first block has its score, which the questionnaire follows; that recording, "" if none came
+// within 60 tries or a click failed.
+std::string start_phase_from_dashboard(const BackgroundStudy& app,
+                                       const std::filesystem::path& data) {
+  for (int i = 0; i < 60; ++i) {
+    if (app.click("experimenter dashboard", 320, 110) != 0) return "";
+    const std::string recording = wait_for_recording(
+        data,
+        [](const Recorder& r) {
+          const auto blocks = r.blocks();
+          return !blocks.empty() && blocks[0].mi.has_value();
+        },
+        3);
+    if (!recording.empty()) return recording;
+  }
+  return "";
+}
+
 // Where a questionnaire form is drawn in a window (named for xdotool's search).
 struct FormPlaces {
   std::string window;
@@ -676,17 +695,7 @@ TEST(StudyGui, TheExperimenterAnswersTheQuestionnaireForTheParticipantFromTheDas
           " --dashboard-window");
   ASSERT_TRUE(app.wait_for_dashboard_window()) << app.output();
   // The phase starts from the dashboard too; the questionnaire follows the block's score.
-  std::string recording;
-  for (int i = 0; i < 60 && recording.empty(); ++i) {
-    ASSERT_EQ(app.click("experimenter dashboard", 320, 110), 0);
-    recording = wait_for_recording(
-        data,
-        [](const Recorder& r) {
-          const auto blocks = r.blocks();
-          return !blocks.empty() && blocks[0].mi.has_value();
-        },
-        3);
-  }
+  const std::string recording = start_phase_from_dashboard(app, data);
   ASSERT_FALSE(recording.empty()) << app.output();
   // Where the 640x900 dashboard draws the form: a row of seven choices under each statement, the
   // strategy box, Submit.
@@ -752,17 +761,7 @@ TEST(StudyGui, AStrategyTypedRightToLeftOnTheDashboardReadsRightToLeftOnBothScre
                           participant_png.string() + " --dashboard-screenshot " +
                           dashboard_png.string());
   ASSERT_TRUE(app.wait_for_dashboard_window()) << app.output();
-  std::string recording;
-  for (int i = 0; i < 60 && recording.empty(); ++i) {
-    ASSERT_EQ(app.click("experimenter dashboard", 320, 110), 0);  // Start, for the participant
-    recording = wait_for_recording(
-        data,
-        [](const Recorder& r) {
-          const auto blocks = r.blocks();
-          return !blocks.empty() && blocks[0].mi.has_value();
-        },
-        3);
-  }
+  const std::string recording = start_phase_from_dashboard(app, data);
   ASSERT_FALSE(recording.empty()) << app.output();
   // The form shows after the block's score and the between-block screen.
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
