@@ -103,6 +103,16 @@ nlohmann::json LatestCommandSource::save_state() const {
   return state_;
 }
 
+void LatestCommandSource::set_before_commit(std::function<void()> hook) {
+  std::lock_guard lock(hook_mutex_);
+  before_commit_ = std::move(hook);
+}
+
+void LatestCommandSource::before_commit() {
+  std::lock_guard lock(hook_mutex_);
+  if (before_commit_) before_commit_();
+}
+
 void ReplaySource::begin_episode() {
   ++episode_;
   step_ = 0;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -37,6 +38,10 @@ class CommandSource {
   // After the step: the task moved from state_before under command.
   virtual void observe(const Task& /*task*/, const Eigen::VectorXd& /*state_before*/,
                        const Eigen::VectorXd& /*command*/, const Eigen::VectorXd& /*action*/) {}
+  // Just before the runner commits an episode: make lasting whatever its steps' readings name
+  // outside the recording (the webcam's kept video frames), so that a power cut cannot leave a
+  // committed step naming a lost frame.
+  virtual void before_commit() {}
   // Whatever the next commands depend on, for resuming a session exactly.
   virtual nlohmann::json save_state() const { return nullptr; }
   virtual void load_state(const nlohmann::json& /*state*/) {}
@@ -100,8 +105,15 @@ class LatestCommandSource final : public CommandSource {
   nlohmann::json save_state() const override;
   void load_state(const nlohmann::json& state) override { set_device_state(state); }
 
+  // What before_commit() does (the app's device syncs its files); empty: nothing. Setting it
+  // waits for a call in progress, so the device may clear it before it goes away.
+  void set_before_commit(std::function<void()> hook);
+  void before_commit() override;
+
  private:
   std::string name_;
+  std::mutex hook_mutex_;
+  std::function<void()> before_commit_;
   mutable std::mutex mutex_;
   Eigen::VectorXd latest_;
   nlohmann::json reading_, taken_reading_, state_;

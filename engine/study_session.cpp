@@ -350,6 +350,7 @@ bool StudySession::run() {
       if (abort_)
         return abort_session(k, "during block " + std::to_string(block.id) + ", episode " +
                                     std::to_string(i) + " (not recorded)");
+      source_.before_commit();
       recorder_.add_episode(e);
       flush_events();
       episodes.push_back(std::move(e));

@@ -1,5 +1,8 @@
 #include "vision/camera_video_writer.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -29,6 +32,16 @@ struct Bytes {
   }
   void fourcc(const char* cc) { data.insert(data.end(), cc, cc + 4); }
 };
+
+// A new file's name is in its folder, which needs a sync of its own to outlast a power cut. Best
+// effort: some file systems refuse to sync a folder, and the frames still go on.
+void sync_folder(const std::filesystem::path& file) {
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : ".";
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
 
 // RIFF 'AVI ' { LIST 'hdrl' { avih, LIST 'strl' { strh, strf } }, LIST 'movi' { 00dc ... } }
 Bytes avi_header(cv::Size size, double fps) {
@@ -115,6 +128,7 @@ CameraVideoWriter::CameraVideoWriter(const std::filesystem::path& path, cv::Size
   if (header.data.size() != kHeaderBytes) throw std::logic_error("AVI header layout");
   put(header.data.data(), header.data.size());
   if (std::fflush(file_) != 0) fail("write");
+  sync_folder(path);
 }
 
 CameraVideoWriter::~CameraVideoWriter() {
@@ -166,10 +180,15 @@ void CameraVideoWriter::close() {
   }
   put(idx1.data.data(), idx1.data.size());
   patch(kRiffSize, static_cast<std::uint32_t>(end_) - 8);
+  if (std::fflush(file_) != 0 || !sync()) fail("finish");
   std::FILE* f = std::exchange(file_, nullptr);
   if (std::fclose(f) != 0)
     throw std::runtime_error("cannot finish the camera video " + path_.string() + " (" +
                              std::strerror(errno) + ")");
+}
+
+bool CameraVideoWriter::sync() {
+  return !file_ || ::fdatasync(::fileno(file_)) == 0;
 }
 
 void CameraVideoWriter::put(const void* data, std::size_t n) {

@@ -21,7 +21,8 @@ class CameraVideoWriter {
   // AVI 1.0 sizes are 32-bit: a file stops taking frames short of 4 GiB.
   static constexpr std::uint64_t kMaxFileBytes = 0xFFF00000u;
 
-  // Creates the file for frames of `size` at `fps`, to hold at most max_bytes. Throws
+  // Creates the file for frames of `size` at `fps`, to hold at most max_bytes, and syncs its
+  // folder so that its name lasts as well. Throws
   // std::runtime_error naming the file when it cannot be created, std::invalid_argument for an
   // empty size or a frame rate outside 0-1000.
   CameraVideoWriter(const std::filesystem::path& path, cv::Size size, double fps,
@@ -34,7 +35,10 @@ class CameraVideoWriter {
   // (the frame goes in a file of its own). Throws std::invalid_argument for another size or type,
   // std::runtime_error when the disk refuses it.
   bool write(const cv::Mat& bgr);
-  // Writes the index and closes the file; again, or after a failed write, it does nothing.
+  // Makes every frame written so far survive a power cut (fdatasync), as SQLite's commit does for
+  // the steps that name them; false when the disk refuses it. A closed file is synced already.
+  bool sync();
+  // Writes the index, syncs and closes the file; again, or after a failed write, it does nothing.
   void close();
 
   std::int64_t frames() const { return static_cast<std::int64_t>(index_.size()); }

@@ -115,7 +115,6 @@ void HandTrackingThread::run() {
   std::deque<Clock::time_point> recent;  // publication times within the last second
   double latency_sum = 0.0;
   std::int64_t last_index = -1;
-  std::unique_ptr<CameraVideoWriter> video;  // once the first frame gives its size
   try {
     while (!stop_requested_) {
       std::optional<CapturedFrame> frame =
@@ -137,14 +136,16 @@ void HandTrackingThread::run() {
       const HandObservation obs = tracker_.process(frame->image);
       if (!options_.save_video_beside.empty()) {
         // On disk before any step can name it; a full file (or none yet) makes way for the next.
-        if (!video || !video->write(frame->image)) {
-          video = std::make_unique<CameraVideoWriter>(
+        std::lock_guard lock(video_mutex_);
+        if (!video_ || !video_->write(frame->image)) {
+          video_.reset();  // closes (and syncs) the full one first
+          video_ = std::make_unique<CameraVideoWriter>(
               next_camera_video_path(options_.save_video_beside), frame->image.size(),
               capture_->source_fps() > 0 ? capture_->source_fps() : 30.0,
               options_.video_file_bytes);
-          state.video_file = video->path().filename().string();
+          state.video_file = video_->path().filename().string();
           state.video_frame = -1;
-          if (!video->write(frame->image))
+          if (!video_->write(frame->image))
             throw std::runtime_error("a camera frame is larger than a whole video file");
         }
         ++state.video_frame;
@@ -187,7 +188,16 @@ void HandTrackingThread::run() {
     state.message = std::string("hand tracking stopped: ") + e.what();
     publish(state);
   }
+  {
+    std::lock_guard lock(video_mutex_);
+    video_.reset();  // indexed, synced and closed
+  }
   running_ = false;
+}
+
+bool HandTrackingThread::sync_video() {
+  std::lock_guard lock(video_mutex_);
+  return !video_ || video_->sync();
 }
 
 }  // namespace mimi::vision

@@ -95,6 +95,11 @@ class HandTrackingThread {
   // A copy of the newest snapshot (the preview image is shared, never written again).
   HandSnapshot snapshot() const;
 
+  // Makes every kept frame published so far survive a power cut (CameraVideoWriter::sync);
+  // true when no video is kept or open. The runner calls it before it commits an episode whose
+  // steps name these frames. It holds the tracking thread for the length of one sync.
+  bool sync_video();
+
   // The normaliser, under a lock (the tracking thread feeds it).
   void begin_calibration();
   bool end_calibration();
@@ -120,6 +125,9 @@ class HandTrackingThread {
 
   mutable std::mutex snapshot_mutex_;
   HandSnapshot snapshot_;
+
+  std::mutex video_mutex_;
+  std::unique_ptr<CameraVideoWriter> video_;  // the open kept-frames file, once a frame came
 };
 
 // The preview: frame scaled to width (keeping its aspect), the skeleton drawn when hand, then

@@ -85,10 +85,12 @@ WebcamInput::WebcamInput(const WebcamSettings& settings, LatestCommandSource& fe
 }
 
 WebcamInput::~WebcamInput() {
+  feed_.set_before_commit(nullptr);
   if (tracking_) tracking_->stop();
 }
 
 void WebcamInput::start_tracking() {
+  feed_.set_before_commit(nullptr);  // the runner may be syncing the old thread's video
   if (tracking_) tracking_->stop();
   vision::HandTrackingOptions options;
   options.source = capture_source(settings_);
@@ -109,6 +111,13 @@ void WebcamInput::start_tracking() {
     feed_.set(s.command.cast<double>(), step_reading(s));
   });
   tracking_->start();
+  if (settings_.save_video) {
+    vision::HandTrackingThread* tracking = tracking_.get();
+    feed_.set_before_commit([tracking] {
+      if (!tracking->sync_video())
+        spdlog::warn("the camera video could not be synced to disk: a power cut may lose frames");
+    });
+  }
   last_status_ = vision::TrackingStatus::starting;
 }
 

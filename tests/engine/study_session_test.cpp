@@ -370,6 +370,62 @@ TEST(StudySession, DeviceReadingsAreRecordedWithTheirSteps) {
   for (const StepRecord& s : steps) EXPECT_EQ(s.device, nlohmann::json({{"t", s.t}}));
 }
 
+// A simulated user whose device keeps files beside the recording: at each before_commit() it
+// notes how many episodes another reader of the recording sees committed, and how many steps
+// the episode being committed has taken.
+class SyncingUser final : public CommandSource {
+ public:
+  explicit SyncingUser(std::string path) : path_(std::move(path)) {}
+  std::string name() const override { return "syncing"; }
+  void begin_episode() override { steps_ = 0; }
+  Eigen::VectorXd command(const Task& task, const Interface& iface) override {
+    ++steps_;
+    return user_.command(task, iface);
+  }
+  void before_commit() override {
+    committed.push_back(Recorder::open(path_).episode_count());
+    steps.push_back(steps_);
+  }
+  bool simulated() const override { return true; }
+
+  std::vector<int> committed, steps;
+
+ private:
+  CursorSimSource user_{"adaptive", 0.0, 99};
+  std::string path_;
+  int steps_ = 0;
+};
+
+TEST(StudySession, TheDeviceSyncsItsFilesBeforeEachEpisodeIsCommitted) {
+  const auto dir = testing::scratch_dir("session_before_commit");
+  const std::string path = (dir / "s.sqlite").string();
+  SyncingUser user(path);
+  SessionSetup setup = short_setup();
+  setup.config.phase_b_interfaces = 0;
+  ASSERT_TRUE(StudySession::create(path, setup, user)->run());
+  const Recorder r = Recorder::open(path);
+  ASSERT_EQ(static_cast<int>(user.committed.size()), r.episode_count());
+  std::vector<int> lengths;
+  for (const BlockRecord& b : r.blocks())
+    for (const EpisodeRecord& e : r.episodes(b.id, false)) lengths.push_back(e.length);
+  for (std::size_t k = 0; k < user.committed.size(); ++k) {
+    EXPECT_EQ(user.committed[k], static_cast<int>(k)) << "episode " << k << " committed first";
+    EXPECT_EQ(user.steps[k], lengths[k]) << "episode " << k << " not yet over";
+  }
+}
+
+TEST(LatestCommandSource, BeforeCommitRunsTheDevicesHookUntilItIsCleared) {
+  LatestCommandSource device("webcam", 4);
+  device.before_commit();  // no hook: nothing
+  int calls = 0;
+  device.set_before_commit([&calls] { ++calls; });
+  device.before_commit();
+  device.before_commit();
+  device.set_before_commit(nullptr);
+  device.before_commit();
+  EXPECT_EQ(calls, 2);
+}
+
 TEST(LatestCommandSource, KeepsTheReadingOfTheCommandTakenAndItsDeviceState) {
   LatestCommandSource device("webcam", 4);
   device.set(Eigen::Vector4d(0.1, 0.2, 0.3, 0.4), {{"frame", 1}});

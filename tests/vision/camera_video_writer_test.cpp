@@ -59,6 +59,7 @@ TEST(CameraVideoWriter, AVideoNeverClosedPlaysEveryFrameWritten) {
   CameraVideoWriter video(path, {64, 48}, 30.0);
   for (int n : {1, 2, 13, 40}) {
     while (video.frames() < n) video.write(numbered_frame(static_cast<int>(video.frames())));
+    ASSERT_TRUE(video.sync());  // what the runner asks for before it commits an episode
     std::filesystem::copy_file(path, copy, std::filesystem::copy_options::overwrite_existing);
     EXPECT_EQ(read_levels(copy), zero_to(n)) << n << " frames written";
     cv::VideoCapture capture(copy.string());

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <map>
 #include <opencv2/videoio.hpp>
+#include <thread>
 
 #include "support/run_mimi.h"
 #include "vision_test_data.h"
@@ -97,9 +98,25 @@ TEST(HandTrackingThread, KeptFramesGoOnInTheNextFileWhenOneIsFull) {
   thread.set_snapshot_callback(
       [&](const HandSnapshot& s) { named.emplace_back(s.video_file, s.video_frame); });
   thread.start();
+  // The study's runner syncs the video from its own thread while frames keep coming, across
+  // the switches to new files.
+  std::atomic<bool> done{false};
+  int syncs = 0, failed_syncs = 0;
+  std::thread runner([&] {
+    while (!done) {
+      failed_syncs += !thread.sync_video();
+      ++syncs;
+      std::this_thread::sleep_for(5ms);
+    }
+  });
   const HandSnapshot s = wait_until_done(thread, 20s);
+  done = true;
+  runner.join();
   thread.stop();
+  EXPECT_TRUE(thread.sync_video());  // stopped: every file is closed, so synced
   ASSERT_EQ(s.status, TrackingStatus::ended) << s.message;
+  EXPECT_GT(syncs, 0);
+  EXPECT_EQ(failed_syncs, 0);
 
   ASSERT_EQ(static_cast<std::int64_t>(named.size()), s.frames_tracked);
   std::map<std::string, std::int64_t> frames_in;  // file -> frames the snapshots named there
