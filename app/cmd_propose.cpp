@@ -16,6 +16,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "engine/json_file.h"
 #include "optimizer/bayes_optimizer.h"
 
 namespace mimi {
@@ -40,12 +41,7 @@ std::string read_text(const std::string& path, const char* what) {
 }
 
 ParamSpace read_space(const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_text(path, "space"));
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
-    throw UsageError(path + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json j = read_json_file(path, "a parameter space");
   ParamSpace space;
   try {
     space = param_space_from_json(j);

@@ -3,6 +3,7 @@ add_library(engine STATIC
   cursor_user.cpp
   episode_data.cpp
   interface.cpp
+  json_file.cpp
   lander_user.cpp
   offline_eval.cpp
   participant_texts.cpp

@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "engine/json_file.h"
 #include "engine/questionnaire.h"
 
 namespace mimi {
@@ -154,14 +155,9 @@ bool ParticipantTexts::is_english() const {
 }
 
 ParticipantTexts ParticipantTexts::load(const std::string& path) {
-  if (std::filesystem::is_directory(path))
-    throw std::invalid_argument(path + ": a folder, not a participant texts file");
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot read the participant texts");
+  const nlohmann::json json = read_json_file(path, "a participant texts file");
   try {
-    return parse(nlohmann::json::parse(in));
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(path + ": not valid JSON (" + e.what() + ")");
+    return parse(json);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "engine/interface.h"
+#include "engine/json_file.h"
 #include "estimator/transition_dataset.h"
 #include "optimizer/bayes_optimizer.h"
 
@@ -172,15 +173,7 @@ StudyConfig parse_study_config(const nlohmann::json& json, const std::string& so
 }
 
 StudyConfig load_study_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read config " + path);
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
-    throw std::invalid_argument(path + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
-  return parse_study_config(json, path);
+  return parse_study_config(read_json_file(path, "a study config"), path);
 }
 
 nlohmann::json to_json(const StudyConfig& c) {

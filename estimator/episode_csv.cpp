@@ -95,19 +95,10 @@ std::vector<Column> find_columns(const std::vector<std::string>& header,
   }
   return out;
 }
-}  // namespace
 
-std::vector<std::string> split_column_list(const std::string& list, const std::string& what) {
-  std::vector<std::string> names = split_cells(list);
-  for (const auto& n : names)
-    if (n.empty()) throw std::invalid_argument(what + ": empty column name in '" + list + "'");
-  return names;
-}
-
-CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::string>& x_columns,
-                             const std::vector<std::string>& s_columns,
-                             const std::string& episode_column,
-                             const std::vector<std::string>& label_columns) {
+CsvEpisodes read_csv(const std::string& path, const std::vector<std::string>& x_columns,
+                     const std::vector<std::string>& s_columns, const std::string& episode_column,
+                     const std::vector<std::string>& label_columns) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw std::invalid_argument(path + ": no such file");
   if (!std::filesystem::is_regular_file(path, ec))
@@ -203,6 +194,31 @@ CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::str
   close_episode();
   if (out.rows == 0) throw std::invalid_argument(path + ": no data rows after the header");
   return out;
+}
+
+}  // namespace
+
+CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::string>& x_columns,
+                             const std::vector<std::string>& s_columns,
+                             const std::string& episode_column,
+                             const std::vector<std::string>& label_columns) {
+  try {
+    return read_csv(path, x_columns, s_columns, episode_column, label_columns);
+  } catch (const std::invalid_argument& e) {
+    // The errors quote cells and column names, which in a damaged file hold any bytes: control
+    // bytes (a line feed, an escape) would break the one line or the terminal.
+    std::string why = e.what();
+    for (char& c : why)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    throw std::invalid_argument(why);
+  }
+}
+
+std::vector<std::string> split_column_list(const std::string& list, const std::string& what) {
+  std::vector<std::string> names = split_cells(list);
+  for (const auto& n : names)
+    if (n.empty()) throw std::invalid_argument(what + ": empty column name in '" + list + "'");
+  return names;
 }
 
 }  // namespace mimi

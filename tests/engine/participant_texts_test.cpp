@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "engine/study_config.h"
+#include "support/mutations.h"
 #include "support/run_mimi.h"
 
 namespace mimi {
@@ -117,6 +118,27 @@ TEST(ParticipantTexts, AStudyConfigNamesItsFileOrHoldsTheTexts) {
   EXPECT_EQ(
       error(R"({"participant_texts": {"thanks_title": 1}})"),
       (dir / "bad.json").string() + ": participant_texts: thanks_title: expected a string, got 1");
+}
+
+// A lab's translation damaged by hand: taken, and then every text fills its placeholders, or one
+// line naming the key or the file.
+TEST(ParticipantTexts, DamagedTranslationsAreTakenOrRefusedInOneLine) {
+  const auto dir = testing::scratch_dir("texts_damaged");
+  const std::string path = (dir / "texts_de.json").string();
+  const std::string good = german().dump(1);
+  std::vector<std::string> inputs = testing::damaged_copies(good, 200, 31);
+  for (std::string& text : testing::damaged_value_copies(german(), 200, 32))
+    inputs.push_back(std::move(text));
+  int taken = 0;
+  for (const std::string& text : inputs) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+    taken += testing::taken_or_refused_in_one_line(text, [&](const std::string&) {
+      const ParticipantTexts t = ParticipantTexts::load(path);
+      EXPECT_EQ(ParticipantTexts::parse(t.to_json()), t);
+      EXPECT_FALSE(t("block_done", {{"block", "2"}, {"blocks", "5"}}).empty());
+    });
+  }
+  EXPECT_GT(taken, 20);
 }
 
 }  // namespace

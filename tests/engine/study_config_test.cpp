@@ -4,6 +4,8 @@
 
 #include <fstream>
 
+#include "engine/study_session.h"
+#include "support/mutations.h"
 #include "support/run_mimi.h"
 
 namespace mimi {
@@ -105,6 +107,32 @@ TEST(StudyConfig, CounterbalancedByParticipant) {
   EXPECT_EQ(phase_order(c, 12), "AB");
   c.order = "BA";
   EXPECT_EQ(phase_order(c, 2), "BA");
+}
+
+// Hand-edited configs gone wrong: each is taken, and then plans a study and round-trips, or it is
+// one line naming the file.
+TEST(StudyConfig, DamagedConfigFilesAreTakenOrRefusedInOneLine) {
+  const auto dir = testing::scratch_dir("study_config_damaged");
+  const std::string path = (dir / "study.json").string();
+  int taken = 0, refused = 0;
+  for (const std::string task : {"cursor", "lander"}) {
+    std::ifstream in(std::string(MIMI_SOURCE_DIR) + "/assets/" + task + "_study.json");
+    const std::string good((std::istreambuf_iterator<char>(in)), {});
+    std::vector<std::string> inputs = testing::damaged_copies(good, 300, 11);
+    for (std::string& text : testing::damaged_value_copies(nlohmann::json::parse(good), 300, 12))
+      inputs.push_back(std::move(text));
+    for (const std::string& text : inputs) {
+      std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+      const bool ok = testing::taken_or_refused_in_one_line(text, [&](const std::string&) {
+        const StudyConfig c = load_study_config(path);
+        EXPECT_EQ(to_json(parse_study_config(to_json(c), "again")), to_json(c)) << text;
+        for (const std::string order : {"AB", "BA"}) EXPECT_FALSE(plan_blocks(c, order).empty());
+      });
+      (ok ? taken : refused) += 1;
+    }
+  }
+  EXPECT_GT(taken, 20);  // the damage is not all fatal: a changed digit is still a config
+  EXPECT_GT(refused, 600);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "engine/interface.h"
 #include "engine/task.h"
 #include "support/loopback_udp.h"
+#include "support/mutations.h"
 
 namespace mimi {
 namespace {
@@ -190,6 +191,23 @@ TEST(UdpCommandStream, SettingsRoundTripThroughTheSourceDescription) {
   EXPECT_EQ(back.from, "10.0.0.5");
   EXPECT_EQ(UdpStreamSettings::from_json(nlohmann::json::object()).from, "");  // an older recording
   EXPECT_EQ(UdpStreamSettings::from_json(nlohmann::json::object()).port, 9870);
+}
+
+// What a noisy network or a wrong sender delivers: never an exception, and a command only when
+// the datagram is the task's number of finite numbers.
+TEST(UdpCommandDatagram, DamagedDatagramsAreIgnoredOrGiveFiniteCommands) {
+  int taken = 0;
+  for (const std::string good : {"0.5 -0.25 1 0", "[0.5, -0.25, 1, 0]", " 1,2 , 3\t4\n"}) {
+    for (const std::string& datagram : testing::damaged_copies(good, 400, 21)) {
+      std::optional<Eigen::VectorXd> command;
+      ASSERT_NO_THROW(command = parse_command_datagram(datagram, 4)) << datagram;
+      if (!command) continue;
+      ++taken;
+      EXPECT_EQ(command->size(), 4) << datagram;
+      EXPECT_TRUE(command->allFinite()) << datagram;
+    }
+  }
+  EXPECT_GT(taken, 50);  // a changed digit is still a command
 }
 
 }  // namespace

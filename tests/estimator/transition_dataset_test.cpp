@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "estimator/episode_csv.h"
+#include "support/mutations.h"
 
 namespace mimi {
 namespace {
@@ -143,6 +144,34 @@ TEST(EpisodeCsv, ErrorsNameTheLineAndColumn) {
   EXPECT_THROW(read_episode_csv("/nonexistent/x.csv", {"a"}, {"b"}, "episode"),
                std::invalid_argument);
   EXPECT_THROW(split_column_list("a,,b", "--x"), std::invalid_argument);
+}
+
+// A lab's own CSV, damaged in copying or by a spreadsheet: read whole, with the states one row
+// longer than the commands in each episode, or one line naming the file.
+TEST(EpisodeCsv, DamagedFilesAreReadOrRefusedInOneLine) {
+  const std::string good =
+      "episode,px,py,cx,cy,reward\n"
+      "a,0.5,0.5,1,0,-0.1\n"
+      "a,0.52,0.5,0,1,\n"
+      "a,0.52,0.52,,,\n"
+      "\"b\",0.5,0.5,-1,0,-0.2\n"
+      "b,0.48,0.5,0.5,0.5,\n"
+      "b,0.49,0.51,,,\n";
+  int taken = 0;
+  for (const std::string& text : testing::damaged_copies(good, 400, 51)) {
+    const std::string path = write_temp("damaged.csv", text);
+    taken += testing::taken_or_refused_in_one_line(text, [&](const std::string&) {
+      const CsvEpisodes c =
+          read_episode_csv(path, {"cx", "cy"}, {"px", "py"}, "episode", {"reward"});
+      ASSERT_EQ(c.ids.size(), c.episodes.size());
+      ASSERT_EQ(c.labels.size(), c.episodes.size());
+      for (const EpisodeData& e : c.episodes) {
+        EXPECT_EQ(e.states.rows(), e.commands.rows() + 1) << text;
+        EXPECT_TRUE(e.states.allFinite() && e.commands.allFinite()) << text;
+      }
+    });
+  }
+  EXPECT_GT(taken, 20);
 }
 
 }  // namespace

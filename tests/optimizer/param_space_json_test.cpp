@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "optimizer/param_space.h"
+#include "support/mutations.h"
 
 namespace mimi {
 namespace {
@@ -50,6 +51,28 @@ TEST(ParamSpaceJson, ErrorsNameTheField) {
                                      {"name": "a", "low": 0, "high": 2}]})")
                 .find("repeated"),
             std::string::npos);
+}
+
+// `mimi propose --space` files damaged by hand: a space that works, or one line naming the field.
+TEST(ParamSpaceJson, DamagedSpacesAreTakenOrRefusedInOneLine) {
+  const nlohmann::json good = nlohmann::json::parse(
+      R"({"dims": [{"name": "theta", "low": 0, "high": 6.283185307179586, "periodic": true},
+                   {"name": "w", "low": -1, "high": 1}]})");
+  std::vector<std::string> inputs = testing::damaged_copies(good.dump(), 300, 41);
+  for (std::string& text : testing::damaged_value_copies(good, 300, 42))
+    inputs.push_back(std::move(text));
+  int taken = 0;
+  for (const std::string& text : inputs) {
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_discarded()) continue;  // not JSON: the CLI's reader refuses it before this
+    taken += testing::taken_or_refused_in_one_line(text, [&](const std::string&) {
+      const ParamSpace s = param_space_from_json(j);
+      const Eigen::VectorXd middle = s.from_unit(Eigen::VectorXd::Constant(s.size(), 0.5));
+      EXPECT_TRUE(middle.allFinite()) << text;
+      EXPECT_TRUE(s.contains(s.canonical(middle))) << text;
+    });
+  }
+  EXPECT_GT(taken, 20);
 }
 
 }  // namespace

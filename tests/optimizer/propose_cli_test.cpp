@@ -115,7 +115,7 @@ TEST_F(ProposeCli, PlainOutputNamesTheFields) {
 TEST_F(ProposeCli, BadInputIsOneLineAndExitStatusTwo) {
   write("history.csv", "theta,w,reward\n1.0,0.5,0.3\n");
   expect_usage_error("--space " + path("nope.json") + " --history " + path("history.csv"),
-                     "cannot read space file");
+                     "nope.json: cannot read a parameter space");
   expect_usage_error(standard_args("nope.csv"), "cannot read history file");
   write("bad.json", "{\"dims\": [");
   expect_usage_error("--space " + path("bad.json") + " --history " + path("history.csv"),
