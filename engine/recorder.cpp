@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/interface.h"
 #include "engine/questionnaire.h"
+#include "engine/task.h"
 
 namespace mimi {
 
@@ -112,8 +115,19 @@ class Statement {
     sqlite3_reset(stmt_);
   }
   void reset() { sqlite3_reset(stmt_); }
-  long long integer(int col) const { return sqlite3_column_int64(stmt_, col); }
-  double real(int col) const { return sqlite3_column_double(stmt_, col); }
+  // A stored number of another type (text where a number was, 2.5 for a count, an infinity) is
+  // damage, read as 0 by SQLite's own getters; it is an error naming the column.
+  long long integer(int col) const {
+    if (sqlite3_column_type(stmt_, col) != SQLITE_INTEGER) throw damaged(col, "a whole number");
+    return sqlite3_column_int64(stmt_, col);
+  }
+  double real(int col) const {
+    const int type = sqlite3_column_type(stmt_, col);
+    const double v = sqlite3_column_double(stmt_, col);
+    if ((type != SQLITE_FLOAT && type != SQLITE_INTEGER) || !std::isfinite(v))
+      throw damaged(col, "a finite number");
+    return v;
+  }
   bool is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
   std::optional<double> optional_real(int col) const {
     return is_null(col) ? std::nullopt : std::optional<double>(real(col));
@@ -124,6 +138,15 @@ class Statement {
   }
 
  private:
+  std::invalid_argument damaged(int col, const char* expected) const {
+    const char* file = sqlite3_db_filename(db_, "main");
+    const char* table = sqlite3_column_table_name(stmt_, col);
+    const char* name = sqlite3_column_origin_name(stmt_, col);
+    return std::invalid_argument(
+        "recording " + std::string(file ? file : "") + " is damaged: its " +
+        (table && name ? std::string(table) + "." + name : std::string("value")) + " is not " +
+        expected);
+  }
   Statement& check(int rc) {
     if (rc != SQLITE_OK) throw_sqlite_error(db_, sqlite3_errmsg(db_));
     return *this;
@@ -151,11 +174,17 @@ nlohmann::json parse_json(const std::string& text, const std::string& path, cons
   }
 }
 
-Eigen::VectorXd parse_vector(const std::string& text, const std::string& path, const char* column) {
+Eigen::VectorXd parse_vector(const std::string& text, const std::string& path, const char* column,
+                             long size) {
   const nlohmann::json j = parse_json(text, path, column);
   if (!j.is_array() ||
       !std::all_of(j.begin(), j.end(), [](const auto& v) { return v.is_number(); }))
     throw damaged(path, column, "is not a list of numbers");
+  if (static_cast<long>(j.size()) != size)
+    throw damaged(path, column,
+                  ("holds " + std::to_string(j.size()) + " numbers where its task has " +
+                   std::to_string(size))
+                      .c_str());
   const auto values = j.get<std::vector<double>>();
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<long>(values.size()));
 }
@@ -215,6 +244,7 @@ void require_new_recording_path(const std::string& path) {
 }
 
 Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
+  const VectorSizes sizes = task_vector_sizes(s.task);
   require_new_recording_path(path);
   std::filesystem::remove(path + "-shm");  // an index left beside no WAL holds nothing
   // The new file is built beside its final name and renamed once its session row is committed,
@@ -261,6 +291,7 @@ Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
   remove_building();
   Recorder r(open_db(path, SQLITE_OPEN_READWRITE), path);
   r.exec("PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
+  r.sizes_ = sizes;
   return r;
 }
 
@@ -290,6 +321,13 @@ Recorder Recorder::open(const std::string& path) {
     if (v == 1)  // version 2 added the device reading of each step
       r.exec("BEGIN; ALTER TABLE steps ADD COLUMN device TEXT; PRAGMA user_version=2; COMMIT;");
     r.exec("PRAGMA foreign_keys=ON; PRAGMA synchronous=FULL;");
+    Statement task(r.db_, "SELECT task FROM session WHERE id = 1");
+    if (!task.step()) throw std::invalid_argument("recording " + path + " has no session row");
+    try {
+      r.sizes_ = task_vector_sizes(task.text(0));
+    } catch (const std::invalid_argument&) {
+      throw damaged(path, "session.task", "is not a task of this mimi (cursor, lander)");
+    }
   } catch (const std::runtime_error& e) {
     // SQLite's own errors here mean the file is not a database (or is damaged).
     throw std::invalid_argument("recording " + path + " is damaged or not a MIMI recording (" +
@@ -302,8 +340,17 @@ Recorder::~Recorder() {
   if (db_) sqlite3_close(db_);
 }
 
-Recorder::Recorder(Recorder&& other) noexcept : db_(other.db_), path_(std::move(other.path_)) {
+Recorder::Recorder(Recorder&& other) noexcept
+    : db_(other.db_), path_(std::move(other.path_)), sizes_(other.sizes_) {
   other.db_ = nullptr;
+}
+
+Recorder::VectorSizes Recorder::task_vector_sizes(const std::string& task) {
+  const std::unique_ptr<Task> t = make_task(task);  // throws for an unknown task
+  const std::unique_ptr<Interface> iface = make_task_interface(task);
+  t->reset(0);
+  return {iface->space().size(), t->goal().size(), t->state().size(), iface->command_dim(),
+          iface->action_dim()};
 }
 
 SessionRecord Recorder::session() const {
@@ -323,6 +370,10 @@ SessionRecord Recorder::session() const {
   s.started_at = q.text(7);
   s.ended_at = q.text(8);
   s.status = q.text(9);
+  if (s.phase_order != "AB" && s.phase_order != "BA")
+    throw damaged(path_, "session.phase_order", "is not AB or BA");
+  if (s.status != "running" && s.status != "aborted" && s.status != "finished")
+    throw damaged(path_, "session.status", "is not running, aborted or finished");
   return s;
 }
 
@@ -467,8 +518,10 @@ std::vector<BlockRecord> Recorder::blocks() const {
     BlockRecord b;
     b.id = static_cast<int>(q.integer(0));
     b.phase = q.text(1);
+    if (b.phase != "practice" && b.phase != "A" && b.phase != "B")
+      throw damaged(path_, "blocks.phase", "is not practice, A or B");
     b.phase_index = static_cast<int>(q.integer(2));
-    b.params = parse_vector(q.text(3), path_, "blocks.params");
+    b.params = parse_vector(q.text(3), path_, "blocks.params", sizes_.params);
     b.acquisition = q.text(4);
     b.predicted_mean = q.optional_real(5);
     b.predicted_std = q.optional_real(6);
@@ -504,11 +557,11 @@ std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) con
     e.block_id = block_id;
     e.index = static_cast<int>(q.integer(1));
     e.seed = static_cast<std::uint64_t>(q.integer(2));
-    e.goal = parse_vector(q.text(3), path_, "episodes.goal");
+    e.goal = parse_vector(q.text(3), path_, "episodes.goal", sizes_.goal);
     e.success = q.integer(4) != 0;
     e.true_reward = q.real(5);
     e.length = static_cast<int>(q.integer(6));
-    e.final_state = parse_vector(q.text(7), path_, "episodes.final_state");
+    e.final_state = parse_vector(q.text(7), path_, "episodes.final_state", sizes_.state);
     e.source_state = parse_json_or_null(q.text(8), path_, "episodes.source_state");
     e.started_at = q.text(9);
     e.ended_at = q.text(10);
@@ -516,9 +569,9 @@ std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) con
       steps.bind(1, q.integer(0));
       while (steps.step())
         e.steps.push_back({static_cast<int>(steps.integer(0)), steps.real(1),
-                           parse_vector(steps.text(2), path_, "steps.state"),
-                           parse_vector(steps.text(3), path_, "steps.command"),
-                           parse_vector(steps.text(4), path_, "steps.action"),
+                           parse_vector(steps.text(2), path_, "steps.state", sizes_.state),
+                           parse_vector(steps.text(3), path_, "steps.command", sizes_.command),
+                           parse_vector(steps.text(4), path_, "steps.action", sizes_.action),
                            steps.is_null(5)
                                ? nlohmann::json()
                                : parse_json_or_null(steps.text(5), path_, "steps.device")});

@@ -134,6 +134,13 @@ class Recorder {
   std::vector<std::pair<std::string, std::string>> events() const;  // (kind, detail)
 
  private:
+  // How many numbers each stored vector of the session's task holds; one of another size is
+  // damage, since every reader indexes them by the task's sizes.
+  struct VectorSizes {
+    long params = 0, goal = 0, state = 0, command = 0, action = 0;
+  };
+  static VectorSizes task_vector_sizes(const std::string& task);
+
   Recorder(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
   // Ends the open transaction, if SQLite has not already (it rolls back itself on a full disk).
   void rollback() noexcept;
@@ -141,6 +148,7 @@ class Recorder {
 
   sqlite3* db_ = nullptr;
   std::string path_;
+  VectorSizes sizes_;
 };
 
 // Current UTC time as ISO 8601 with milliseconds.

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 
+#include "support/recording_text.h"
 #include "support/run_mimi.h"
 
 namespace mimi {
@@ -21,6 +22,14 @@ SessionRecord session_record() {
   s.source = {{"kind", "sim"}};
   s.app_version = "test";
   return s;
+}
+
+// A block of the cursor task: its interface has one parameter.
+BlockRecord cursor_block() {
+  BlockRecord b;
+  b.phase = "practice";
+  b.params = Eigen::VectorXd::Constant(1, 0.5);
+  return b;
 }
 
 EpisodeRecord episode(int block_id, int index) {
@@ -117,7 +126,7 @@ TEST(Recorder, ADamagedStoredValueIsAClearErrorNamingItsColumn) {
   {
     Recorder r = Recorder::create(path, session_record());
     EpisodeRecord e = episode(0, 0);
-    e.block_id = r.add_block(BlockRecord{});
+    e.block_id = r.add_block(cursor_block());
     r.add_episode(e);
   }
   const auto damage = [&](const std::string& sql) {
@@ -142,6 +151,34 @@ TEST(Recorder, ADamagedStoredValueIsAClearErrorNamingItsColumn) {
   damage("UPDATE blocks SET params = '{\"a\": 1}'");
   why = error_of([](const Recorder& r) { r.blocks(); });
   EXPECT_EQ(why, "recording " + path + " is damaged: its blocks.params is not a list of numbers");
+
+  // Values of the right kind but the wrong size or type: readers index vectors by the task's
+  // sizes, and SQLite would read text where a number was as 0.
+  damage("UPDATE blocks SET params = '[0.5]'");
+  damage("UPDATE steps SET state = '[0.5, 0.5, 0.5]' WHERE t = 1");
+  why = error_of([](const Recorder& r) { r.episodes(r.blocks().at(0).id, true); });
+  EXPECT_EQ(why, "recording " + path +
+                     " is damaged: its steps.state holds 3 numbers where its task has 2");
+  damage("UPDATE steps SET state = '[0.5, 0.5]', command = '[0.6, 0.8]'");
+  damage("UPDATE episodes SET true_reward = 'x'");
+  why = error_of([](const Recorder& r) { r.episodes(r.blocks().at(0).id, false); });
+  EXPECT_EQ(why,
+            "recording " + path + " is damaged: its episodes.true_reward is not a finite number");
+  damage("UPDATE episodes SET true_reward = 1e999");
+  EXPECT_NE(error_of([](const Recorder& r) { r.episodes(r.blocks().at(0).id, false); }),
+            "no error");
+  damage("UPDATE episodes SET true_reward = -0.1, length = 2.5");
+  why = error_of([](const Recorder& r) { r.episodes(r.blocks().at(0).id, false); });
+  EXPECT_EQ(why, "recording " + path + " is damaged: its episodes.length is not a whole number");
+  damage("UPDATE episodes SET length = 2; UPDATE blocks SET phase = 'C'");
+  why = error_of([](const Recorder& r) { r.blocks(); });
+  EXPECT_EQ(why, "recording " + path + " is damaged: its blocks.phase is not practice, A or B");
+  damage("UPDATE blocks SET phase = 'practice'; UPDATE session SET task = 'darts'");
+  EXPECT_EQ(error_of([](const Recorder&) {}),
+            "recording " + path + " is damaged: its session.task is not a task of this mimi " +
+                "(cursor, lander)");
+  damage("UPDATE session SET task = 'cursor'");
+  EXPECT_NO_THROW(testing::recording_text(path));  // every repair took
 
   damage("UPDATE session SET config = '{\"task\": \"cur'");
   why = error_of([](const Recorder& r) { r.session(); });
@@ -173,7 +210,7 @@ TEST(Recorder, AWalLeftByADeletedRecordingIsRefusedAndKept) {
   {
     Recorder old = Recorder::create(old_path, session_record());
     EpisodeRecord e = episode(0, 0);
-    e.block_id = old.add_block(BlockRecord{});
+    e.block_id = old.add_block(cursor_block());
     old.add_episode(e);
     std::filesystem::copy_file(old_path + "-wal",
                                path + "-wal");  // its pages, not yet checkpointed
@@ -206,7 +243,7 @@ TEST(Recorder, DeviceReadingsRoundTripAndVersionOneFilesAreUpgraded) {
   e.steps[1].device = {{"hand", true}, {"landmarks", {1.5, 2.25, -0.5}}};
   {
     Recorder r = Recorder::create(path, session_record());
-    e.block_id = r.add_block(BlockRecord{});
+    e.block_id = r.add_block(cursor_block());
     r.add_episode(e);
   }
   {

@@ -116,13 +116,13 @@ TEST(RecordingExport, DeviceReadingsBecomeStepColumns) {
   block.acquisition = "fixed";
   EpisodeRecord e;
   e.block_id = r.add_block(block);
-  e.goal = Eigen::VectorXd::Zero(1);
-  e.final_state = Eigen::VectorXd::Zero(3);
+  e.goal = Eigen::VectorXd::Zero(3);
+  e.final_state = Eigen::VectorXd::Zero(8);
   e.length = 2;
   for (int t = 0; t < 2; ++t) {
     StepRecord step;
     step.t = t;
-    step.state = Eigen::VectorXd::Zero(3);
+    step.state = Eigen::VectorXd::Zero(8);
     step.command = Eigen::VectorXd::Zero(4);
     step.action = Eigen::VectorXd::Zero(2);
     if (t == 0) step.device = {{"frame", 17}, {"distances", {0.5, 0.25}}};
