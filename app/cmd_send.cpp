@@ -62,7 +62,7 @@ int run_send(const SendOptions& o) {
   long sent = 0;
   for (int n : numbers) {
     const ReplayItem& item = index.items[n - 1];
-    const EpisodeRecord episode = recorder.episodes(item.block.id, true).at(item.episode.index);
+    const EpisodeRecord episode = recorder.episode(item.episode.id, true);
     for (const StepRecord& step : episode.steps) {
       std::this_thread::sleep_until(
           start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(sent * period));

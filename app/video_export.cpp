@@ -81,9 +81,7 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
   const int camera_w = camera ? width * 2 / 5 : 0, scene_w = width - camera_w;
   for (int n : numbers) {
     const ReplayItem& item = index.items[n - 1];
-    EpisodeRecord episode;
-    for (EpisodeRecord& e : recorder.episodes(item.block.id, true))
-      if (e.index == item.episode.index) episode = std::move(e);
+    const EpisodeRecord episode = recorder.episode(item.episode.id, true);
     const ReplayFrames frames = replay_episode(index.session.task, episode);
     const int count = static_cast<int>(frames.scenes.size());
     for (int t = 0; t < count; ++t) {

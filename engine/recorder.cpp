@@ -182,8 +182,8 @@ Eigen::VectorXd parse_vector(const std::string& text, const std::string& path, c
     throw damaged(path, column, "is not a list of numbers");
   if (static_cast<long>(j.size()) != size)
     throw damaged(path, column,
-                  ("holds " + std::to_string(j.size()) + " numbers where its task has " +
-                   std::to_string(size))
+                  ("holds " + std::to_string(j.size()) + (j.size() == 1 ? " number" : " numbers") +
+                   " where its task has " + std::to_string(size))
                       .c_str());
   const auto values = j.get<std::vector<double>>();
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<long>(values.size()));
@@ -543,10 +543,25 @@ int Recorder::episode_count() const {
 }
 
 std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) const {
+  return read_episodes("block_id = ? ORDER BY idx", block_id, with_steps);
+}
+
+EpisodeRecord Recorder::episode(int episode_id, bool with_steps) const {
+  std::vector<EpisodeRecord> found = read_episodes("id = ?", episode_id, with_steps);
+  if (found.empty())
+    throw std::invalid_argument("recording " + path_ + " has no episode " +
+                                std::to_string(episode_id));
+  return std::move(found.front());
+}
+
+std::vector<EpisodeRecord> Recorder::read_episodes(const char* where, long long key,
+                                                   bool with_steps) const {
   Statement q(db_,
-              "SELECT id, idx, seed, goal, success, true_reward, length, final_state, source_state,"
-              " started_at, ended_at FROM episodes WHERE block_id = ? ORDER BY idx");
-  q.bind(1, static_cast<long long>(block_id));
+              (std::string("SELECT id, idx, seed, goal, success, true_reward, length, final_state,"
+                           " source_state, started_at, ended_at, block_id FROM episodes WHERE ") +
+               where)
+                  .c_str());
+  q.bind(1, key);
   Statement steps(db_,
                   "SELECT t, wall_time, state, command, action, device FROM steps WHERE episode_id "
                   "= ? ORDER BY t");
@@ -554,7 +569,7 @@ std::vector<EpisodeRecord> Recorder::episodes(int block_id, bool with_steps) con
   while (q.step()) {
     EpisodeRecord e;
     e.id = static_cast<int>(q.integer(0));
-    e.block_id = block_id;
+    e.block_id = static_cast<int>(q.integer(11));
     e.index = static_cast<int>(q.integer(1));
     e.seed = static_cast<std::uint64_t>(q.integer(2));
     e.goal = parse_vector(q.text(3), path_, "episodes.goal", sizes_.goal);

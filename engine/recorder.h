@@ -128,6 +128,8 @@ class Recorder {
 
   std::vector<BlockRecord> blocks() const;
   std::vector<EpisodeRecord> episodes(int block_id, bool with_steps) const;
+  // One episode by its id; throws std::invalid_argument when there is none.
+  EpisodeRecord episode(int episode_id, bool with_steps) const;
   int episode_count() const;  // committed episodes, all blocks
   std::vector<QuestionnaireRecord> questionnaires() const;
   std::vector<EventRecord> event_records() const;                   // in the order recorded
@@ -145,6 +147,8 @@ class Recorder {
   // Ends the open transaction, if SQLite has not already (it rolls back itself on a full disk).
   void rollback() noexcept;
   void exec(const char* sql) const;
+  // The episodes `where` (an SQL condition on one bound key) picks, in its order.
+  std::vector<EpisodeRecord> read_episodes(const char* where, long long key, bool with_steps) const;
 
   sqlite3* db_ = nullptr;
   std::string path_;

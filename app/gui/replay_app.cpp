@@ -25,6 +25,7 @@ struct ReplayState {
   int current = -1;  // index into index.items
   ReplayFrames frames;
   std::vector<nlohmann::json> readings;  // per frame: the device's reading at that step
+  std::string damaged;  // why the current episode cannot be shown; empty when it can
   int frame = 0;
   bool playing = false;
   double speed = 1.0;
@@ -34,14 +35,22 @@ struct ReplayState {
 void load_episode(ReplayState& s, const Recorder& recorder, int item) {
   if (item == s.current) return;
   const ReplayItem& it = s.index.items[item];
-  for (const EpisodeRecord& e : recorder.episodes(it.block.id, true))
-    if (e.index == it.episode.index) {
-      s.frames = replay_episode(s.index.session.task, e);
-      s.readings.clear();
-      for (const StepRecord& step : e.steps) s.readings.push_back(step.device);
-      // The final state's frame shows the last step's camera frame.
-      s.readings.push_back(e.steps.empty() ? nlohmann::json() : e.steps.back().device);
-    }
+  s.frames = {};
+  s.readings.clear();
+  s.damaged.clear();
+  try {
+    const EpisodeRecord e = recorder.episode(it.episode.id, true);
+    s.frames = replay_episode(s.index.session.task, e);
+    for (const StepRecord& step : e.steps) s.readings.push_back(step.device);
+    // The final state's frame shows the last step's camera frame.
+    s.readings.push_back(e.steps.empty() ? nlohmann::json() : e.steps.back().device);
+  } catch (const std::invalid_argument& e) {
+    // A damaged episode is said in its place; the others stay there to be watched.
+    s.frames = {};
+    s.readings.clear();
+    s.damaged = e.what();
+    s.playing = false;
+  }
   s.current = item;
   s.frame = 0;
   s.carry = 0;
@@ -137,7 +146,7 @@ void advance(ReplayState& s, double dt, const Recorder& recorder) {
   if (!s.playing) return;
   s.carry += dt * s.speed;
   const double period = s.index.step_period_ms / 1000.0;
-  while (s.carry >= period) {
+  while (s.playing && s.carry >= period) {  // a damaged episode stops the playing
     s.carry -= period;
     if (s.frame + 1 < static_cast<int>(s.frames.scenes.size())) {
       ++s.frame;
@@ -161,7 +170,7 @@ int run_replay_app(const ReplayAppOptions& o) {
     throw UsageError("--speed must be one of 0.25, 0.5, 1, 2, 4, 8");
   Recorder recorder = Recorder::open(o.recording);
   load_episode(s, recorder, o.episode - 1);
-  s.frame = std::clamp(o.frame, 0, static_cast<int>(s.frames.scenes.size()) - 1);
+  s.frame = std::clamp(o.frame, 0, std::max(0, static_cast<int>(s.frames.scenes.size()) - 1));
   s.playing = o.play;
   s.speed = o.speed;
 
@@ -192,42 +201,49 @@ int run_replay_app(const ReplayAppOptions& o) {
     ImGui::Text("Participant %d, task %s, order %s, %s", session.participant, session.task.c_str(),
                 session.phase_order.c_str(), session.status.c_str());
     const int count = static_cast<int>(s.frames.scenes.size());
-    ImGui::TextUnformatted(replay_caption(item, s.frame, count).c_str());
-    if (s.frames.diverged_at >= 0)
-      ImGui::TextColored(ImColor(gui_colors::kWarn),
-                         "The re-simulation departs from the recorded states at step %d.",
-                         s.frames.diverged_at);
-    // The task, as large as fits above the controls.
-    const float controls = ImGui::GetTextLineHeightWithSpacing() * 4.5f;
-    const ImVec2 at = ImGui::GetCursorScreenPos();
-    const ImVec2 avail = ImGui::GetContentRegionAvail();
-    const ImVec2 view(avail.x, std::max(100.0f, avail.y - controls));
-    // A webcam session's camera frame to the right of the task, as wide as 40 % of the view.
-    const float camera_w = camera ? std::floor(view.x * 0.4f) : 0.0f;
-    const ImVec2 scene_max(at.x + view.x - (camera ? camera_w + 8 : 0.0f), at.y + view.y);
-    draw_scene(ImGui::GetWindowDrawList(), s.frames.scenes[s.frame], at, scene_max,
-               window.fonts().body);
-    if (camera)
-      draw_camera_frame(*camera, s.readings[s.frame], ImVec2(scene_max.x + 8, at.y), camera_w,
-                        window.fonts().body);
-    ImGui::Dummy(view);
-    draw_vector_bars("command", s.frames.commands[s.frame], IM_COL32(240, 180, 40, 255));
-    draw_vector_bars("action", s.frames.actions[s.frame], IM_COL32(90, 160, 255, 255));
-    if (ImGui::Button(s.playing ? "Pause" : "Play", ImVec2(90, 0))) s.playing = !s.playing;
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(110);
-    char speed_label[16];
-    std::snprintf(speed_label, sizeof speed_label, "%gx", s.speed);
-    if (ImGui::BeginCombo("##speed", speed_label)) {
-      for (double v : kSpeeds) {
-        std::snprintf(speed_label, sizeof speed_label, "%gx", v);
-        if (ImGui::Selectable(speed_label, v == s.speed)) s.speed = v;
+    if (count == 0) {
+      ImGui::TextColored(ImColor(gui_colors::kWarn), "Episode %d cannot be shown:", item.number);
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextUnformatted(s.damaged.c_str());
+      ImGui::PopTextWrapPos();
+    } else {
+      ImGui::TextUnformatted(replay_caption(item, s.frame, count).c_str());
+      if (s.frames.diverged_at >= 0)
+        ImGui::TextColored(ImColor(gui_colors::kWarn),
+                           "The re-simulation departs from the recorded states at step %d.",
+                           s.frames.diverged_at);
+      // The task, as large as fits above the controls.
+      const float controls = ImGui::GetTextLineHeightWithSpacing() * 4.5f;
+      const ImVec2 at = ImGui::GetCursorScreenPos();
+      const ImVec2 avail = ImGui::GetContentRegionAvail();
+      const ImVec2 view(avail.x, std::max(100.0f, avail.y - controls));
+      // A webcam session's camera frame to the right of the task, as wide as 40 % of the view.
+      const float camera_w = camera ? std::floor(view.x * 0.4f) : 0.0f;
+      const ImVec2 scene_max(at.x + view.x - (camera ? camera_w + 8 : 0.0f), at.y + view.y);
+      draw_scene(ImGui::GetWindowDrawList(), s.frames.scenes[s.frame], at, scene_max,
+                 window.fonts().body);
+      if (camera)
+        draw_camera_frame(*camera, s.readings[s.frame], ImVec2(scene_max.x + 8, at.y), camera_w,
+                          window.fonts().body);
+      ImGui::Dummy(view);
+      draw_vector_bars("command", s.frames.commands[s.frame], IM_COL32(240, 180, 40, 255));
+      draw_vector_bars("action", s.frames.actions[s.frame], IM_COL32(90, 160, 255, 255));
+      if (ImGui::Button(s.playing ? "Pause" : "Play", ImVec2(90, 0))) s.playing = !s.playing;
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(110);
+      char speed_label[16];
+      std::snprintf(speed_label, sizeof speed_label, "%gx", s.speed);
+      if (ImGui::BeginCombo("##speed", speed_label)) {
+        for (double v : kSpeeds) {
+          std::snprintf(speed_label, sizeof speed_label, "%gx", v);
+          if (ImGui::Selectable(speed_label, v == s.speed)) s.speed = v;
+        }
+        ImGui::EndCombo();
       }
-      ImGui::EndCombo();
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(-1);
+      if (ImGui::SliderInt("##timeline", &s.frame, 0, count - 1, "step %d")) s.carry = 0;
     }
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(-1);
-    if (ImGui::SliderInt("##timeline", &s.frame, 0, count - 1, "step %d")) s.carry = 0;
     ImGui::EndGroup();
     ImGui::End();
     if (!o.screenshot.empty() && window.frame_count() + 1 >= o.after_frames) {

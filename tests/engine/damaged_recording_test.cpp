@@ -1,10 +1,8 @@
 // Recordings damaged on disk or by hand (a value edited in a SQLite browser, pages overwritten):
 // everything that reads a recording either reads it or refuses it in one line; nothing crashes.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <filesystem>
-#include <fstream>
 #include <random>
 
 #include "engine/offline_eval.h"
@@ -13,6 +11,7 @@
 #include "engine/session_summary.h"
 #include "engine/study_session.h"
 #include "support/mutations.h"
+#include "support/recording_damage.h"
 #include "support/recording_text.h"
 #include "support/run_mimi.h"
 
@@ -46,71 +45,6 @@ std::string record(const std::filesystem::path& path, int episodes) {
   return path.string();
 }
 
-// Runs sql on the file; the rows it changed (0 when SQLite refused the edit: a NOT NULL, say).
-int exec(const std::string& path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  if (sqlite3_open(path.c_str(), &db) != SQLITE_OK) return 0;
-  const bool ok = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK;
-  const int changed = ok ? sqlite3_changes(db) : 0;
-  sqlite3_close(db);
-  return changed;
-}
-
-// The first column of each row sql gives, as text.
-std::vector<std::string> query(const std::string& path, const std::string& sql, int column = 0) {
-  sqlite3* db = nullptr;
-  sqlite3_open(path.c_str(), &db);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
-  std::vector<std::string> out;
-  while (st && sqlite3_step(st) == SQLITE_ROW) {
-    const unsigned char* text = sqlite3_column_text(st, column);
-    out.emplace_back(text ? reinterpret_cast<const char*>(text) : "");
-  }
-  sqlite3_finalize(st);
-  sqlite3_close(db);
-  return out;
-}
-
-// One value of one row changed to something a person or a bug could leave there.
-std::string value_edit(const std::string& path, std::mt19937_64& rng) {
-  static const std::vector<std::string> tables = {"session", "blocks",        "episodes",
-                                                  "steps",   "questionnaire", "events"};
-  static const std::vector<std::string> values = {"NULL",
-                                                  "-1",
-                                                  "0",
-                                                  "1e308",
-                                                  "-1e308",
-                                                  "9223372036854775807",
-                                                  "'x'",
-                                                  "''",
-                                                  "'[]'",
-                                                  "'{}'",
-                                                  "'[1,2,3]'",
-                                                  "'null'",
-                                                  "X'00FF'",
-                                                  "'[1e999]'",
-                                                  "'{\"a\": [1]}'",
-                                                  "'[[0.5],[0.5]]'",
-                                                  "'running'",
-                                                  "'finished'",
-                                                  "'B'",
-                                                  "'practice'",
-                                                  "2",
-                                                  "100000"};
-  const auto pick = [&rng](std::size_t n) {
-    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
-  };
-  const std::string table = tables[pick(tables.size())];
-  const std::vector<std::string> cols = query(path, "PRAGMA table_info(" + table + ")", 1);
-  const std::string key = table == "steps" ? "(episode_id, t)" : "rowid";
-  const int rows = std::stoi(query(path, "SELECT count(*) FROM " + table).at(0));
-  if (cols.empty() || rows == 0) return "";
-  return "UPDATE " + table + " SET " + cols[pick(cols.size())] + " = " +
-         values[pick(values.size())] + " WHERE " + key + " = (SELECT " + key + " FROM " + table +
-         " LIMIT 1 OFFSET " + std::to_string(pick(rows)) + ")";
-}
-
 // Everything the app and the CLI read: the tables, the summary, the export, and a resume.
 void read_everything(const std::string& path) {
   const Recorder r = Recorder::open(path);
@@ -140,18 +74,9 @@ TEST(DamagedRecording, EveryReaderReadsItOrRefusesItInOneLine) {
     for (const char* leftover : {"", "-wal", "-shm", ".lock"})
       std::filesystem::remove(copy + leftover);
     std::filesystem::copy_file(i % 2 ? killed : finished, copy);
-    std::string damage;
-    if (i % 4 < 3) {
-      damage = value_edit(copy, rng);
-      edits += exec(copy, damage);
-    } else {  // bytes overwritten somewhere past the file's header
-      const auto size = std::filesystem::file_size(copy);
-      const auto at = std::uniform_int_distribution<std::uintmax_t>(100, size - 64)(rng);
-      std::fstream file(copy, std::ios::in | std::ios::out | std::ios::binary);
-      file.seekp(static_cast<std::streamoff>(at));
-      for (int k = 0; k < 48; ++k) file.put(static_cast<char>(rng()));
-      damage = std::to_string(48) + " bytes at " + std::to_string(at);
-    }
+    int changed = 0;
+    const std::string damage = testing::damage_recording(copy, i % 4 < 3, rng, changed);
+    edits += changed;
     const bool ok = testing::taken_or_refused_in_one_line(
         damage, [&](const std::string&) { read_everything(copy); });
     (ok ? taken : refused) += 1;

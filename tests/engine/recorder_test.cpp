@@ -95,6 +95,10 @@ TEST(Recorder, RoundTripsEverything) {
   ASSERT_EQ(episodes[0].steps.size(), 2u);
   EXPECT_EQ(episodes[0].steps[1].state[1], 0.5 + 0.02);
   EXPECT_TRUE(r.episodes(blocks[0].id, false)[0].steps.empty());
+  const EpisodeRecord one = r.episode(episodes[0].id, true);  // by its id alone
+  EXPECT_EQ(one.block_id, blocks[0].id);
+  EXPECT_EQ(one.steps.size(), 2u);
+  EXPECT_THROW(r.episode(episodes[0].id + 1, false), std::invalid_argument);
   ASSERT_EQ(r.questionnaires().size(), 1u);
   EXPECT_EQ(r.questionnaires()[0].likert, (std::vector<int>{7, 6, 5, 4}));
   EXPECT_EQ(r.questionnaires()[0].text, "straight lines");

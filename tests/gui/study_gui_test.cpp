@@ -22,6 +22,7 @@
 #include "engine/session_notes.h"
 #include "support/csv_table.h"
 #include "support/loopback_udp.h"
+#include "support/recording_damage.h"
 #include "support/run_mimi.h"
 #include "support/small_disk.h"
 #include "support/virtual_display.h"
@@ -966,6 +967,22 @@ TEST(StudyGui, ReplayViewerDrawsTheTaskWithCommandAndAction) {
   EXPECT_GT(count_color(replay, 40, 200, 90), 1000);      // the target
   EXPECT_GT(count_color(replay, 240, 180, 40), 300);      // the command arrow and bars
   EXPECT_GT(count_color(replay, 90, 160, 255, 15), 300);  // the action arrow and bars
+
+  // A damaged step (edited by hand, say) keeps its episode from being shown, and says so there;
+  // the block's other episodes still play.
+  const std::string damaged = (dir / "damaged.sqlite").string();
+  std::filesystem::copy_file(dir / "s.sqlite", damaged);
+  ASSERT_EQ(testing::exec_sql(damaged,
+                              "UPDATE steps SET state = '[0.5]' WHERE episode_id = 4 AND "
+                              "t = 2"),
+            1);
+  const cv::Mat broken = screenshot(display, "replay " + damaged + " --episode 4 --after-frames 3",
+                                    dir / "broken.png");
+  EXPECT_EQ(count_color(broken, 40, 200, 90), 0);     // no task drawn
+  EXPECT_GT(count_color(broken, 240, 180, 40), 100);  // the amber line that says why
+  const cv::Mat next =
+      screenshot(display, "replay " + damaged + " --episode 5 --after-frames 3", dir / "next.png");
+  EXPECT_GT(count_color(next, 40, 200, 90), 1000);
 }
 
 TEST(StudyGui, RealPointerSteersTheCursorThroughTheRotation) {
