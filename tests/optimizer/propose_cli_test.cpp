@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "optimizer/bayes_optimizer.h"
+#include "support/mutations.h"
 #include "support/run_mimi.h"
 
 namespace mimi {
@@ -150,6 +151,32 @@ TEST_F(ProposeCli, BadInputIsOneLineAndExitStatusTwo) {
   expect_usage_error(standard_args() + " --acq ucb", "--acq");
   expect_usage_error(standard_args() + " --n-initial -1", "--n-initial");
   expect_usage_error("--history " + path("history.csv"), "--space");
+}
+
+// Histories a lab kept by hand or in a spreadsheet, damaged: a proposal inside the space, or one
+// line on stderr and status 2.
+TEST_F(ProposeCli, DamagedHistoriesGiveAProposalOrOneLine) {
+  const std::string good =
+      "theta,w,reward\n1.0,0.5,0.3\n2.5,-0.25,0.1\n4.0,0.75,-0.2\n0.5,0.0,0.4\n5.5,-0.9,0.05\n";
+  int proposed = 0;
+  for (const std::string& text : testing::damaged_copies(good, 24, 71)) {
+    write("damaged.csv", text);
+    const testing::CommandResult r = run(standard_args("damaged.csv") + " --n-initial 2 --json");
+    if (r.status == 0) {
+      ++proposed;
+      const nlohmann::json j = nlohmann::json::parse(r.out);
+      const double theta = j.at("params").at(0), w = j.at("params").at(1);
+      EXPECT_TRUE(theta >= 0 && theta < 2 * M_PI && w >= -1 && w <= 1) << text << r.out;
+      continue;
+    }
+    EXPECT_EQ(r.status, 2) << text << r.err;
+    EXPECT_TRUE(r.out.empty()) << text;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << text << r.err;
+    const bool plain = std::none_of(r.err.begin(), r.err.end() - 1,
+                                    [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+    EXPECT_TRUE(plain) << "a control byte on stderr: " << r.err;
+  }
+  EXPECT_GT(proposed, 0);  // a digit changed is still a history
 }
 
 TEST_F(ProposeCli, PeriodicHistoryValuesAreWrapped) {
