@@ -33,6 +33,14 @@ list(REMOVE_ITEM gui_sources ${CMAKE_CURRENT_SOURCE_DIR}/gui/session_link.cpp)
 add_library(mimi_gui STATIC ${gui_sources})
 target_link_libraries(mimi_gui PUBLIC mimi_app_core session_link vision imgui_backends Threads::Threads)
 target_link_libraries(mimi_gui PRIVATE PkgConfig::FRIBIDI)
+# Which monitors are lit now (SDL 2.26 does not hear of one unplugged under X11).
+find_package(X11 REQUIRED)
+if(NOT X11_Xrandr_FOUND)
+  message(FATAL_ERROR "libXrandr is needed (Debian package libxrandr-dev)")
+endif()
+target_link_libraries(mimi_gui PRIVATE X11::X11 X11::Xrandr)
+# Xlib's macros (None, Status, Bool) must not reach the files batched with it.
+set_source_files_properties(gui/display_watch.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_compile_definitions(mimi_gui PRIVATE MIMI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp

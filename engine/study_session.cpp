@@ -279,9 +279,11 @@ bool StudySession::finish_phase(const std::string& phase) {
 void StudySession::set_paused(bool paused, PausedBy by) {
   if (paused_.exchange(paused) == paused) return;
   if (paused) paused_by_ = by;
-  post_event(paused ? "pause" : "resume", by == PausedBy::kCamera        ? "by the camera"
-                                          : by == PausedBy::kWindowClose ? "by closing the window"
-                                                                         : "by the experimenter");
+  const char* const who = by == PausedBy::kCamera        ? "by the camera"
+                          : by == PausedBy::kWindowClose ? "by closing the window"
+                          : by == PausedBy::kDisplay     ? "by losing the participant's display"
+                                                         : "by the experimenter";
+  post_event(paused ? "pause" : "resume", who);
 }
 
 void StudySession::post_event(const std::string& kind, const std::string& detail) {

@@ -260,7 +260,11 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   draw_note_field(d, notes, view, paused);
   // What comes and goes sits under the note line, so that the controls and the note line stay
   // where the experimenter's hand expects them.
-  if (held) ImGui::TextColored(ImColor(gui_colors::kWarn), "%s", d.resume_blocked.c_str());
+  if (held) {
+    ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
+    ImGui::TextWrapped("%s", d.resume_blocked.c_str());
+    ImGui::PopStyleColor();
+  }
   // For a participant who cannot reach the screen's Start (a BCI or eye-tracker user, say).
   const bool may_go_on = view.waiting_for == "instructions" ||
                          (view.waiting_for == "rest" && view.rest_seconds_left <= 0);

@@ -15,6 +15,7 @@
 
 #include "app/cli_util.h"
 #include "app/gui/dashboard.h"
+#include "app/gui/display_watch.h"
 #include "app/gui/gui_window.h"
 #include "app/gui/participant_screens.h"
 #include "app/gui/session_link.h"
@@ -57,6 +58,8 @@ struct RunningSession {
   std::unique_ptr<UdpCommandStream> udp;      // with the udp device; feeds `feed` from its thread
   std::unique_ptr<UdpStateStream> state_out;  // with --udp-state-to; sends from the runner
   bool stream_lost = false;                   // udp: silent during an episode (watch_stream)
+  bool display_lost = false;  // the participant's window is on no lit monitor (watch_display)
+  double display_checked_at = -1;
   bool stream_ignored_reported = false, stream_foreign_reported = false,
        stream_interleaving_reported = false;
   std::unique_ptr<SessionLink> link;
@@ -297,6 +300,32 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
 // Follows the udp stream each frame: records the first datagram it could not read, the first sign
 // of two programs streaming at once, and when it falls silent during an episode (no command for
 // over a second, or none yet) and comes back; and says so on the dashboard.
+// Pauses the session when the participant's window is left on no lit monitor (a cable pulled, a
+// monitor switched off: the participant no longer sees the task) and records when it is lost and
+// found again. The experimenter resumes once the participant sees the task again. Asked twice a
+// second.
+void watch_display(RunningSession& r, const LiveView& view, SDL_Window* window, double now) {
+  if (view.ended || now < r.display_checked_at + 0.5) return;
+  r.display_checked_at = now;
+  const std::optional<std::vector<SDL_Rect>> monitors = lit_monitors(window);
+  if (!monitors) return;
+  const SDL_Rect rect = window_rect(window);
+  const bool shown = shown_on_a_monitor(rect, *monitors);
+  if (shown != r.display_lost) return;
+  r.display_lost = !shown;
+  const std::string detail =
+      nlohmann::json({{"window", {rect.x, rect.y, rect.w, rect.h}}, {"monitors", monitors->size()}})
+          .dump();
+  if (r.display_lost) {
+    spdlog::warn("the participant's window is on no lit monitor: the session is paused");
+    r.session->post_event("display_lost", detail);
+    if (!r.session->paused()) r.session->set_paused(true, PausedBy::kDisplay);
+  } else {
+    spdlog::info("the participant's window is on a lit monitor again");
+    r.session->post_event("display_found", detail);
+  }
+}
+
 void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
   const UdpStreamStatus s = r.udp->status();
   if (s.ignored > 0 && !r.stream_ignored_reported) {
@@ -507,9 +536,13 @@ int run_study_app(const StudyAppOptions& o) {
     else if (webcam && dash.visible)
       draw_camera_panel(*webcam, *running->session);
     dash.text_scale = running->text_scale;
-    dash.resume_blocked = webcam && webcam->camera_failed()
-                              ? "The camera has failed: restart it (Camera) to resume."
-                              : "";
+    dash.resume_blocked =
+        running->display_lost
+            ? "The participant's screen is on no monitor (unplugged or switched off?): bring it "
+              "back to resume."
+        : webcam && webcam->camera_failed()
+            ? "The camera has failed: restart it (Camera) to resume."
+            : "";
     switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
                            running->session->paused(), seconds(), *running->notes,
                            camera_section)) {
@@ -620,6 +653,7 @@ int run_study_app(const StudyAppOptions& o) {
           dash.output_status += fmt::format(", {} refused by the network", out->failed());
         dash.output_warning = out->failed() > 0;
       }
+      watch_display(*running, view, window.sdl(), seconds());
       WebcamInput* webcam = running->webcam.get();
       if (webcam) {
         webcam->poll(*running->session);  // a failed camera pauses the session

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "app/gui/display_watch.h"
 #include "support/virtual_display.h"
 
 namespace mimi {
@@ -68,6 +69,17 @@ TEST(GuiWindow, MirroredArrowKeysReachImGuiSwappedAndAreReleasedAsPressed) {
   EXPECT_FALSE(io.KeysDown[SDL_SCANCODE_RIGHT]);
   window.process_event(key(SDL_KEYDOWN, SDL_SCANCODE_RIGHT));  // and the next press as it is
   EXPECT_TRUE(io.KeysDown[SDL_SCANCODE_RIGHT]);
+}
+
+// A window shows while its centre is on a lit monitor: two side by side, then the right one dark.
+TEST(DisplayWatch, AWindowShowsWhileItsCentreIsOnALitMonitor) {
+  const std::vector<SDL_Rect> both = {{0, 0, 1024, 768}, {1024, 0, 1024, 768}};
+  const std::vector<SDL_Rect> left = {{0, 0, 1024, 768}};
+  const SDL_Rect on_right{1024, 0, 1024, 768}, straddling{600, 100, 800, 600};
+  EXPECT_TRUE(shown_on_a_monitor(on_right, both));
+  EXPECT_FALSE(shown_on_a_monitor(on_right, left));
+  EXPECT_TRUE(shown_on_a_monitor(straddling, left));  // its centre (1000, 400) is still lit
+  EXPECT_FALSE(shown_on_a_monitor(on_right, {}));
 }
 
 }  // namespace

@@ -1105,6 +1105,53 @@ TEST(StudyGui, TheParticipantsWindowOpensOnTheDisplayAskedForAndTheDashboardOnTh
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
+// A lab's participant monitor unplugged (or switched off) mid-session: the participant no longer
+// sees the task, so the session pauses, says why on the dashboard, and holds Resume until the
+// monitor is back; both moments are recorded.
+TEST(StudyGui, ASessionPausesWhenTheParticipantsMonitorGoesDark) {
+  const auto dir = scratch_dir("gui_monitor_unplugged");
+  const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto data = dir / "data";
+  BackgroundStudy app(display, dir,
+                      "--drive sim --participant 1 --dashboard-window --fullscreen --display 1 "
+                      "--data-dir " +
+                          data.string());
+  ASSERT_TRUE(app.wait_for_dashboard_window()) << app.output();
+  const std::string recording = wait_for_recording(
+      data, [](const Recorder& r) { return r.episode_count() >= 1; }, 300);
+  ASSERT_FALSE(recording.empty()) << app.output();
+  const auto log_says = [&](const std::string& line) {
+    for (int i = 0; i < 100; ++i) {
+      if (app.output().find(line) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  };
+  const std::string xrandr = display.env() + "xrandr >/dev/null 2>&1 ";
+  ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --off").c_str()), 0);
+  EXPECT_TRUE(log_says("the participant's window is on no lit monitor")) << app.output();
+  const int episodes_then = Recorder::open(recording).episode_count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_LE(Recorder::open(recording).episode_count(), episodes_then + 1)  // the one under way
+      << "episodes went on with no one seeing them";
+  ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --mode 1024x768 --right-of DUMMY0").c_str()), 0);
+  EXPECT_TRUE(log_says("the participant's window is on a lit monitor again")) << app.output();
+  EXPECT_TRUE(app.close());
+
+  std::vector<std::string> kinds;
+  std::string pause_detail;
+  for (const auto& [kind, detail] : Recorder::open(recording).events()) {
+    kinds.push_back(kind);
+    if (kind == "pause") pause_detail = detail;
+  }
+  const auto lost = std::find(kinds.begin(), kinds.end(), "display_lost");
+  ASSERT_NE(lost, kinds.end());
+  EXPECT_NE(std::find(lost, kinds.end(), "display_found"), kinds.end());
+  EXPECT_EQ(pause_detail, "by losing the participant's display");
+}
+
 // The setup screen's "Participant's display", chosen with the pointer, moves the participant's
 // window there and the dashboard's window to the other display.
 // A participant ID already recorded on the task is not used again by mistake: Start waits until

@@ -1,0 +1,24 @@
+// Whether the participant's window still shows on a monitor. SDL 2.26 does not hear of a monitor
+// unplugged (or switched off) under X11: it keeps the displays it found at start, and the window
+// stays where it was, on no monitor. So this asks the X server's RandR which monitors are lit now.
+// Under another video driver (Wayland, say) it cannot tell, and reports the window as shown.
+#pragma once
+
+#include <SDL2/SDL.h>
+
+#include <optional>
+#include <vector>
+
+namespace mimi {
+
+// The lit monitors of the window's X display (desktop pixels), or nullopt when they cannot be
+// asked for (not X11, no RandR).
+std::optional<std::vector<SDL_Rect>> lit_monitors(SDL_Window* window);
+
+// True unless the centre of the window's rectangle lies on none of the monitors.
+bool shown_on_a_monitor(const SDL_Rect& window, const std::vector<SDL_Rect>& monitors);
+
+// The window's rectangle on the desktop.
+SDL_Rect window_rect(SDL_Window* window);
+
+}  // namespace mimi
