@@ -46,8 +46,6 @@ void load_episode(ReplayState& s, const Recorder& recorder, int item) {
     s.readings.push_back(e.steps.empty() ? nlohmann::json() : e.steps.back().device);
   } catch (const std::invalid_argument& e) {
     // A damaged episode is said in its place; the others stay there to be watched.
-    s.frames = {};
-    s.readings.clear();
     s.damaged = e.what();
     s.playing = false;
   }

@@ -23,28 +23,31 @@ inline constexpr std::array<std::string_view, 24> kDamageTokens = {
     "0",  "1e309", "-1e309",   "NaN", "null",    "true",  "\"\"", "99999999999999999999",
     "-0", "1.5",   "\xff\xfe", "\n",  "\\u0000", "\"x\"", "[]",   "{}"};
 
+// A uniform index below n (0 when n is 0).
+inline std::size_t random_index(std::mt19937_64& rng, std::size_t n) {
+  return n == 0 ? 0 : std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+}
+
 inline std::string damaged(std::string text, std::mt19937_64& rng) {
-  const auto pick = [&rng](std::size_t n) {
-    return n == 0 ? 0 : std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
-  };
-  const int edits = 1 + static_cast<int>(pick(3));
+  const int edits = 1 + static_cast<int>(random_index(rng, 3));
   for (int k = 0; k < edits; ++k) {
-    const std::size_t at = pick(text.size() + 1);
-    switch (pick(6)) {
+    const std::size_t at = random_index(rng, text.size() + 1);
+    switch (random_index(rng, 6)) {
       case 0:  // one byte changed
-        if (at < text.size()) text[at] = static_cast<char>(pick(256));
+        if (at < text.size()) text[at] = static_cast<char>(random_index(rng, 256));
         break;
       case 1:  // a span deleted
-        text.erase(at, 1 + pick(12));
+        text.erase(at, 1 + random_index(rng, 12));
         break;
       case 2:  // a token put in
-        text.insert(at, kDamageTokens[pick(kDamageTokens.size())]);
+        text.insert(at, kDamageTokens[random_index(rng, kDamageTokens.size())]);
         break;
       case 3:  // a token put in place of a span
-        text.replace(at, 1 + pick(6), kDamageTokens[pick(kDamageTokens.size())]);
+        text.replace(at, 1 + random_index(rng, 6),
+                     kDamageTokens[random_index(rng, kDamageTokens.size())]);
         break;
       case 4:  // a span repeated
-        text.insert(at, text.substr(at, 1 + pick(40)));
+        text.insert(at, text.substr(at, 1 + random_index(rng, 40)));
         break;
       default:  // cut short
         text.resize(at);
@@ -66,9 +69,6 @@ inline std::vector<std::string> damaged_copies(const std::string& text, int coun
 // A well-formed JSON document with one value made wrong: replaced by a value of another kind or
 // size, removed, or joined by an unknown key. This reaches the checks behind the JSON parser.
 inline nlohmann::json damaged_value(nlohmann::json doc, std::mt19937_64& rng) {
-  const auto pick = [&rng](std::size_t n) {
-    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
-  };
   const std::array<nlohmann::json, 16> values = {-1,
                                                  0,
                                                  1,
@@ -95,9 +95,9 @@ inline nlohmann::json damaged_value(nlohmann::json doc, std::mt19937_64& rng) {
       for (std::size_t i = 0; i < j.size(); ++i) self(self, j[i], at / i);
   };
   collect(collect, doc, nlohmann::json::json_pointer());
-  const nlohmann::json::json_pointer at = places[pick(places.size())];
+  const nlohmann::json::json_pointer at = places[random_index(rng, places.size())];
   nlohmann::json& target = doc[at];
-  switch (pick(4)) {
+  switch (random_index(rng, 4)) {
     case 0:  // removed (the root is emptied)
       if (at.empty()) {
         target = nlohmann::json::object();
@@ -113,10 +113,10 @@ inline nlohmann::json damaged_value(nlohmann::json doc, std::mt19937_64& rng) {
       if (target.is_object())
         target["no_such_key"] = 1;
       else
-        target = values[pick(values.size())];
+        target = values[random_index(rng, values.size())];
       break;
     default:  // replaced
-      target = values[pick(values.size())];
+      target = values[random_index(rng, values.size())];
       break;
   }
   return doc;

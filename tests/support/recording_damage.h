@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "support/mutations.h"
+
 namespace mimi::testing {
 
 // Runs sql on the file; the rows it changed (0 when SQLite refused the edit: a NOT NULL, say).
@@ -66,17 +68,15 @@ inline std::string value_edit(const std::string& path, std::mt19937_64& rng) {
                                                   "'practice'",
                                                   "2",
                                                   "100000"};
-  const auto pick = [&rng](std::size_t n) {
-    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
-  };
-  const std::string table = tables[pick(tables.size())];
+  const std::string table = tables[random_index(rng, tables.size())];
   const std::vector<std::string> cols = query_column(path, "PRAGMA table_info(" + table + ")", 1);
   const std::string key = table == "steps" ? "(episode_id, t)" : "rowid";
   const int rows = std::stoi(query_column(path, "SELECT count(*) FROM " + table).at(0));
   if (cols.empty() || rows == 0) return "";
-  return "UPDATE " + table + " SET " + cols[pick(cols.size())] + " = " +
-         values[pick(values.size())] + " WHERE " + key + " = (SELECT " + key + " FROM " + table +
-         " LIMIT 1 OFFSET " + std::to_string(pick(rows)) + ")";
+  return "UPDATE " + table + " SET " + cols[random_index(rng, cols.size())] + " = " +
+         values[random_index(rng, values.size())] + " WHERE " + key + " = (SELECT " + key +
+         " FROM " + table + " LIMIT 1 OFFSET " +
+         std::to_string(random_index(rng, static_cast<std::size_t>(rows))) + ")";
 }
 
 // Damages the recording at path: a value edit when edit_value, else 48 random bytes past the
