@@ -283,6 +283,7 @@ void StudySession::set_paused(bool paused, PausedBy by) {
                           : by == PausedBy::kWindowClose ? "by closing the window"
                           : by == PausedBy::kDisplay     ? "by losing the participant's display"
                                                          : "by the experimenter";
+  spdlog::info("session {} {}", paused ? "paused" : "resumed", who);
   post_event(paused ? "pause" : "resume", who);
 }
 

@@ -1279,9 +1279,18 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
 
   // Pause, the first control of the dashboard, clicked in its own window (the session waits at
   // phase A's instructions; the event is recorded when the session next writes, here its abort).
-  ASSERT_EQ(app.xdotool("search --name '" + dash_name + "' mousemove --window %1 70 30 click 1"),
-            0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Clicked again only if the app has not said within 3 s that it paused (a click on a loaded
+  // machine, under the sanitizers, was once lost), as a second click that lands resumes.
+  bool paused = false;
+  for (int i = 0; i < 3 && !paused; ++i) {
+    ASSERT_EQ(app.xdotool("search --name '" + dash_name + "' mousemove --window %1 70 30 click 1"),
+              0);
+    for (int j = 0; j < 30 && !paused; ++j) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      paused = app.output().find("session paused by the experimenter") != std::string::npos;
+    }
+  }
+  ASSERT_TRUE(paused) << app.output();
   // F3 moves the dashboard back over the participant's screen, and out again.
   const std::string find_dash = "search --sync --name '" + dash_name + "'";
   ASSERT_EQ(app.xdotool("key F3"), 0);
