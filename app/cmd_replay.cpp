@@ -1,5 +1,8 @@
 // mimi replay: a recorded session in the replay viewer, or rendered to a video without a display.
+#include <spdlog/spdlog.h>
+
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "app/cli_util.h"
@@ -37,11 +40,17 @@ int run_replay(const ReplayCliOptions& o) {
     numbers = parse_episode_list(o.episodes, count);
   const VideoReport r =
       export_replay_video(o.app.recording, index, numbers, o.video, o.video_width, o.video_height);
+  nlohmann::json damaged = nlohmann::json::array();
+  for (const DamagedEpisode& d : r.damaged) {
+    spdlog::warn("episode {} cannot be shown: {}", d.number, d.why);
+    damaged.push_back({{"episode", d.number}, {"why", d.why}});
+  }
   print_report({{"video", o.video},
                 {"episodes", r.episodes},
                 {"frames", r.frames},
                 {"camera_frames", r.camera_frames},
-                {"fps", r.fps}},
+                {"fps", r.fps},
+                {"damaged_episodes", damaged}},
                o.json);
   return 0;
 }

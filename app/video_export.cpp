@@ -54,6 +54,39 @@ bool draw_camera_frame(CameraFrames& camera, const nlohmann::json& reading, cv::
               0.45, {200, 200, 205}, 1, cv::LINE_AA);
   return true;
 }
+
+// A second of frames in a damaged episode's place, saying why it cannot be shown (a bad row's
+// reason is one line; it is broken at spaces into lines that fit the width).
+void write_damaged_card(cv::VideoWriter& writer, VideoReport& report, const ReplayItem& item,
+                        const std::string& why, cv::Size size) {
+  cv::Mat frame(size, CV_8UC3, cv::Scalar(24, 20, 20));
+  const int per_line = std::max(20, (size.width - 20) / 9);
+  cv::putText(frame, "episode " + std::to_string(item.number) + " cannot be shown:", {10, 40},
+              cv::FONT_HERSHEY_SIMPLEX, 0.6, {40, 180, 240}, 1, cv::LINE_AA);
+  std::size_t at = 0;
+  for (int line = 0; at < why.size() && line < 8; ++line) {
+    std::size_t n = std::min<std::size_t>(per_line, why.size() - at);
+    const std::size_t space = why.rfind(' ', at + n);
+    if (at + n < why.size() && space != std::string::npos && space > at) n = space - at + 1;
+    cv::putText(frame, why.substr(at, n), {10, 70 + 24 * line}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                {235, 235, 235}, 1, cv::LINE_AA);
+    at += n;
+  }
+  const int frames = std::max(1, static_cast<int>(report.fps + 0.5));
+  for (int i = 0; i < frames; ++i) writer.write(frame);
+  report.frames += frames;
+  report.damaged.push_back({item.number, why});
+}
+
+// Removes the partial file unless the export got to renaming it.
+struct PartialFile {
+  std::string path;
+  bool kept = false;
+  ~PartialFile() {
+    std::error_code ec;
+    if (!kept) std::filesystem::remove(path, ec);
+  }
+};
 }  // namespace
 
 VideoReport export_replay_video(const std::string& recording, const ReplayIndex& index,
@@ -62,14 +95,15 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
   const std::filesystem::path target(out);
   if (target.extension() != ".mp4")
     throw UsageError("--export-video " + out + ": the file must end in .mp4");
-  const std::string partial =
-      (target.parent_path() / (target.stem().string() + ".partial.mp4")).string();
+  PartialFile partial{(target.parent_path() / (target.stem().string() + ".partial.mp4")).string()};
   VideoReport report;
   report.fps = 1000.0 / index.step_period_ms;
   const int header = 56;
   require_folder_of("--export-video", out);
+  if (std::filesystem::is_directory(target))
+    throw UsageError("--export-video " + out + ": a folder has that name");
   // FFmpeg's MPEG-4 writer, asked for by name: OpenCV would otherwise try GStreamer first.
-  cv::VideoWriter writer(partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
+  cv::VideoWriter writer(partial.path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
                          report.fps, cv::Size(width, height + header));
   if (!writer.isOpened())
     throw UsageError("--export-video " + out + ": cannot write a video there");
@@ -81,8 +115,16 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
   const int camera_w = camera ? width * 2 / 5 : 0, scene_w = width - camera_w;
   for (int n : numbers) {
     const ReplayItem& item = index.items[n - 1];
-    const EpisodeRecord episode = recorder.episode(item.episode.id, true);
-    const ReplayFrames frames = replay_episode(index.session.task, episode);
+    EpisodeRecord episode;
+    ReplayFrames frames;
+    try {
+      episode = recorder.episode(item.episode.id, true);
+      frames = replay_episode(index.session.task, episode);
+    } catch (const std::invalid_argument& e) {
+      // A damaged episode is said in its place; the others are still exported.
+      write_damaged_card(writer, report, item, e.what(), {width, height + header});
+      continue;
+    }
     const int count = static_cast<int>(frames.scenes.size());
     for (int t = 0; t < count; ++t) {
       cv::Mat frame(height + header, width, CV_8UC3, cv::Scalar(24, 20, 20));
@@ -106,7 +148,8 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
     ++report.episodes;
   }
   writer.release();
-  std::filesystem::rename(partial, target);
+  std::filesystem::rename(partial.path, target);
+  partial.kept = true;
   return report;
 }
 

@@ -10,14 +10,21 @@
 
 namespace mimi {
 
+struct DamagedEpisode {
+  int number = 0;  // 1-based, recording order
+  std::string why;
+};
+
 struct VideoReport {
-  int episodes = 0, frames = 0;
-  int camera_frames = 0;  // frames that show a webcam session's kept camera frame
+  int episodes = 0, frames = 0;  // episodes shown, and every frame written
+  int camera_frames = 0;         // frames that show a webcam session's kept camera frame
   double fps = 0;
+  std::vector<DamagedEpisode> damaged;  // each shown as a second that says why, in its place
 };
 
 // Writes the episodes numbered in `numbers` to out (an .mp4), beside it first and renamed once
-// complete. Throws UsageError when the file cannot be written.
+// complete; a damaged episode is a second saying why, in its place. Throws UsageError when the
+// file cannot be written, and then leaves none.
 VideoReport export_replay_video(const std::string& recording, const ReplayIndex& index,
                                 const std::vector<int>& numbers, const std::string& out, int width,
                                 int height);

@@ -6,6 +6,7 @@
 
 #include "app/cli_util.h"
 #include "app/episode_replay.h"
+#include "support/recording_damage.h"
 #include "support/run_mimi.h"
 
 namespace mimi {
@@ -86,12 +87,43 @@ TEST(ReplayCli, ExportsTheChosenEpisodesAsAVideo) {
   EXPECT_FALSE(std::filesystem::exists(dir / "v.partial.mp4"));
 }
 
+TEST(ReplayCli, ADamagedEpisodeIsASecondSayingWhyAndTheOthersAreExported) {
+  const auto dir = scratch_dir("replay_video_damaged");
+  const std::string recording = short_recording(dir);
+  ASSERT_EQ(testing::exec_sql(recording,
+                              "UPDATE steps SET state = '[0.5]' WHERE episode_id = 3 "
+                              "AND t = 2"),
+            1);
+  const std::string video = (dir / "v.mp4").string();
+  const auto r =
+      run_mimi("replay " + recording + " --export-video " + video + " --episodes 2-4 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["episodes"], 2);
+  ASSERT_EQ(report["damaged_episodes"].size(), 1u);
+  EXPECT_EQ(report["damaged_episodes"][0]["episode"], 3);
+  EXPECT_NE(report["damaged_episodes"][0]["why"].get<std::string>().find("steps.state"),
+            std::string::npos);
+  EXPECT_NE(r.err.find("episode 3 cannot be shown"), std::string::npos) << r.err;
+  const ReplayIndex index = load_replay_index(recording);
+  const int second = static_cast<int>(report["fps"].get<double>() + 0.5);
+  const int expected =
+      index.items[1].episode.length + 1 + second + index.items[3].episode.length + 1;
+  EXPECT_EQ(report["frames"], expected);
+  cv::VideoCapture capture(video);
+  ASSERT_TRUE(capture.isOpened());
+  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT)), expected);
+  EXPECT_FALSE(std::filesystem::exists(dir / "v.partial.mp4"));
+}
+
 TEST(ReplayCli, BadVideoRequestsLeaveNoFile) {
   const auto dir = scratch_dir("replay_video_bad");
   const std::string recording = short_recording(dir);
+  std::filesystem::create_directory(dir / "folder.mp4");
   for (const std::string& args : {" --export-video " + (dir / "v.avi").string(),
                                   " --export-video " + (dir / "v.mp4").string() + " --episodes 99",
                                   " --export-video " + (dir / "missing" / "v.mp4").string(),
+                                  " --export-video " + (dir / "folder.mp4").string(),
                                   // a window's flag would be ignored by the video: refused
                                   " --export-video " + (dir / "v.mp4").string() + " --speed 2",
                                   " --export-video " + (dir / "v.mp4").string() + " --episode 2",
@@ -103,6 +135,7 @@ TEST(ReplayCli, BadVideoRequestsLeaveNoFile) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "v.mp4"));
   EXPECT_FALSE(std::filesystem::exists(dir / "v.avi"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "folder.partial.mp4"));
 }
 
 }  // namespace
