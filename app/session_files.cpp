@@ -15,6 +15,20 @@ std::string log_path_for(const std::string& recording) {
   return std::filesystem::path(recording).replace_extension(".log").string();
 }
 
+std::string new_recording_path(const std::string& dir, int participant, const std::string& task,
+                               const std::string& stamp) {
+  const std::string stem = "p" + std::to_string(participant) + "_" + task + "_" + stamp;
+  for (int n = 1;; ++n) {
+    std::string name = stem;
+    if (n > 1) name.append("-").append(std::to_string(n));
+    const std::string path = (std::filesystem::path(dir) / name.append(".sqlite")).string();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec) && !std::filesystem::exists(path + "-wal", ec) &&
+        !std::filesystem::exists(path + "-journal", ec))
+      return path;
+  }
+}
+
 SessionLog::SessionLog(const std::string& recording) : previous_(spdlog::default_logger()) {
   auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_path_for(recording));
   auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();

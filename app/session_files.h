@@ -15,6 +15,12 @@ namespace mimi {
 // FILE.sqlite -> FILE.log
 std::string log_path_for(const std::string& recording);
 
+// dir/p<participant>_<task>_<stamp>.sqlite, or with -2, -3... before .sqlite when that name is
+// taken (a session of the participant started within the same second), or left by a recording
+// deleted without its WAL or journal.
+std::string new_recording_path(const std::string& dir, int participant, const std::string& task,
+                               const std::string& stamp);
+
 // Logs to stderr and to the log file beside the recording while it lives.
 class SessionLog {
  public:

@@ -265,6 +265,9 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     ImGui::TextWrapped("%s", d.resume_blocked.c_str());
     ImGui::PopStyleColor();
   }
+  for (std::size_t i = 0; !view.ended && i < d.screen_moves.size(); ++i)
+    if (ImGui::Button(d.screen_moves[i].c_str(), ImVec2(-1, 0)))
+      d.screen_move_picked = static_cast<int>(i);
   // For a participant who cannot reach the screen's Start (a BCI or eye-tracker user, say).
   const bool may_go_on = view.waiting_for == "instructions" ||
                          (view.waiting_for == "rest" && view.rest_seconds_left <= 0);

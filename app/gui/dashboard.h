@@ -49,6 +49,10 @@ struct Dashboard {
   // Why a paused session may not resume now (a camera that failed: the episodes would record a
   // frozen command), set by the app each frame; empty: it may.
   std::string resume_blocked;
+  // While the participant's window is on no lit monitor: a button for each lit monitor that
+  // moves it there (set by the app each frame), and the one picked this frame (-1: none).
+  std::vector<std::string> screen_moves;
+  int screen_move_picked = -1;
   // While the participant's screen shows the questionnaire, its form (set by the app each frame;
   // null otherwise): the dashboard shows the answers as they are given and can give them for a
   // participant who cannot reach the screen.

@@ -448,6 +448,20 @@ void GuiWindow::move_to_display(int display) {
   if (full) set_fullscreen(true);
 }
 
+void GuiWindow::move_to_monitor(const SDL_Rect& monitor) {
+  const SDL_Point centre{monitor.x + monitor.w / 2, monitor.y + monitor.h / 2};
+  for (int d = 0; d < SDL_GetNumVideoDisplays(); ++d) {
+    SDL_Rect bounds;
+    if (SDL_GetDisplayBounds(d, &bounds) == 0 && SDL_PointInRect(&centre, &bounds))
+      return move_to_display(d);
+  }
+  if (fullscreen_) set_fullscreen(false);
+  int w = 0, h = 0;
+  SDL_GetWindowSize(window_, &w, &h);
+  SDL_SetWindowSize(window_, std::min(w, monitor.w), std::min(h, monitor.h));
+  SDL_SetWindowPosition(window_, monitor.x, monitor.y);
+}
+
 int display_beside(int display) {
   return SDL_GetNumVideoDisplays() < 2 ? display : display == 0 ? 1 : 0;
 }

@@ -96,6 +96,10 @@ class GuiWindow {
   // Centres the window on display (a fullscreen one fills that display instead), no larger than
   // it; nothing happens for a display the desktop does not have.
   void move_to_display(int display);
+  // The same for a monitor given by its desktop rectangle (as RandR lists it): a monitor that SDL
+  // did not find at start (it does not hear of new ones under X11) gets the window at its top
+  // left, windowed.
+  void move_to_monitor(const SDL_Rect& monitor);
   ImVec2 size() const;
   void show(bool on);
   SDL_Window* sdl() const { return window_; }

@@ -58,7 +58,8 @@ struct RunningSession {
   std::unique_ptr<UdpCommandStream> udp;      // with the udp device; feeds `feed` from its thread
   std::unique_ptr<UdpStateStream> state_out;  // with --udp-state-to; sends from the runner
   bool stream_lost = false;                   // udp: silent during an episode (watch_stream)
-  bool display_lost = false;  // the participant's window is on no lit monitor (watch_display)
+  bool display_lost = false;       // the participant's window is on no lit monitor (watch_display)
+  std::vector<SDL_Rect> monitors;  // the lit monitors when last asked
   double display_checked_at = -1;
   bool stream_ignored_reported = false, stream_foreign_reported = false,
        stream_interleaving_reported = false;
@@ -212,9 +213,7 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
     throw UsageError("data folder (--data-dir) " + dir + ": " +
                      (std::filesystem::exists(dir) ? std::string("not a folder")
                                                    : "cannot create the folder: " + ec.message()));
-  r->path = (std::filesystem::path(dir) / ("p" + std::to_string(form.participant) + "_" +
-                                           form.task + "_" + timestamp() + ".sqlite"))
-                .string();
+  r->path = new_recording_path(dir, form.participant, form.task, timestamp());
   require_new_recording_path(r->path);
   r->device = form.device;
   if (form.device == "sim") {
@@ -309,6 +308,7 @@ void watch_display(RunningSession& r, const LiveView& view, SDL_Window* window, 
   r.display_checked_at = now;
   const std::optional<std::vector<SDL_Rect>> monitors = lit_monitors(window);
   if (!monitors) return;
+  r.monitors = *monitors;
   const SDL_Rect rect = window_rect(window);
   const bool shown = shown_on_a_monitor(rect, *monitors);
   if (shown != r.display_lost) return;
@@ -517,6 +517,7 @@ int run_study_app(const StudyAppOptions& o) {
   const RunningSession* texts_checked = nullptr;  // the session whose texts were checked
   bool open = true;
   bool ask_to_close = false;
+  std::string shown_screen;  // the participant's screen in the last frame
   const auto submit_questionnaire = [&] {
     QuestionnaireAnswers answers;
     answers.likert = questionnaire.likert;
@@ -525,6 +526,7 @@ int run_study_app(const StudyAppOptions& o) {
   };
   // The experimenter's part of a frame, in whichever window the dashboard is: the camera, the
   // dashboard, and what its buttons ask for.
+  std::optional<SDL_Rect> move_participant_to;  // picked on the dashboard, done between frames
   const auto draw_experimenter = [&](const LiveView& view) {
     WebcamInput* webcam = running->webcam.get();
     std::function<void()> camera_section;
@@ -539,10 +541,22 @@ int run_study_app(const StudyAppOptions& o) {
     dash.resume_blocked =
         running->display_lost
             ? "The participant's screen is on no monitor (unplugged or switched off?): bring it "
-              "back to resume."
+              "back, or move it to a lit monitor, to resume."
         : webcam && webcam->camera_failed()
             ? "The camera has failed: restart it (Camera) to resume."
             : "";
+    dash.screen_moves.clear();
+    if (running->display_lost)
+      for (std::size_t i = 0; i < running->monitors.size(); ++i) {
+        const SDL_Rect& m = running->monitors[i];
+        const bool dashboards =
+            dash_window && shown_on_a_monitor(window_rect(dash_window->sdl()), {m});
+        dash.screen_moves.push_back(
+            dashboards ? fmt::format("Move the participant's screen here (monitor {}, {}x{})",
+                                     i + 1, m.w, m.h)
+                       : fmt::format("Move the participant's screen to monitor {} ({}x{} at {},{})",
+                                     i + 1, m.w, m.h, m.x, m.y));
+      }
     switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
                            running->session->paused(), seconds(), *running->notes,
                            camera_section)) {
@@ -570,6 +584,26 @@ int run_study_app(const StudyAppOptions& o) {
     if (dash.text_scale_picked > 0)
       change_text_scale(*running, dash.text_scale_picked, "dashboard");
     dash.text_scale_picked = 0;
+    if (dash.screen_move_picked >= 0)
+      move_participant_to = running->monitors[dash.screen_move_picked];
+    dash.screen_move_picked = -1;
+  };
+  // The participant's window moved by the experimenter to a lit monitor, between frames. The
+  // dashboard's own window there would be under it: the dashboard then goes over the task (F2
+  // hides it, F3 gives it its window again).
+  const auto move_participant_screen = [&](const SDL_Rect& m) {
+    const bool onto_dashboard =
+        dash_window && shown_on_a_monitor(window_rect(dash_window->sdl()), {m});
+    window.move_to_monitor(m);
+    if (onto_dashboard) own_dashboard_window(false);
+    spdlog::info("the participant's screen was moved to the monitor at {},{} ({}x{}){}", m.x, m.y,
+                 m.w, m.h,
+                 onto_dashboard ? ", the dashboard's: the dashboard is over the task" : "");
+    running->session->post_event(
+        "screen_moved",
+        nlohmann::json({{"monitor", {m.x, m.y, m.w, m.h}}, {"dashboard_over_task", onto_dashboard}})
+            .dump());
+    running->display_checked_at = -1;  // asked again at once
   };
   const auto show_dashboard = [&](bool on) {
     dash.visible = on;
@@ -611,6 +645,8 @@ int run_study_app(const StudyAppOptions& o) {
       if (!running->session->paused()) running->session->set_paused(true, PausedBy::kWindowClose);
     }
     if (move_dashboard) own_dashboard_window(!dash_window);
+    if (move_participant_to && running) move_participant_screen(*move_participant_to);
+    move_participant_to.reset();
     std::optional<LiveView> dash_view;  // what the dashboard's own window shows this frame
     const bool new_texts = running && texts_checked != running.get();
     if (new_texts) {
@@ -726,6 +762,19 @@ int run_study_app(const StudyAppOptions& o) {
         last_block_posted = view.progress.block;
       }
       dash.questionnaire = screen == "questionnaire" ? &questionnaire : nullptr;
+      // The screens where the session waits for a person, in the log as they show: when the
+      // participant was asked what, beside the blocks' lines.
+      if (screen != shown_screen) {
+        const std::string of_phase = " of phase " + view.gate_phase;
+        const std::string shows = screen == "calibration"     ? "the calibration"
+                                  : screen == "instructions"  ? "the instructions" + of_phase
+                                  : screen == "questionnaire" ? "the questionnaire" + of_phase
+                                  : screen == "rest"          ? "a rest"
+                                  : screen == "paused"        ? "the paused screen"
+                                                              : "";
+        if (!shows.empty()) spdlog::info("the participant's screen shows {}", shows);
+      }
+      shown_screen = screen;
       watch_session(dash, running->path, running->session->setup().config.task, view, seconds());
       if (dash_window)
         dash_view = view;

@@ -25,6 +25,23 @@ TEST(SessionFiles, LowSpaceWarningSaysWhatIsFreeAndWhatASessionNeeds) {
             std::string::npos);
 }
 
+// Two sessions of a participant started within the same second are two recordings, never a
+// refusal to start; a name left by a recording deleted without its WAL is not reused either.
+TEST(SessionFiles, ANewRecordingsNameIsFreeEvenWithinTheSameSecond) {
+  const auto dir = testing::scratch_dir("new_names");
+  const std::string stamp = "20261217-035533";
+  const std::string first = new_recording_path(dir.string(), 3, "cursor", stamp);
+  EXPECT_EQ(first, (dir / "p3_cursor_20261217-035533.sqlite").string());
+  std::ofstream(first) << "x";
+  const std::string second = new_recording_path(dir.string(), 3, "cursor", stamp);
+  EXPECT_EQ(second, (dir / "p3_cursor_20261217-035533-2.sqlite").string());
+  std::ofstream(second + "-wal") << "x";
+  EXPECT_EQ(new_recording_path(dir.string(), 3, "cursor", stamp),
+            (dir / "p3_cursor_20261217-035533-3.sqlite").string());
+  EXPECT_EQ(new_recording_path(dir.string(), 4, "cursor", stamp),
+            (dir / "p4_cursor_20261217-035533.sqlite").string());
+}
+
 void write_bytes(const std::filesystem::path& p, std::size_t n) {
   std::ofstream(p, std::ios::binary) << std::string(n, 'x');
 }

@@ -143,6 +143,17 @@ class BackgroundStudy {
   std::string output() const {
     return testing::read_text(dir_ / "out.txt") + testing::read_text(dir_ / "xdotool.txt");
   }
+  // True once the app's output holds line `times` times, within `seconds`.
+  bool logs(const std::string& line, int seconds = 10, int times = 1) const {
+    for (int i = 0; i < seconds * 10; ++i) {
+      const std::string out = output();
+      int seen = 0;
+      for (auto at = out.find(line); at != std::string::npos; at = out.find(line, at + 1)) ++seen;
+      if (seen >= times) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }
 
  private:
   std::string env_;
@@ -592,9 +603,10 @@ struct FormPlaces {
 std::string answer_questionnaire(const BackgroundStudy& app, const std::filesystem::path& data,
                                  const std::string& recording, const FormPlaces& form,
                                  const std::array<int, 4>& likert, const std::string& strategy) {
-  // The form shows after the between-block screen (0.5 s), which may outlast the scoring, and
-  // from its second frame (slow under ASan).
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // The form shows after the between-block screen (0.5 s), which may outlast the scoring; it
+  // takes clicks from its second frame (slow under ASan).
+  EXPECT_TRUE(app.logs("the participant's screen shows the questionnaire", 30)) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const auto click = [&](std::pair<int, int> at) {
     return app.click(form.window, at.first, at.second);
   };
@@ -765,7 +777,8 @@ TEST(StudyGui, AStrategyTypedRightToLeftOnTheDashboardReadsRightToLeftOnBothScre
   const std::string recording = start_phase_from_dashboard(app, data);
   ASSERT_FALSE(recording.empty()) << app.output();
   // The form shows after the block's score and the between-block screen.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_TRUE(app.logs("the participant's screen shows the questionnaire", 30)) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' windowfocus --sync %1"), 0);
   ASSERT_EQ(app.click("experimenter dashboard", 320, 465), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -1107,7 +1120,8 @@ TEST(StudyGui, TheParticipantsWindowOpensOnTheDisplayAskedForAndTheDashboardOnTh
 
 // A lab's participant monitor unplugged (or switched off) mid-session: the participant no longer
 // sees the task, so the session pauses, says why on the dashboard, and holds Resume until the
-// monitor is back; both moments are recorded.
+// monitor is back or the experimenter moves the participant's screen to a lit one; each moment is
+// recorded.
 TEST(StudyGui, ASessionPausesWhenTheParticipantsMonitorGoesDark) {
   const auto dir = scratch_dir("gui_monitor_unplugged");
   const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
@@ -1122,34 +1136,53 @@ TEST(StudyGui, ASessionPausesWhenTheParticipantsMonitorGoesDark) {
   const std::string recording = wait_for_recording(
       data, [](const Recorder& r) { return r.episode_count() >= 1; }, 300);
   ASSERT_FALSE(recording.empty()) << app.output();
-  const auto log_says = [&](const std::string& line) {
-    for (int i = 0; i < 100; ++i) {
-      if (app.output().find(line) != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    return false;
-  };
   const std::string xrandr = display.env() + "xrandr >/dev/null 2>&1 ";
   ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --off").c_str()), 0);
-  EXPECT_TRUE(log_says("the participant's window is on no lit monitor")) << app.output();
+  EXPECT_TRUE(app.logs("the participant's window is on no lit monitor")) << app.output();
   const int episodes_then = Recorder::open(recording).episode_count();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   EXPECT_LE(Recorder::open(recording).episode_count(), episodes_then + 1)  // the one under way
       << "episodes went on with no one seeing them";
   ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --mode 1024x768 --right-of DUMMY0").c_str()), 0);
-  EXPECT_TRUE(log_says("the participant's window is on a lit monitor again")) << app.output();
+  EXPECT_TRUE(app.logs("the participant's window is on a lit monitor again")) << app.output();
+  // Resume, in the dashboard's window (on monitor 1, DUMMY0).
+  const std::string dash = "search --name 'experimenter dashboard' mousemove --window %1 ";
+  ASSERT_EQ(app.xdotool(dash + "70 30 click 1"), 0);
+  EXPECT_TRUE(app.logs("session resumed by the experimenter")) << app.output();
+
+  // Dark again, and this time it does not come back: the experimenter moves the participant's
+  // screen to the dashboard's monitor (the button under the held Resume's two lines), and the
+  // dashboard goes over the task.
+  ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --off").c_str()), 0);
+  ASSERT_TRUE(app.logs("the participant's window is on no lit monitor", 10, 2)) << app.output();
+  ASSERT_EQ(app.xdotool(dash + "300 157 click 1"), 0);
+  EXPECT_TRUE(
+      app.logs("the participant's screen was moved to the monitor at 0,0 (1024x768), the "
+               "dashboard's"))
+      << app.output();
+  EXPECT_TRUE(app.logs("the participant's window is on a lit monitor again", 10, 2))
+      << app.output();
+  EXPECT_LT(window_geometry(app, "^MIMI Studio$")[0], 1024) << app.output();
+  EXPECT_NE(app.xdotool("search --name 'experimenter dashboard'"), 0) << "its window is open";
   EXPECT_TRUE(app.close());
 
   std::vector<std::string> kinds;
-  std::string pause_detail;
+  std::string pause_detail, moved_detail;
   for (const auto& [kind, detail] : Recorder::open(recording).events()) {
     kinds.push_back(kind);
     if (kind == "pause") pause_detail = detail;
+    if (kind == "screen_moved") moved_detail = detail;
   }
-  const auto lost = std::find(kinds.begin(), kinds.end(), "display_lost");
-  ASSERT_NE(lost, kinds.end());
-  EXPECT_NE(std::find(lost, kinds.end(), "display_found"), kinds.end());
+  const std::vector<std::string> expected = {"display_lost", "display_found", "resume",
+                                             "display_lost", "screen_moved",  "display_found"};
+  auto at = kinds.begin();
+  for (const std::string& kind : expected) {
+    at = std::find(at, kinds.end(), kind);
+    ASSERT_NE(at, kinds.end()) << "no " << kind << " in its place";
+  }
   EXPECT_EQ(pause_detail, "by losing the participant's display");
+  EXPECT_EQ(nlohmann::json::parse(moved_detail),
+            nlohmann::json({{"monitor", {0, 0, 1024, 768}}, {"dashboard_over_task", true}}));
 }
 
 // The setup screen's "Participant's display", chosen with the pointer, moves the participant's
@@ -1285,10 +1318,7 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
   for (int i = 0; i < 3 && !paused; ++i) {
     ASSERT_EQ(app.xdotool("search --name '" + dash_name + "' mousemove --window %1 70 30 click 1"),
               0);
-    for (int j = 0; j < 30 && !paused; ++j) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      paused = app.output().find("session paused by the experimenter") != std::string::npos;
-    }
+    paused = app.logs("session paused by the experimenter", 3);
   }
   ASSERT_TRUE(paused) << app.output();
   // F3 moves the dashboard back over the participant's screen, and out again.
