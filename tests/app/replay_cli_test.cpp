@@ -67,24 +67,37 @@ TEST(EpisodeReplay, NotesPointAtTheEpisodeTheyWereWrittenIn) {
   EXPECT_EQ(episode_of_note({"", "x", nlohmann::json::object()}, n), n);
 }
 
+// The --json report of `mimi replay recording --export-video dir/v.mp4 --episodes episodes`
+// (null if it failed, with the reason as a test failure) and what stderr said.
+std::pair<nlohmann::json, std::string> export_video(const std::string& recording,
+                                                    const std::filesystem::path& dir,
+                                                    const std::string& episodes) {
+  const auto r = run_mimi("replay " + recording + " --export-video " + (dir / "v.mp4").string() +
+                          " --episodes " + episodes + " --json");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "v.partial.mp4"));
+  return {r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json(), r.err};
+}
+
+// The frames of dir/v.mp4 (-1 if it does not open) and their width.
+std::pair<int, int> video_frames(const std::filesystem::path& dir) {
+  cv::VideoCapture capture((dir / "v.mp4").string());
+  if (!capture.isOpened()) return {-1, 0};
+  return {static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT)),
+          static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH))};
+}
+
 TEST(ReplayCli, ExportsTheChosenEpisodesAsAVideo) {
   const auto dir = scratch_dir("replay_video");
   const std::string recording = short_recording(dir);
-  const std::string video = (dir / "v.mp4").string();
-  const auto r =
-      run_mimi("replay " + recording + " --export-video " + video + " --episodes 2-3 --json");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const auto report = nlohmann::json::parse(r.out);
+  const auto [report, err] = export_video(recording, dir, "2-3");
+  ASSERT_FALSE(report.is_null());
   EXPECT_EQ(report["episodes"], 2);
-  const Recorder recorder = Recorder::open(recording);
+  EXPECT_TRUE(report["damaged_episodes"].empty());
   const ReplayIndex index = load_replay_index(recording);
   const int expected = index.items[1].episode.length + 1 + index.items[2].episode.length + 1;
   EXPECT_EQ(report["frames"], expected);
-  cv::VideoCapture capture(video);
-  ASSERT_TRUE(capture.isOpened());
-  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT)), expected);
-  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH)), 960);
-  EXPECT_FALSE(std::filesystem::exists(dir / "v.partial.mp4"));
+  EXPECT_EQ(video_frames(dir), std::pair(expected, 960));
 }
 
 TEST(ReplayCli, ADamagedEpisodeIsASecondSayingWhyAndTheOthersAreExported) {
@@ -94,26 +107,20 @@ TEST(ReplayCli, ADamagedEpisodeIsASecondSayingWhyAndTheOthersAreExported) {
                               "UPDATE steps SET state = '[0.5]' WHERE episode_id = 3 "
                               "AND t = 2"),
             1);
-  const std::string video = (dir / "v.mp4").string();
-  const auto r =
-      run_mimi("replay " + recording + " --export-video " + video + " --episodes 2-4 --json");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const auto report = nlohmann::json::parse(r.out);
+  const auto [report, err] = export_video(recording, dir, "2-4");
+  ASSERT_FALSE(report.is_null());
   EXPECT_EQ(report["episodes"], 2);
   ASSERT_EQ(report["damaged_episodes"].size(), 1u);
   EXPECT_EQ(report["damaged_episodes"][0]["episode"], 3);
   EXPECT_NE(report["damaged_episodes"][0]["why"].get<std::string>().find("steps.state"),
             std::string::npos);
-  EXPECT_NE(r.err.find("episode 3 cannot be shown"), std::string::npos) << r.err;
+  EXPECT_NE(err.find("episode 3 cannot be shown"), std::string::npos) << err;
   const ReplayIndex index = load_replay_index(recording);
   const int second = static_cast<int>(report["fps"].get<double>() + 0.5);
   const int expected =
       index.items[1].episode.length + 1 + second + index.items[3].episode.length + 1;
   EXPECT_EQ(report["frames"], expected);
-  cv::VideoCapture capture(video);
-  ASSERT_TRUE(capture.isOpened());
-  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT)), expected);
-  EXPECT_FALSE(std::filesystem::exists(dir / "v.partial.mp4"));
+  EXPECT_EQ(video_frames(dir).first, expected);
 }
 
 TEST(ReplayCli, BadVideoRequestsLeaveNoFile) {
