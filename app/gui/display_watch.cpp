@@ -26,8 +26,6 @@ std::optional<std::vector<SDL_Rect>> lit_monitors(SDL_Window* window) {
     XRRFreeCrtcInfo(crtc);
   }
   XRRFreeScreenResources(res);
-  // A server that names no lit monitor at all (a headless or remote one, say) cannot be asked.
-  if (lit.empty()) return std::nullopt;
   return lit;
 }
 

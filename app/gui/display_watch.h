@@ -12,7 +12,8 @@
 namespace mimi {
 
 // The lit monitors of the window's X display (desktop pixels), or nullopt when they cannot be
-// asked for (not X11, no RandR, or a server that lists none).
+// asked for (not X11, no RandR). Empty when none is lit now, and also from a server that never
+// lists any (a headless or remote one, Xvfb): only a list that had monitors tells.
 std::optional<std::vector<SDL_Rect>> lit_monitors(SDL_Window* window);
 
 // True unless the centre of the window's rectangle lies on none of the monitors.

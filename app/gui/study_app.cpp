@@ -60,6 +60,7 @@ struct RunningSession {
   bool stream_lost = false;                   // udp: silent during an episode (watch_stream)
   bool display_lost = false;       // the participant's window is on no lit monitor (watch_display)
   std::vector<SDL_Rect> monitors;  // the lit monitors when last asked
+  bool monitors_listed = false;    // RandR has listed a lit monitor: an empty list is then news
   double display_checked_at = -1;
   bool stream_ignored_reported = false, stream_foreign_reported = false,
        stream_interleaving_reported = false;
@@ -300,14 +301,15 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
 // of two programs streaming at once, and when it falls silent during an episode (no command for
 // over a second, or none yet) and comes back; and says so on the dashboard.
 // Pauses the session when the participant's window is left on no lit monitor (a cable pulled, a
-// monitor switched off: the participant no longer sees the task) and records when it is lost and
-// found again. The experimenter resumes once the participant sees the task again. Asked twice a
-// second.
+// monitor switched off, the desktop's only one included: the participant no longer sees the task)
+// and records when it is lost and found again. The experimenter resumes once the participant sees
+// the task again. Asked twice a second.
 void watch_display(RunningSession& r, const LiveView& view, SDL_Window* window, double now) {
   if (view.ended || now < r.display_checked_at + 0.5) return;
   r.display_checked_at = now;
   const std::optional<std::vector<SDL_Rect>> monitors = lit_monitors(window);
-  if (!monitors) return;
+  if (!monitors || (monitors->empty() && !r.monitors_listed)) return;
+  r.monitors_listed = true;
   r.monitors = *monitors;
   const SDL_Rect rect = window_rect(window);
   const bool shown = shown_on_a_monitor(rect, *monitors);

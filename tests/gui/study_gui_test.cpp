@@ -1185,6 +1185,35 @@ TEST(StudyGui, ASessionPausesWhenTheParticipantsMonitorGoesDark) {
             nlohmann::json({{"monitor", {0, 0, 1024, 768}}, {"dashboard_over_task", true}}));
 }
 
+// The desktop's only monitor going dark pauses the session too (RandR then lists no monitor at
+// all, as a headless server always does: the app tells them apart by the monitors it was shown).
+TEST(StudyGui, ASessionPausesWhenTheDesktopsOnlyMonitorGoesDark) {
+  const auto dir = scratch_dir("gui_only_monitor_dark");
+  const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const std::string xrandr = display.env() + "xrandr >/dev/null 2>&1 ";
+  ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --off").c_str()), 0);
+  const auto data = dir / "data";
+  BackgroundStudy app(
+      display, dir,
+      "--drive sim --participant 1 --dashboard --fullscreen --data-dir " + data.string());
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 100 100")) << app.output();
+  const std::string recording = wait_for_recording(
+      data, [](const Recorder& r) { return r.episode_count() >= 1; }, 300);
+  ASSERT_FALSE(recording.empty()) << app.output();
+  ASSERT_EQ(std::system((xrandr + "--output DUMMY0 --off").c_str()), 0);
+  EXPECT_TRUE(app.logs("the participant's window is on no lit monitor")) << app.output();
+  ASSERT_EQ(std::system((xrandr + "--output DUMMY0 --mode 1024x768 --pos 0x0").c_str()), 0);
+  EXPECT_TRUE(app.logs("the participant's window is on a lit monitor again")) << app.output();
+  EXPECT_TRUE(app.close());
+  std::string lost;
+  for (const auto& [kind, detail] : Recorder::open(recording).events())
+    if (kind == "display_lost") lost = detail;
+  ASSERT_FALSE(lost.empty());
+  EXPECT_EQ(nlohmann::json::parse(lost)["monitors"], 0);
+}
+
 // The setup screen's "Participant's display", chosen with the pointer, moves the participant's
 // window there and the dashboard's window to the other display.
 // A participant ID already recorded on the task is not used again by mistake: Start waits until
