@@ -9,13 +9,19 @@
 namespace mimi {
 
 namespace {
+// A report's JSON text. File names are bytes, not always UTF-8 (a folder copied from an old
+// drive): such a byte shows as U+FFFD where nlohmann would refuse the whole report.
+std::string json_text(const nlohmann::json& value) {
+  return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 void print_plain(const nlohmann::json& value, const std::string& prefix) {
   if (value.is_object()) {
     for (const auto& [key, item] : value.items())
       print_plain(item, prefix.empty() ? key : prefix + "." + key);
     return;
   }
-  std::cout << prefix << ": " << value.dump() << "\n";
+  std::cout << prefix << ": " << json_text(value) << "\n";
 }
 }  // namespace
 
@@ -32,7 +38,7 @@ nlohmann::json number(double v) {
 
 void print_report(const nlohmann::json& report, bool as_json) {
   if (as_json)
-    std::cout << report.dump() << std::endl;
+    std::cout << json_text(report) << std::endl;
   else
     print_plain(report, "");
 }

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "support/run_mimi.h"
+#include "support/short_session.h"
 
 namespace mimi {
 namespace {
@@ -63,6 +64,26 @@ TEST(Cli, PilotPrintsOneJsonObject) {
   const auto again = nlohmann::json::parse(
       run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json").out);
   EXPECT_EQ(j["mean_return"], again["mean_return"]);
+}
+
+// File names are bytes: one that is not UTF-8 (Latin-1, from an old drive) shows as U+FFFD in a
+// report, which stays one JSON object; it was an internal error (nlohmann refuses such strings).
+TEST(Cli, AFileNameThatIsNotUtf8StillGivesOneJsonObject) {
+  const auto dir = testing::scratch_dir("not_utf8_names");
+  const std::string file = (dir / "caf\xe9.sqlite").string();
+  const auto sim = run_mimi("sim --config " + testing::write_short_session_config(dir) +
+                            " --seed 1 --out " + file + " --json");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  EXPECT_EQ(count_lines(sim.out), 1);
+  EXPECT_TRUE(nlohmann::json::accept(sim.out)) << sim.out;
+  const auto sessions = run_mimi("sessions " + dir.string() + " --json");
+  ASSERT_EQ(sessions.status, 0) << sessions.err;
+  const auto listed = nlohmann::json::parse(sessions.out);
+  ASSERT_EQ(listed["sessions"].size(), 1u);
+  EXPECT_EQ(listed["sessions"][0]["file"], (dir / "caf\xef\xbf\xbd.sqlite").string());
+  const auto eval = run_mimi("eval " + file + " --seeds 1 --steps 20 --json");
+  ASSERT_EQ(eval.status, 0) << eval.err;
+  EXPECT_TRUE(nlohmann::json::accept(eval.out)) << eval.out;
 }
 
 TEST(Cli, CursorPilotIsTheOracle) {
