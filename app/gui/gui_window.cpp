@@ -398,9 +398,15 @@ void GuiWindow::present() {
   SDL_GL_SwapWindow(window_);
   ++frame_count_;
   // Take the keyboard once the window is mapped (a study machine often runs no window manager to
-  // give it): asked for during the first two seconds, until it is granted.
-  if (takes_focus_ && frame_count_ < 120 && !(SDL_GetWindowFlags(window_) & SDL_WINDOW_INPUT_FOCUS))
-    SDL_SetWindowInputFocus(window_);
+  // give it): asked for until it is granted, for 10 s at most, and never again. Asked for after,
+  // it would take the keys from where the experimenter put them (the dashboard's window).
+  if (takes_focus_) {
+    if ((SDL_GetWindowFlags(window_) & SDL_WINDOW_INPUT_FOCUS) ||
+        Clock::now() - opened_at_ > std::chrono::seconds(10))
+      takes_focus_ = false;
+    else
+      SDL_SetWindowInputFocus(window_);
+  }
 }
 
 void GuiWindow::wait_for_next_frame() {

@@ -118,7 +118,8 @@ class GuiWindow {
   SDL_Window* window_ = nullptr;
   SDL_GLContext gl_ = nullptr;
   ImGuiContext* imgui_ = nullptr;
-  bool takes_focus_ = true;
+  bool takes_focus_ = true;  // until the keyboard is first granted (present)
+  std::chrono::steady_clock::time_point opened_at_ = std::chrono::steady_clock::now();
   GuiFonts fonts_;
   ImFontGlyphRangesBuilder glyphs_;  // the characters the fonts hold
   ImVector<ImWchar> glyph_ranges_;   // built from glyphs_, read by the atlas while it builds
