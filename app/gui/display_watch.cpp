@@ -29,6 +29,13 @@ std::optional<std::vector<SDL_Rect>> lit_monitors(SDL_Window* window) {
   return lit;
 }
 
+bool display_is_lit(SDL_Window* any, int display) {
+  const std::optional<std::vector<SDL_Rect>> lit = lit_monitors(any);
+  SDL_Rect bounds;
+  if (!lit || lit->empty() || SDL_GetDisplayBounds(display, &bounds) != 0) return true;
+  return shown_on_a_monitor(bounds, *lit);
+}
+
 bool shown_on_a_monitor(const SDL_Rect& window, const std::vector<SDL_Rect>& monitors) {
   const SDL_Point centre{window.x + window.w / 2, window.y + window.h / 2};
   for (const SDL_Rect& m : monitors)

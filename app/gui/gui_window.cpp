@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "app/gui/bidi_text.h"
+#include "app/gui/display_watch.h"
 #include "engine/stats.h"
 
 namespace mimi {
@@ -146,9 +147,11 @@ void GuiWindow::open(const std::string& title, int width, int height, int displa
   int x = 0, y = 0;
   if (main) {
     takes_focus_ = false;
-    // A second window: on another display, or else at the top left of main's, clear of its centre.
+    // A second window: on another display that is lit, or else at the top left of main's, clear
+    // of its centre.
     const int beside = main->display();
     display = display_beside(beside);
+    if (!display_is_lit(main->window_, display)) display = beside;
     SDL_Rect bounds{};
     SDL_GetDisplayBounds(display, &bounds);
     x = display == beside ? bounds.x : SDL_WINDOWPOS_CENTERED_DISPLAY(display);

@@ -1164,6 +1164,10 @@ TEST(StudyGui, ASessionPausesWhenTheParticipantsMonitorGoesDark) {
       << app.output();
   EXPECT_LT(window_geometry(app, "^MIMI Studio$")[0], 1024) << app.output();
   EXPECT_NE(app.xdotool("search --name 'experimenter dashboard'"), 0) << "its window is open";
+  // F3 gives the dashboard its window again, on the lit monitor (SDL still lists the dark one).
+  ASSERT_EQ(app.xdotool("key F3"), 0);
+  ASSERT_EQ(app.xdotool("search --sync --name 'experimenter dashboard'", 10), 0) << app.output();
+  EXPECT_LT(window_geometry(app, "experimenter dashboard")[0], 1024) << app.output();
   EXPECT_TRUE(app.close());
 
   std::vector<std::string> kinds;
