@@ -526,9 +526,12 @@ int run_study_app(const StudyAppOptions& o) {
     answers.strategy = questionnaire.strategy.data();
     running->link->submit(answers);
   };
+  std::optional<SDL_Rect> move_participant_to;  // picked on the dashboard, done between frames
+  const auto on_dashboards_monitor = [&](const SDL_Rect& m) {
+    return dash_window && shown_on_a_monitor(window_rect(dash_window->sdl()), {m});
+  };
   // The experimenter's part of a frame, in whichever window the dashboard is: the camera, the
   // dashboard, and what its buttons ask for.
-  std::optional<SDL_Rect> move_participant_to;  // picked on the dashboard, done between frames
   const auto draw_experimenter = [&](const LiveView& view) {
     WebcamInput* webcam = running->webcam.get();
     std::function<void()> camera_section;
@@ -551,13 +554,12 @@ int run_study_app(const StudyAppOptions& o) {
     if (running->display_lost)
       for (std::size_t i = 0; i < running->monitors.size(); ++i) {
         const SDL_Rect& m = running->monitors[i];
-        const bool dashboards =
-            dash_window && shown_on_a_monitor(window_rect(dash_window->sdl()), {m});
         dash.screen_moves.push_back(
-            dashboards ? fmt::format("Move the participant's screen here (monitor {}, {}x{})",
-                                     i + 1, m.w, m.h)
-                       : fmt::format("Move the participant's screen to monitor {} ({}x{} at {},{})",
-                                     i + 1, m.w, m.h, m.x, m.y));
+            on_dashboards_monitor(m)
+                ? fmt::format("Move the participant's screen here (monitor {}, {}x{})", i + 1, m.w,
+                              m.h)
+                : fmt::format("Move the participant's screen to monitor {} ({}x{} at {},{})", i + 1,
+                              m.w, m.h, m.x, m.y));
       }
     switch (draw_dashboard(dash, *running->link, view, window.frames(), running->path,
                            running->session->paused(), seconds(), *running->notes,
@@ -594,8 +596,7 @@ int run_study_app(const StudyAppOptions& o) {
   // dashboard's own window there would be under it: the dashboard then goes over the task (F2
   // hides it, F3 gives it its window again).
   const auto move_participant_screen = [&](const SDL_Rect& m) {
-    const bool onto_dashboard =
-        dash_window && shown_on_a_monitor(window_rect(dash_window->sdl()), {m});
+    const bool onto_dashboard = on_dashboards_monitor(m);
     window.move_to_monitor(m);
     if (onto_dashboard) own_dashboard_window(false);
     spdlog::info("the participant's screen was moved to the monitor at {},{} ({}x{}){}", m.x, m.y,
