@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "app/cli_util.h"
+#include "engine/recorder.h"
 
 namespace mimi {
 
@@ -22,10 +23,7 @@ std::string new_recording_path(const std::string& dir, int participant, const st
     std::string name = stem;
     if (n > 1) name.append("-").append(std::to_string(n));
     const std::string path = (std::filesystem::path(dir) / name.append(".sqlite")).string();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec) && !std::filesystem::exists(path + "-wal", ec) &&
-        !std::filesystem::exists(path + "-journal", ec))
-      return path;
+    if (!recording_path_in_use(path)) return path;
   }
 }
 

@@ -15,9 +15,9 @@ namespace mimi {
 // FILE.sqlite -> FILE.log
 std::string log_path_for(const std::string& recording);
 
-// dir/p<participant>_<task>_<stamp>.sqlite, or with -2, -3... before .sqlite when that name is
-// taken (a session of the participant started within the same second), or left by a recording
-// deleted without its WAL or journal.
+// dir/p<participant>_<task>_<stamp>.sqlite, or with -2, -3... before .sqlite while that name is
+// in use (recording_path_in_use: a session of the participant started within the same second, or
+// the WAL or journal of a recording deleted without them).
 std::string new_recording_path(const std::string& dir, int participant, const std::string& task,
                                const std::string& stamp);
 

@@ -233,14 +233,19 @@ void Recorder::rollback() noexcept {
   if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
-void require_new_recording_path(const std::string& path) {
-  if (std::filesystem::exists(path))
-    throw std::invalid_argument("recording " + path + " already exists");
+std::optional<std::string> recording_path_in_use(const std::string& path) {
+  if (std::filesystem::exists(path)) return "recording " + path + " already exists";
   // Those files hold the deleted recording's last pages: they are kept, and named.
   for (const char* suffix : {"-wal", "-journal"})
     if (std::filesystem::exists(path + suffix))
-      throw std::invalid_argument(path + suffix + " is left from a recording deleted without it: " +
-                                  "move it away (or delete it) to record to " + path);
+      return path + suffix + " is left from a recording deleted without it: " +
+             "move it away (or delete it) to record to " + path;
+  return std::nullopt;
+}
+
+void require_new_recording_path(const std::string& path) {
+  if (const std::optional<std::string> why = recording_path_in_use(path))
+    throw std::invalid_argument(*why);
 }
 
 Recorder Recorder::create(const std::string& path, const SessionRecord& s) {

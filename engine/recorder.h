@@ -98,8 +98,10 @@ struct QuestionnaireRecord {
   std::string question(std::size_t item) const;  // items 0..3 the statements, 4 the question
 };
 
-// Throws std::invalid_argument unless a new recording may be made at path: none is there, nor
-// the WAL or journal of one deleted without them (SQLite would read its pages into the new file).
+// Why no new recording may be made at path: one is there, or the WAL or journal of one deleted
+// without them (SQLite would read its pages into the new file); nullopt when one may.
+std::optional<std::string> recording_path_in_use(const std::string& path);
+// Throws std::invalid_argument, saying why, when recording_path_in_use(path).
 void require_new_recording_path(const std::string& path);
 
 class Recorder {

@@ -215,7 +215,6 @@ std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppO
                      (std::filesystem::exists(dir) ? std::string("not a folder")
                                                    : "cannot create the folder: " + ec.message()));
   r->path = new_recording_path(dir, form.participant, form.task, timestamp());
-  require_new_recording_path(r->path);
   r->device = form.device;
   if (form.device == "sim") {
     const std::string user =
