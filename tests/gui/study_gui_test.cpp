@@ -1457,8 +1457,7 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
                           " --udp-from 127.0.0.1 --udp-state-to " + state_receiver.address() +
                           " --config " + config + " --data-dir " + data.string());
   ASSERT_TRUE(app.wait_for_window("mousemove --window %1 640 400")) << app.output();
-  for (int i = 0; i < 100 && app.output().find("listening for commands") == std::string::npos; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  app.logs("listening for commands", 5);
   // Another program streams "right" every 2 ms, after one datagram that is not a command; a third,
   // on another address (another machine on the lab's network), streams "left", to be ignored.
   const LoopbackUdpSocket stranger_socket(port, "127.0.0.2");
