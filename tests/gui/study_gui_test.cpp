@@ -782,7 +782,10 @@ TEST(StudyGui, AStrategyTypedRightToLeftOnTheDashboardReadsRightToLeftOnBothScre
   ASSERT_EQ(app.xdotool("search --name 'experimenter dashboard' windowfocus --sync %1"), 0);
   ASSERT_EQ(app.click("experimenter dashboard", 320, 465), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_EQ(app.xdotool("type --delay 200 'שלום \?\?\?\?'"), 0);
+  // xdotool types a letter the keymap lacks by binding it to a spare key for a moment; under ASan
+  // (frames of up to 250 ms) the Hebrew word once came out as question marks, likely read after
+  // that moment, so the letters go slowly.
+  ASSERT_EQ(app.xdotool("type --delay 500 'שלום \?\?\?\?'"), 0);
   EXPECT_TRUE(app.exits(90)) << "no pictures within 90 s: " << app.output();
   // Bright text pixels of a box: left half, right half.
   const auto halves = [](const cv::Mat& box) {
