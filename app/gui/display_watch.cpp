@@ -37,10 +37,15 @@ bool display_is_lit(SDL_Window* any, int display) {
 }
 
 bool shown_on_a_monitor(const SDL_Rect& window, const std::vector<SDL_Rect>& monitors) {
+  return monitor_under(window, monitors).has_value();
+}
+
+std::optional<SDL_Rect> monitor_under(const SDL_Rect& window,
+                                      const std::vector<SDL_Rect>& monitors) {
   const SDL_Point centre{window.x + window.w / 2, window.y + window.h / 2};
   for (const SDL_Rect& m : monitors)
-    if (SDL_PointInRect(&centre, &m)) return true;
-  return false;
+    if (SDL_PointInRect(&centre, &m)) return m;
+  return std::nullopt;
 }
 
 SDL_Rect window_rect(SDL_Window* window) {

@@ -1,7 +1,8 @@
-// Whether the participant's window still shows on a monitor. SDL 2.26 does not hear of a monitor
-// unplugged (or switched off) under X11: it keeps the displays it found at start, and the window
-// stays where it was, on no monitor. So this asks the X server's RandR which monitors are lit now.
-// Under another video driver (Wayland, say) it cannot tell, and reports the window as shown.
+// Whether the participant's window still shows on a monitor. Under X11 SDL 2.26 hears of a monitor
+// plugged in, but not of one switched off or of a mode change: it keeps each display as it first
+// saw it, and the window stays where it was, on no monitor or on part of one. So this asks the X
+// server's RandR which monitors are lit now. Under another video driver (Wayland, say) it cannot
+// tell, and reports the window as shown.
 #pragma once
 
 #include <SDL2/SDL.h>
@@ -22,6 +23,9 @@ bool display_is_lit(SDL_Window* any, int display);
 
 // True unless the centre of the window's rectangle lies on none of the monitors.
 bool shown_on_a_monitor(const SDL_Rect& window, const std::vector<SDL_Rect>& monitors);
+// The monitor under the centre of the window's rectangle, if one is.
+std::optional<SDL_Rect> monitor_under(const SDL_Rect& window,
+                                      const std::vector<SDL_Rect>& monitors);
 
 // The window's rectangle on the desktop.
 SDL_Rect window_rect(SDL_Window* window);

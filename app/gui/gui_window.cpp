@@ -439,7 +439,10 @@ bool GuiWindow::write_screenshot(const std::string& path) const {
 
 void GuiWindow::set_fullscreen(bool on) {
   fullscreen_ = on;
-  SDL_SetWindowFullscreen(window_, on ? SDL_WINDOW_FULLSCREEN_DESKTOP : 0);
+  if (monitor_)
+    place_on_monitor();
+  else
+    SDL_SetWindowFullscreen(window_, on ? SDL_WINDOW_FULLSCREEN_DESKTOP : 0);
 }
 
 void GuiWindow::move_to_display(int display) {
@@ -449,6 +452,10 @@ void GuiWindow::move_to_display(int display) {
     return;
   const bool full = fullscreen_;
   if (full) set_fullscreen(false);  // fullscreen stays on the display it started on
+  if (monitor_) {
+    monitor_.reset();
+    SDL_SetWindowBordered(window_, SDL_TRUE);
+  }
   int w = 0, h = 0;
   SDL_GetWindowSize(window_, &w, &h);
   SDL_SetWindowSize(window_, std::min(w, usable.w), std::min(h, usable.h));
@@ -458,17 +465,20 @@ void GuiWindow::move_to_display(int display) {
 }
 
 void GuiWindow::move_to_monitor(const SDL_Rect& monitor) {
-  const SDL_Point centre{monitor.x + monitor.w / 2, monitor.y + monitor.h / 2};
-  for (int d = 0; d < SDL_GetNumVideoDisplays(); ++d) {
-    SDL_Rect bounds;
-    if (SDL_GetDisplayBounds(d, &bounds) == 0 && SDL_PointInRect(&centre, &bounds))
-      return move_to_display(d);
-  }
-  if (fullscreen_) set_fullscreen(false);
-  int w = 0, h = 0;
-  SDL_GetWindowSize(window_, &w, &h);
-  SDL_SetWindowSize(window_, std::min(w, monitor.w), std::min(h, monitor.h));
-  SDL_SetWindowPosition(window_, monitor.x, monitor.y);
+  // The size to keep when windowed, and to go back to from fullscreen there.
+  if (fullscreen_ && !monitor_) SDL_SetWindowFullscreen(window_, 0);
+  if (!fullscreen_ || !monitor_) SDL_GetWindowSize(window_, &windowed_w_, &windowed_h_);
+  monitor_ = monitor;
+  place_on_monitor();
+}
+
+void GuiWindow::place_on_monitor() {
+  const SDL_Rect& m = *monitor_;
+  SDL_SetWindowBordered(window_, fullscreen_ ? SDL_FALSE : SDL_TRUE);
+  const int w = fullscreen_ ? m.w : std::min(windowed_w_, m.w);
+  const int h = fullscreen_ ? m.h : std::min(windowed_h_, m.h);
+  SDL_SetWindowSize(window_, w, h);
+  SDL_SetWindowPosition(window_, m.x + (m.w - w) / 2, m.y + (m.h - h) / 2);
 }
 
 int display_beside(int display) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,9 +97,10 @@ class GuiWindow {
   // Centres the window on display (a fullscreen one fills that display instead), no larger than
   // it; nothing happens for a display the desktop does not have.
   void move_to_display(int display);
-  // The same for a monitor given by its desktop rectangle (as RandR lists it): a monitor that SDL
-  // did not find at start (it does not hear of new ones under X11) gets the window at its top
-  // left, windowed.
+  // The same for a monitor given by its desktop rectangle, as RandR lists it now. SDL's displays
+  // may not be the monitors as they are (under X11 SDL 2.26 keeps a monitor switched off and
+  // misses a mode change), so fullscreen there, now or by F11 later, is a borderless window
+  // over that rectangle, until the window is moved to one of SDL's displays.
   void move_to_monitor(const SDL_Rect& monitor);
   ImVec2 size() const;
   void show(bool on);
@@ -114,6 +116,7 @@ class GuiWindow {
   void open(const std::string& title, int width, int height, int display, const GuiWindow* main);
   void load_fonts();
   bool write_screenshot(const std::string& path) const;
+  void place_on_monitor();
 
   SDL_Window* window_ = nullptr;
   SDL_GLContext gl_ = nullptr;
@@ -128,6 +131,8 @@ class GuiWindow {
   bool mirror_arrows_ = false;
   bool left_mirrored_ = false, right_mirrored_ = false;  // held down since a mirrored press
   bool fullscreen_ = false;
+  std::optional<SDL_Rect> monitor_;      // the monitor of the last move_to_monitor, while on it
+  int windowed_w_ = 0, windowed_h_ = 0;  // the size to go back to from fullscreen there
   std::string screenshot_path_;
   bool screenshot_failed_ = false;
   FrameStats frames_;

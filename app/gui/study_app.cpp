@@ -60,7 +60,9 @@ struct RunningSession {
   bool stream_lost = false;                   // udp: silent during an episode (watch_stream)
   bool display_lost = false;       // the participant's window is on no lit monitor (watch_display)
   std::vector<SDL_Rect> monitors;  // the lit monitors when last asked
-  bool monitors_listed = false;    // RandR has listed a lit monitor: an empty list is then news
+  std::optional<SDL_Rect> misfit;  // the monitor a fullscreen window did not fill when last asked
+  std::optional<SDL_Rect> fitted_to;  // the monitor it was last fitted to
+  bool monitors_listed = false;       // RandR has listed a lit monitor: an empty list is then news
   double display_checked_at = -1;
   bool stream_ignored_reported = false, stream_foreign_reported = false,
        stream_interleaving_reported = false;
@@ -296,22 +298,50 @@ std::unique_ptr<RunningSession> start_resume(const std::string& path, const Stud
   return r;
 }
 
-// Follows the udp stream each frame: records the first datagram it could not read, the first sign
-// of two programs streaming at once, and when it falls silent during an episode (no command for
-// over a second, or none yet) and comes back; and says so on the dashboard.
+bool same_rect(const std::optional<SDL_Rect>& a, const SDL_Rect& b) {
+  return a && SDL_RectEquals(&*a, &b);
+}
+
+// A fullscreen participant's window that does not fill the monitor under it (that monitor was
+// replaced by another, or its mode changed: SDL keeps the window as it was, with part of the task
+// off the screen or part of the screen bare) is fitted to it, once the same misfit is seen twice
+// in a row (a window going fullscreen takes a moment), and once per monitor (a window manager
+// that sizes the window its own way is not fought).
+void fit_to_monitor(RunningSession& r, GuiWindow& window, const SDL_Rect& rect,
+                    const std::optional<SDL_Rect>& under) {
+  const bool misfit = under && window.fullscreen() && !SDL_RectEquals(&rect, &*under);
+  if (!misfit) {
+    r.misfit.reset();
+    return;
+  }
+  const bool seen_before = same_rect(r.misfit, *under);
+  r.misfit = under;
+  if (!seen_before || same_rect(r.fitted_to, *under)) return;
+  r.fitted_to = under;
+  window.move_to_monitor(*under);
+  spdlog::info("the participant's monitor is now {}x{} at {},{}: the screen was fitted to it",
+               under->w, under->h, under->x, under->y);
+  r.session->post_event("screen_fitted",
+                        nlohmann::json({{"monitor", {under->x, under->y, under->w, under->h}},
+                                        {"window", {rect.x, rect.y, rect.w, rect.h}}})
+                            .dump());
+}
+
 // Pauses the session when the participant's window is left on no lit monitor (a cable pulled, a
 // monitor switched off, the desktop's only one included: the participant no longer sees the task)
 // and records when it is lost and found again. The experimenter resumes once the participant sees
 // the task again. Asked twice a second.
-void watch_display(RunningSession& r, const LiveView& view, SDL_Window* window, double now) {
+void watch_display(RunningSession& r, const LiveView& view, GuiWindow& window, double now) {
   if (view.ended || now < r.display_checked_at + 0.5) return;
   r.display_checked_at = now;
-  const std::optional<std::vector<SDL_Rect>> monitors = lit_monitors(window);
+  const std::optional<std::vector<SDL_Rect>> monitors = lit_monitors(window.sdl());
   if (!monitors || (monitors->empty() && !r.monitors_listed)) return;
   r.monitors_listed = true;
   r.monitors = *monitors;
-  const SDL_Rect rect = window_rect(window);
-  const bool shown = shown_on_a_monitor(rect, *monitors);
+  const SDL_Rect rect = window_rect(window.sdl());
+  const std::optional<SDL_Rect> under = monitor_under(rect, *monitors);
+  fit_to_monitor(r, window, rect, under);
+  const bool shown = under.has_value();
   if (shown != r.display_lost) return;
   r.display_lost = !shown;
   const std::string detail =
@@ -327,6 +357,9 @@ void watch_display(RunningSession& r, const LiveView& view, SDL_Window* window, 
   }
 }
 
+// Follows the udp stream each frame: records the first datagram it could not read, the first sign
+// of two programs streaming at once, and when it falls silent during an episode (no command for
+// over a second, or none yet) and comes back; and says so on the dashboard.
 void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
   const UdpStreamStatus s = r.udp->status();
   if (s.ignored > 0 && !r.stream_ignored_reported) {
@@ -691,7 +724,7 @@ int run_study_app(const StudyAppOptions& o) {
           dash.output_status += fmt::format(", {} refused by the network", out->failed());
         dash.output_warning = out->failed() > 0;
       }
-      watch_display(*running, view, window.sdl(), seconds());
+      watch_display(*running, view, window, seconds());
       WebcamInput* webcam = running->webcam.get();
       if (webcam) {
         webcam->poll(*running->session);  // a failed camera pauses the session

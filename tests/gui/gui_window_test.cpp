@@ -80,6 +80,11 @@ TEST(DisplayWatch, AWindowShowsWhileItsCentreIsOnALitMonitor) {
   EXPECT_FALSE(shown_on_a_monitor(on_right, left));
   EXPECT_TRUE(shown_on_a_monitor(straddling, left));  // its centre (1000, 400) is still lit
   EXPECT_FALSE(shown_on_a_monitor(on_right, {}));
+  // The monitor under it, the one a fullscreen window is fitted to.
+  const std::optional<SDL_Rect> under = monitor_under(on_right, both);
+  ASSERT_TRUE(under.has_value());
+  EXPECT_TRUE(SDL_RectEquals(&*under, &both[1]));
+  EXPECT_FALSE(monitor_under(on_right, left).has_value());
 }
 
 }  // namespace

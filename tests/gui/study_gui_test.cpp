@@ -1221,6 +1221,49 @@ TEST(StudyGui, ASessionPausesWhenTheDesktopsOnlyMonitorGoesDark) {
   EXPECT_EQ(nlohmann::json::parse(lost)["monitors"], 0);
 }
 
+// A fullscreen participant's screen fills the monitor that replaces its own, and follows that
+// monitor's mode when it changes (SDL keeps the window as it was: the task would run partly off
+// this 800x600 monitor); each fit is recorded.
+TEST(StudyGui, AFullscreenParticipantsScreenIsFittedToTheMonitorThatReplacesItsOwn) {
+  const auto dir = scratch_dir("gui_monitor_replaced");
+  const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto data = dir / "data";
+  BackgroundStudy app(display, dir,
+                      "--drive sim --participant 1 --dashboard-window --fullscreen --display 1 "
+                      "--data-dir " +
+                          data.string());
+  ASSERT_TRUE(app.wait_for_dashboard_window()) << app.output();
+  const std::string recording = wait_for_recording(
+      data, [](const Recorder& r) { return r.episode_count() >= 1; }, 300);
+  ASSERT_FALSE(recording.empty()) << app.output();
+  const std::string xrandr = display.env() + "xrandr >/dev/null 2>&1 ";
+  const auto run = [&](const std::string& args) { return std::system((xrandr + args).c_str()); };
+  ASSERT_EQ(run("--output DUMMY1 --off"), 0);
+  EXPECT_TRUE(app.logs("the participant's window is on no lit monitor")) << app.output();
+  ASSERT_EQ(run("--addmode DUMMY2 800x600"), 0);
+  ASSERT_EQ(run("--output DUMMY2 --mode 800x600 --right-of DUMMY0"), 0);
+  EXPECT_TRUE(app.logs("the participant's monitor is now 800x600 at 1024,0: the screen was fitted"))
+      << app.output();
+  EXPECT_EQ(window_geometry(app, "^MIMI Studio$"), (std::array<int, 4>{1024, 0, 800, 600}));
+  ASSERT_EQ(run("--addmode DUMMY2 1024x768"), 0);
+  ASSERT_EQ(run("--output DUMMY2 --mode 1024x768"), 0);
+  EXPECT_TRUE(
+      app.logs("the participant's monitor is now 1024x768 at 1024,0: the screen was fitted"))
+      << app.output();
+  EXPECT_EQ(window_geometry(app, "^MIMI Studio$"), (std::array<int, 4>{1024, 0, 1024, 768}));
+  EXPECT_TRUE(app.close());
+
+  std::vector<nlohmann::json> fits;
+  for (const auto& [kind, detail] : Recorder::open(recording).events())
+    if (kind == "screen_fitted") fits.push_back(nlohmann::json::parse(detail));
+  ASSERT_EQ(fits.size(), 2u);
+  EXPECT_EQ(fits[0]["monitor"], nlohmann::json({1024, 0, 800, 600}));
+  EXPECT_EQ(fits[0]["window"], nlohmann::json({1024, 0, 1024, 768}));
+  EXPECT_EQ(fits[1]["monitor"], nlohmann::json({1024, 0, 1024, 768}));
+}
+
 // The setup screen's "Participant's display", chosen with the pointer, moves the participant's
 // window there and the dashboard's window to the other display.
 // A participant ID already recorded on the task is not used again by mistake: Start waits until
