@@ -485,7 +485,7 @@ int display_beside(int display) {
   return SDL_GetNumVideoDisplays() < 2 ? display : display == 0 ? 1 : 0;
 }
 
-std::vector<std::string> display_names() {
+std::vector<std::string> display_names(SDL_Window* any) {
   std::vector<std::string> names;
   for (int d = 0; d < SDL_GetNumVideoDisplays(); ++d) {
     SDL_Rect b{};
@@ -493,7 +493,8 @@ std::vector<std::string> display_names() {
     const char* name = SDL_GetDisplayName(d);
     names.push_back(std::to_string(d) + ": " + (name ? name : "display") + ", " +
                     std::to_string(b.w) + "x" + std::to_string(b.h) + " at " + std::to_string(b.x) +
-                    "," + std::to_string(b.y));
+                    "," + std::to_string(b.y) +
+                    (display_is_lit(any, d) ? "" : " (no picture: switched off or unplugged)"));
   }
   return names;
 }

@@ -155,8 +155,9 @@ std::string fallback_font_file();
 bool needs_fallback(const ImFontGlyphRangesBuilder& glyphs);
 
 // The desktop's displays as a person tells them apart, in SDL's numbering: "1: HDMI-1, 1920x1080
-// at 1920,0". Needs SDL's video (a window open).
-std::vector<std::string> display_names();
+// at 1920,0", with "(no picture: ...)" after one that RandR says is dark (SDL still lists a
+// monitor switched off). any is a window of the app, for its X display.
+std::vector<std::string> display_names(SDL_Window* any);
 // The display a second window goes on beside one on display: the first other one, else the same.
 int display_beside(int display);
 

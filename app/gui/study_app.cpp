@@ -516,7 +516,8 @@ int run_study_app(const StudyAppOptions& o) {
   // The participant's display, which the setup screen may change: placed_on is where the app last
   // put the window (a window dragged elsewhere stays there until another display is chosen).
   form.display = window.display();
-  form.displays = display_names();
+  form.displays = display_names(window.sdl());
+  double displays_listed_at = 0;  // refreshed once a second: a monitor can go dark
   int placed_on = form.display;
   std::unique_ptr<RunningSession> running;
   Dashboard dash;
@@ -657,8 +658,8 @@ int run_study_app(const StudyAppOptions& o) {
         closed_by_hand = true;
       if (dash_window && e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE &&
           e.window.windowID == dash_window->id())
-        show_dashboard(false);                                          // F2 brings it back
-      if (e.type == SDL_DISPLAYEVENT) form.displays = display_names();  // one plugged in or out
+        show_dashboard(false);  // F2 brings it back
+      if (e.type == SDL_DISPLAYEVENT) form.displays = display_names(window.sdl());  // plugged in
       if (e.type != SDL_KEYDOWN || e.key.repeat) return;
       // F2, F3 and Enter (the end of the calibration) are the experimenter's, in either window.
       if (e.key.keysym.sym == SDLK_F2) show_dashboard(!dash.visible);
@@ -700,6 +701,10 @@ int run_study_app(const StudyAppOptions& o) {
     }
     std::string screen = "setup";
     if (!running) {
+      if (seconds() > displays_listed_at + 1) {
+        form.displays = display_names(window.sdl());
+        displays_listed_at = seconds();
+      }
       const SetupChoice choice = draw_setup(form, window.fonts(), seconds());
       if (form.display != placed_on) {
         placed_on = form.display;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "app/gui/display_watch.h"
@@ -69,6 +70,24 @@ TEST(GuiWindow, MirroredArrowKeysReachImGuiSwappedAndAreReleasedAsPressed) {
   EXPECT_FALSE(io.KeysDown[SDL_SCANCODE_RIGHT]);
   window.process_event(key(SDL_KEYDOWN, SDL_SCANCODE_RIGHT));  // and the next press as it is
   EXPECT_TRUE(io.KeysDown[SDL_SCANCODE_RIGHT]);
+}
+
+// The setup screen's list of displays names one switched off (SDL still lists it).
+TEST(GuiWindow, TheDisplayListSaysWhichDisplayShowsNoPicture) {
+  const auto dir = std::filesystem::temp_directory_path() / "mimi_test_display_names";
+  std::filesystem::create_directories(dir);
+  const testing::VirtualDisplay display = testing::VirtualDisplay::two_monitors(dir);
+  if (!display.ok()) GTEST_SKIP() << "no two-monitor display: " << display.problem();
+  const DisplayVariable variable(display.name());
+  GuiWindow window("displays", 640, 480);
+  std::vector<std::string> names = display_names(window.sdl());
+  ASSERT_EQ(names.size(), 2u);
+  EXPECT_EQ(names[1], "1: DUMMY1, 1024x768 at 1024,0");
+  ASSERT_EQ(std::system((display.env() + "xrandr --output DUMMY1 --off").c_str()), 0);
+  names = display_names(window.sdl());
+  ASSERT_EQ(names.size(), 2u);
+  EXPECT_EQ(names[0], "0: DUMMY0, 1024x768 at 0,0");
+  EXPECT_EQ(names[1], "1: DUMMY1, 1024x768 at 1024,0 (no picture: switched off or unplugged)");
 }
 
 // A window shows while its centre is on a lit monitor: two side by side, then the right one dark.
