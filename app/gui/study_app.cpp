@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -18,166 +17,20 @@
 #include "app/gui/display_watch.h"
 #include "app/gui/gui_window.h"
 #include "app/gui/participant_screens.h"
+#include "app/gui/running_session.h"
 #include "app/gui/session_link.h"
+#include "app/gui/session_watch.h"
 #include "app/gui/setup_screen.h"
 #include "app/gui/text_check.h"
 #include "app/gui/webcam_input.h"
-#include "app/session_files.h"
 #include "engine/session_notes.h"
 #include "engine/study_folder.h"
 #include "engine/study_session.h"
-#include "engine/udp_command_stream.h"
-#include "engine/udp_state_stream.h"
 
 namespace mimi {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-
-// How long a simulated participant looks at a screen that waits for a person: as long as the
-// between-block screen lasts (at least a moment, so that it can be seen).
-double simulated_gate_seconds(const StudyConfig& config) {
-  return std::max(0.2, config.between_block_seconds);
-}
-
-// The gate a simulated participant leaves for the app to pass: the one being screenshotted.
-std::string held_gate(const StudyAppOptions& o) {
-  if (o.screenshot.empty()) return "";
-  const std::string& s = o.screenshot_screen;
-  return s == "instructions" || s == "questionnaire" || s == "rest" ? s : "";
-}
-
-// A session being run: its source, its runner thread and what the render loop shares with it.
-struct RunningSession {
-  std::string path, device;
-  std::unique_ptr<SessionLog> log;
-  std::unique_ptr<CommandSource> source;
-  LatestCommandSource* feed =
-      nullptr;  // the device the render loop feeds; null for a simulated user
-  std::unique_ptr<WebcamInput> webcam;  // with the webcam device; feeds `feed` from its own threads
-  std::unique_ptr<UdpCommandStream> udp;      // with the udp device; feeds `feed` from its thread
-  std::unique_ptr<UdpStateStream> state_out;  // with --udp-state-to; sends from the runner
-  bool stream_lost = false;                   // udp: silent during an episode (watch_stream)
-  bool display_lost = false;       // the participant's window is on no lit monitor (watch_display)
-  std::vector<SDL_Rect> monitors;  // the lit monitors when last asked
-  std::optional<SDL_Rect> misfit;  // the monitor a fullscreen window did not fill when last asked
-  std::optional<SDL_Rect> fitted_to;  // the monitor it was last fitted to
-  bool monitors_listed = false;       // RandR has listed a lit monitor: an empty list is then news
-  double display_checked_at = -1;
-  bool stream_ignored_reported = false, stream_foreign_reported = false,
-       stream_interleaving_reported = false;
-  std::unique_ptr<SessionLink> link;
-  std::unique_ptr<StudySession> session;
-  // The dashboard's notes; declared after session, so destroyed first: what is still queued is
-  // written while the session holds the recording.
-  std::unique_ptr<NoteWriter> notes;
-  std::thread runner;
-  int frames_posted = 0;  // frame intervals already summarised into events
-  double text_scale = 1;  // the participant screens' text size now (text_scale_now)
-
-  ~RunningSession() { stop(); }
-  void stop() {
-    webcam.reset();  // the tracker's and the stream's threads write into feed: they stop first
-    udp.reset();
-    if (!runner.joinable()) return;
-    session->request_abort();
-    link->abort();
-    runner.join();
-  }
-};
-
-std::string timestamp() {
-  const std::time_t now = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&now));
-  return buf;
-}
-
-// The worker leaves a core to the render loop: a participant's display must not stutter.
-void leave_a_core_for_the_display(StudyConfig& config) {
-  if (config.threads == 0)
-    config.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
-}
-
-// The session's steps and stages to another program, with --udp-state-to: made before the
-// recording, attached after the link (start_runner).
-std::unique_ptr<UdpStateStream> open_state_stream(const StudyAppOptions& o) {
-  if (o.udp_state_to.empty()) return nullptr;
-  auto stream = std::make_unique<UdpStateStream>(o.udp_state_to);
-  spdlog::info("streaming the session's steps and stages to UDP {}", stream->address());
-  return stream;
-}
-
-void start_runner(RunningSession& r) {
-  r.link->attach(*r.session);
-  if (r.state_out) {
-    r.state_out->attach(*r.session);
-    r.session->post_event("state_stream", nlohmann::json({{"to", r.state_out->address()}}).dump());
-  }
-  r.runner = std::thread([&r] {
-    try {
-      const bool finished = r.session->run();
-      r.link->ended(finished, "");
-    } catch (const std::exception& e) {
-      spdlog::error("the session stopped: {}", e.what());
-      r.link->ended(false, e.what());
-    }
-  });
-}
-
-WebcamSettings webcam_settings(const SetupForm& form) {
-  WebcamSettings w;
-  w.camera = text_of(form.camera);
-  w.width = kCameraSizes[form.camera_size][0];
-  w.height = kCameraSizes[form.camera_size][1];
-  w.full_models = form.full_models;
-  w.save_video = form.save_camera_video;
-  return w;
-}
-
-UdpStreamSettings udp_settings(const SetupForm& form) {
-  UdpStreamSettings s;
-  s.host = text_of(form.udp_host);
-  s.port = form.udp_port;
-  s.from = text_of(form.udp_from);
-  return s;
-}
-
-// Listens for the stream's commands; before the recording is made, so that an address in use
-// leaves nothing behind.
-std::unique_ptr<UdpCommandStream> open_stream(const UdpStreamSettings& s, int dim,
-                                              LatestCommandSource& feed) {
-  auto stream = std::make_unique<UdpCommandStream>(s, dim, feed);
-  spdlog::info("listening for commands ({} numbers a datagram) on UDP {}{}", dim, stream->address(),
-               s.from.empty() ? "" : ", from " + s.from + " alone");
-  return stream;
-}
-
-// The participant's text size in a recording: the last the experimenter chose (a readable
-// `text_scale` event), else the config's.
-double text_scale_now(const StudySession& session) {
-  double scale = session.setup().config.text_scale;
-  for (const auto& [kind, detail] : session.recorder().events()) {
-    const nlohmann::json j =
-        kind == "text_scale" ? nlohmann::json::parse(detail, nullptr, false) : nlohmann::json();
-    if (j.is_object() && j.contains("scale") && j["scale"].is_number()) {
-      const double x = j["scale"].get<double>();
-      if (x >= kMinTextScale && x <= kMaxTextScale) scale = x;
-    }
-  }
-  return scale;
-}
-
-// A new text size for the participant, from the next frame on; recorded as a `text_scale` event
-// {"scale", "was", "by"} (by: "dashboard" or "option", --text-scale on resuming).
-void change_text_scale(RunningSession& r, double scale, const std::string& by) {
-  if (scale == r.text_scale) return;
-  spdlog::info("the participant's text size is now {} (was {}), set by the {}", percent_text(scale),
-               percent_text(r.text_scale), by);
-  r.session->post_event(
-      "text_scale", nlohmann::json({{"scale", scale}, {"was", r.text_scale}, {"by", by}}).dump());
-  r.text_scale = scale;
-}
 
 enum class CloseAnswer { kNone, kStop, kKeep };
 
@@ -198,215 +51,6 @@ CloseAnswer draw_close_question() {
   if (answer != CloseAnswer::kNone) ImGui::CloseCurrentPopup();
   ImGui::EndPopup();
   return answer;
-}
-
-std::unique_ptr<RunningSession> start_new(const SetupForm& form, const StudyAppOptions& o) {
-  auto r = std::make_unique<RunningSession>();
-  SessionSetup setup;
-  setup.config = form_config(form);
-  leave_a_core_for_the_display(setup.config);
-  setup.participant = form.participant;
-  setup.phase_order = form_order(form, setup.config);
-  setup.seed = form.seed >= 0 ? static_cast<std::uint64_t>(form.seed)
-                              : static_cast<std::uint64_t>(form.participant);
-  const std::string dir = text_of(form.data_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (!std::filesystem::is_directory(dir))
-    throw UsageError("data folder (--data-dir) " + dir + ": " +
-                     (std::filesystem::exists(dir) ? std::string("not a folder")
-                                                   : "cannot create the folder: " + ec.message()));
-  r->path = new_recording_path(dir, form.participant, form.task, timestamp());
-  r->device = form.device;
-  if (form.device == "sim") {
-    const std::string user =
-        o.user.empty() ? (form.task == "cursor" ? "adaptive" : "pilot") : o.user;
-    setup.source =
-        sim_source_description(form.task, user, o.intuitive_angle, setup.seed * 1000003 + 17);
-    setup.paced = true;
-  } else {
-    setup.source = device_source_description(form.device, form.task == "cursor" ? 2 : 4);
-    if (form.device == "webcam") setup.source.update(webcam_settings(form).to_json());
-    if (form.device == "udp") setup.source.update(udp_settings(form).to_json());
-  }
-  r->source = source_from(setup.source);
-  r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
-  if (form.device == "udp")
-    r->udp = open_stream(udp_settings(form), setup.source["dim"].get<int>(), *r->feed);
-  r->state_out = open_state_stream(o);
-  if (form.device == "webcam") {
-    r->webcam = std::make_unique<WebcamInput>(webcam_settings(form), *r->feed,
-                                              r->path);  // models and camera, or throws
-    r->webcam->begin_calibration();
-  }
-  const std::vector<FolderSession> earlier = sessions_of(
-      form.folder_ready && form.folder.dir == dir ? form.folder : scan_study_folder(dir), form.task,
-      form.participant);
-  r->log = std::make_unique<SessionLog>(r->path);
-  warn_if_disk_is_nearly_full(r->path, form.task,
-                              form.device == "webcam" && form.save_camera_video);
-  // The setup screen asks before this; a session started from the command line is told.
-  if (!earlier.empty())
-    spdlog::warn(
-        "participant {} already has {} {} session(s) in {} (the newest {}: {}); this one "
-        "is recorded beside them",
-        form.participant, earlier.size(), form.task, dir, earlier.front().state,
-        earlier.front().path);
-  r->link = std::make_unique<SessionLink>(
-      form.device == "sim" ? simulated_gate_seconds(setup.config) : 0.0, held_gate(o));
-  r->session = StudySession::create(r->path, setup, *r->source);
-  r->text_scale = setup.config.text_scale;
-  r->notes = std::make_unique<NoteWriter>(r->path, std::vector<SessionNote>{});
-  spdlog::info("session {}: participant {}, task {}, device {}, order {}, seed {}", r->path,
-               form.participant, form.task, form.device, setup.phase_order, setup.seed);
-  start_runner(*r);
-  return r;
-}
-
-std::unique_ptr<RunningSession> start_resume(const std::string& path, const StudyAppOptions& o) {
-  auto r = std::make_unique<RunningSession>();
-  r->path = path;
-  const SessionRecord s = Recorder::open(path).session();
-  r->source = source_from(s.source);
-  r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
-  r->device = r->feed ? r->feed->name() : "sim";
-  if (r->device == "udp")
-    r->udp = open_stream(UdpStreamSettings::from_json(s.source), s.source.at("dim").get<int>(),
-                         *r->feed);
-  r->state_out = open_state_stream(o);
-  r->log = std::make_unique<SessionLog>(path);
-  r->session = StudySession::resume(path, *r->source);
-  r->text_scale = text_scale_now(*r->session);
-  if (o.text_scale > 0) change_text_scale(*r, o.text_scale, "option");
-  {  // notes the last run could not record (a full disk) go in first, where they were written
-    Recorder notes_recorder = Recorder::open(path);
-    recover_unsaved_notes(notes_recorder);
-  }
-  r->notes = std::make_unique<NoteWriter>(path, notes_of(r->session->recorder()));
-  warn_if_disk_is_nearly_full(
-      path, s.task, r->device == "webcam" && WebcamSettings::from_json(s.source).save_video);
-  if (r->device == "webcam") {
-    // The calibrated range came back with the source's state; without one, calibrate again.
-    r->webcam = std::make_unique<WebcamInput>(WebcamSettings::from_json(s.source), *r->feed, path);
-    if (!r->webcam->calibrated()) r->webcam->begin_calibration();
-  }
-  r->link = std::make_unique<SessionLink>(
-      r->feed ? 0.0 : simulated_gate_seconds(r->session->setup().config), held_gate(o));
-  if (!r->feed) r->session->set_paced(true);
-  spdlog::info("resuming {} (participant {}, task {})", path, s.participant, s.task);
-  start_runner(*r);
-  return r;
-}
-
-bool same_rect(const std::optional<SDL_Rect>& a, const SDL_Rect& b) {
-  return a && SDL_RectEquals(&*a, &b);
-}
-
-// A fullscreen participant's window that does not fill the monitor under it (that monitor was
-// replaced by another, or its mode changed: SDL keeps the window as it was, with part of the task
-// off the screen or part of the screen bare) is fitted to it, once the same misfit is seen twice
-// in a row (a window going fullscreen takes a moment), and once per monitor (a window manager
-// that sizes the window its own way is not fought).
-void fit_to_monitor(RunningSession& r, GuiWindow& window, const SDL_Rect& rect,
-                    const std::optional<SDL_Rect>& under) {
-  const bool misfit = under && window.fullscreen() && !SDL_RectEquals(&rect, &*under);
-  if (!misfit) {
-    r.misfit.reset();
-    return;
-  }
-  const bool seen_before = same_rect(r.misfit, *under);
-  r.misfit = under;
-  if (!seen_before || same_rect(r.fitted_to, *under)) return;
-  r.fitted_to = under;
-  window.move_to_monitor(*under);
-  spdlog::info("the participant's monitor is now {}x{} at {},{}: the screen was fitted to it",
-               under->w, under->h, under->x, under->y);
-  r.session->post_event("screen_fitted",
-                        nlohmann::json({{"monitor", {under->x, under->y, under->w, under->h}},
-                                        {"window", {rect.x, rect.y, rect.w, rect.h}}})
-                            .dump());
-}
-
-// Pauses the session when the participant's window is left on no lit monitor (a cable pulled, a
-// monitor switched off, the desktop's only one included: the participant no longer sees the task)
-// and records when it is lost and found again. The experimenter resumes once the participant sees
-// the task again. Asked twice a second.
-void watch_display(RunningSession& r, const LiveView& view, GuiWindow& window, double now) {
-  if (view.ended || now < r.display_checked_at + 0.5) return;
-  r.display_checked_at = now;
-  const std::optional<std::vector<SDL_Rect>> monitors = lit_monitors(window.sdl());
-  if (!monitors || (monitors->empty() && !r.monitors_listed)) return;
-  r.monitors_listed = true;
-  r.monitors = *monitors;
-  const SDL_Rect rect = window_rect(window.sdl());
-  const std::optional<SDL_Rect> under = monitor_under(rect, *monitors);
-  fit_to_monitor(r, window, rect, under);
-  const bool shown = under.has_value();
-  if (shown != r.display_lost) return;
-  r.display_lost = !shown;
-  const std::string detail =
-      nlohmann::json({{"window", {rect.x, rect.y, rect.w, rect.h}}, {"monitors", monitors->size()}})
-          .dump();
-  if (r.display_lost) {
-    spdlog::warn("the participant's window is on no lit monitor: the session is paused");
-    r.session->post_event("display_lost", detail);
-    if (!r.session->paused()) r.session->set_paused(true, PausedBy::kDisplay);
-  } else {
-    spdlog::info("the participant's window is on a lit monitor again");
-    r.session->post_event("display_found", detail);
-  }
-}
-
-// Follows the udp stream each frame: records the first datagram it could not read, the first sign
-// of two programs streaming at once, and when it falls silent during an episode (no command for
-// over a second, or none yet) and comes back; and says so on the dashboard.
-void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
-  const UdpStreamStatus s = r.udp->status();
-  if (s.ignored > 0 && !r.stream_ignored_reported) {
-    spdlog::warn("UDP {}: {} (such datagrams are ignored)", r.udp->address(), s.first_problem);
-    r.session->post_event("stream_ignored", nlohmann::json({{"problem", s.first_problem}}).dump());
-    r.stream_ignored_reported = true;
-  }
-  if (s.foreign > 0 && !r.stream_foreign_reported) {
-    spdlog::warn("UDP {}: {} sends commands too; only {}'s are taken", r.udp->address(),
-                 s.foreign_sender, r.udp->only_from());
-    r.session->post_event("stream_foreign", nlohmann::json({{"sender", s.foreign_sender}}).dump());
-    r.stream_foreign_reported = true;
-  }
-  if (s.interleaved > 0 && !r.stream_interleaving_reported) {
-    spdlog::warn("UDP {}: two programs are sending commands at once ({}): stop one",
-                 r.udp->address(), s.interleaving);
-    r.session->post_event("stream_interleaved",
-                          nlohmann::json({{"senders", s.interleaving}}).dump());
-    r.stream_interleaving_reported = true;
-  }
-  const bool silent = s.seconds_since_last < 0 || s.seconds_since_last > 1.0;
-  const bool in_episode = view.started && !view.ended && !r.session->paused() &&
-                          view.progress.stage == SessionStage::kEpisode;
-  if (silent && in_episode && !r.stream_lost) {
-    spdlog::warn("UDP {}: {}", r.udp->address(),
-                 s.received ? "no command for over a second" : "no command yet");
-    r.session->post_event("stream_lost", nlohmann::json({{"received", s.received}}).dump());
-    r.stream_lost = true;
-  } else if (r.stream_lost && !silent) {
-    spdlog::info("UDP {}: commands again", r.udp->address());
-    r.session->post_event("stream_found", nlohmann::json({{"received", s.received}}).dump());
-    r.stream_lost = false;
-  }
-  dash.input_warning = r.stream_lost || s.interleaved > 0;
-  dash.input_status = fmt::format(
-      "Commands: UDP {}{}, {} received{}", r.udp->address(),
-      r.udp->only_from().empty() ? "" : " (from " + r.udp->only_from() + " alone)", s.received,
-      s.received ? fmt::format(", {:.0f} a second (the last from {}, {:.0f} ms ago)", s.per_second,
-                               s.sender, 1000 * s.seconds_since_last)
-                 : "");
-  if (s.ignored)
-    dash.input_status += fmt::format("; {} ignored, the last: {}", s.ignored, s.last_problem);
-  if (s.foreign)
-    dash.input_status += fmt::format("; {} from other senders ignored (the last from {})",
-                                     s.foreign, s.foreign_sender);
-  if (s.interleaved)
-    dash.input_status += fmt::format("; two programs are sending at once ({})", s.interleaving);
 }
 
 // The mouse command of DESIGN.md: the unit vector from the window centre to the pointer, y up.
@@ -464,15 +108,6 @@ std::string screen_of(const LiveView& v) {
       return "stopped";
   }
   return "task";
-}
-
-// Posts the frame times since the last post into the session's events.
-void post_frame_times(RunningSession& r, const FrameStats& frames) {
-  const auto& all = frames.intervals_ms;
-  if (static_cast<int>(all.size()) <= r.frames_posted) return;
-  const FrameStats recent{{all.begin() + r.frames_posted, all.end()}};
-  r.frames_posted = static_cast<int>(all.size());
-  r.session->post_event("frame_times", recent.summary().dump());
 }
 }  // namespace
 
@@ -541,9 +176,9 @@ int run_study_app(const StudyAppOptions& o) {
 
   // Starts what the options ask for before the first frame (a bad recording is a usage error).
   if (!o.resume.empty())
-    running = start_resume(o.resume, o);
+    running = resume_session(o.resume, o);
   else if (o.start || form.device == "sim")
-    running = start_new(form, o);
+    running = start_new_session(form, o);
 
   long screenshot_trigger = -1;  // the frame the screenshot's screen first showed
   bool screenshot_taken = false;
@@ -712,8 +347,8 @@ int run_study_app(const StudyAppOptions& o) {
         if (dash_window) dash_window->move_to_display(display_beside(placed_on));
       }
       try {
-        if (choice.start) running = start_new(form, o);
-        if (!choice.resume_path.empty()) running = start_resume(choice.resume_path, o);
+        if (choice.start) running = start_new_session(form, o);
+        if (!choice.resume_path.empty()) running = resume_session(choice.resume_path, o);
         form.message.clear();
       } catch (const std::exception& e) {
         form.message =
