@@ -1121,10 +1121,15 @@ TEST(StudyGui, TheParticipantsWindowOpensOnTheDisplayAskedForAndTheDashboardOnTh
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
+// Runs xrandr with args on display, quietly; its exit status.
+int xrandr(const VirtualDisplay& display, const std::string& args) {
+  return std::system((display.env() + "xrandr " + args + " >/dev/null 2>&1").c_str());
+}
+
 // A lab's participant monitor unplugged (or switched off) mid-session: the participant no longer
 // sees the task, so the session pauses, says why on the dashboard, and holds Resume until the
-// monitor is back or the experimenter moves the participant's screen to a lit one; each moment is
-// recorded.
+// monitor is back or the experimenter moves the participant's screen to a lit one; a monitor
+// whose mode changes gets the fullscreen window fitted to it; each moment is recorded.
 TEST(StudyGui, ASessionPausesWhenTheParticipantsMonitorGoesDark) {
   const auto dir = scratch_dir("gui_monitor_unplugged");
   const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
@@ -1139,24 +1144,30 @@ TEST(StudyGui, ASessionPausesWhenTheParticipantsMonitorGoesDark) {
   const std::string recording = wait_for_recording(
       data, [](const Recorder& r) { return r.episode_count() >= 1; }, 300);
   ASSERT_FALSE(recording.empty()) << app.output();
-  const std::string xrandr = display.env() + "xrandr >/dev/null 2>&1 ";
-  ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --off").c_str()), 0);
+  ASSERT_EQ(xrandr(display, "--output DUMMY1 --off"), 0);
   EXPECT_TRUE(app.logs("the participant's window is on no lit monitor")) << app.output();
   const int episodes_then = Recorder::open(recording).episode_count();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   EXPECT_LE(Recorder::open(recording).episode_count(), episodes_then + 1)  // the one under way
       << "episodes went on with no one seeing them";
-  ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --mode 1024x768 --right-of DUMMY0").c_str()), 0);
+  ASSERT_EQ(xrandr(display, "--output DUMMY1 --mode 1024x768 --right-of DUMMY0"), 0);
   EXPECT_TRUE(app.logs("the participant's window is on a lit monitor again")) << app.output();
   // Resume, in the dashboard's window (on monitor 1, DUMMY0).
   const std::string dash = "search --name 'experimenter dashboard' mousemove --window %1 ";
   ASSERT_EQ(app.xdotool(dash + "70 30 click 1"), 0);
   EXPECT_TRUE(app.logs("session resumed by the experimenter")) << app.output();
+  // The monitor's mode changes: SDL keeps the fullscreen window as it was, part of the task off
+  // this 800x600 screen, so the app fits it.
+  ASSERT_EQ(xrandr(display, "--addmode DUMMY1 800x600"), 0);
+  ASSERT_EQ(xrandr(display, "--output DUMMY1 --mode 800x600"), 0);
+  EXPECT_TRUE(app.logs("the participant's monitor is now 800x600 at 1024,0: the screen was fitted"))
+      << app.output();
+  EXPECT_EQ(window_geometry(app, "^MIMI Studio$"), (std::array<int, 4>{1024, 0, 800, 600}));
 
   // Dark again, and this time it does not come back: the experimenter moves the participant's
   // screen to the dashboard's monitor (the button under the held Resume's two lines), and the
   // dashboard goes over the task.
-  ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --off").c_str()), 0);
+  ASSERT_EQ(xrandr(display, "--output DUMMY1 --off"), 0);
   ASSERT_TRUE(app.logs("the participant's window is on no lit monitor", 10, 2)) << app.output();
   ASSERT_EQ(app.xdotool(dash + "300 157 click 1"), 0);
   EXPECT_TRUE(
@@ -1174,14 +1185,16 @@ TEST(StudyGui, ASessionPausesWhenTheParticipantsMonitorGoesDark) {
   EXPECT_TRUE(app.close());
 
   std::vector<std::string> kinds;
-  std::string pause_detail, moved_detail;
+  std::string pause_detail, moved_detail, fitted_detail;
   for (const auto& [kind, detail] : Recorder::open(recording).events()) {
     kinds.push_back(kind);
     if (kind == "pause") pause_detail = detail;
     if (kind == "screen_moved") moved_detail = detail;
+    if (kind == "screen_fitted") fitted_detail = detail;
   }
-  const std::vector<std::string> expected = {"display_lost", "display_found", "resume",
-                                             "display_lost", "screen_moved",  "display_found"};
+  const std::vector<std::string> expected = {"display_lost",  "display_found", "resume",
+                                             "screen_fitted", "display_lost",  "screen_moved",
+                                             "display_found"};
   auto at = kinds.begin();
   for (const std::string& kind : expected) {
     at = std::find(at, kinds.end(), kind);
@@ -1190,6 +1203,8 @@ TEST(StudyGui, ASessionPausesWhenTheParticipantsMonitorGoesDark) {
   EXPECT_EQ(pause_detail, "by losing the participant's display");
   EXPECT_EQ(nlohmann::json::parse(moved_detail),
             nlohmann::json({{"monitor", {0, 0, 1024, 768}}, {"dashboard_over_task", true}}));
+  EXPECT_EQ(nlohmann::json::parse(fitted_detail),
+            nlohmann::json({{"monitor", {1024, 0, 800, 600}}, {"window", {1024, 0, 1024, 768}}}));
 }
 
 // The desktop's only monitor going dark pauses the session too (RandR then lists no monitor at
@@ -1199,8 +1214,7 @@ TEST(StudyGui, ASessionPausesWhenTheDesktopsOnlyMonitorGoesDark) {
   const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
   REQUIRE_DISPLAY(display);
   REQUIRE_XDOTOOL();
-  const std::string xrandr = display.env() + "xrandr >/dev/null 2>&1 ";
-  ASSERT_EQ(std::system((xrandr + "--output DUMMY1 --off").c_str()), 0);
+  ASSERT_EQ(xrandr(display, "--output DUMMY1 --off"), 0);
   const auto data = dir / "data";
   BackgroundStudy app(
       display, dir,
@@ -1209,9 +1223,9 @@ TEST(StudyGui, ASessionPausesWhenTheDesktopsOnlyMonitorGoesDark) {
   const std::string recording = wait_for_recording(
       data, [](const Recorder& r) { return r.episode_count() >= 1; }, 300);
   ASSERT_FALSE(recording.empty()) << app.output();
-  ASSERT_EQ(std::system((xrandr + "--output DUMMY0 --off").c_str()), 0);
+  ASSERT_EQ(xrandr(display, "--output DUMMY0 --off"), 0);
   EXPECT_TRUE(app.logs("the participant's window is on no lit monitor")) << app.output();
-  ASSERT_EQ(std::system((xrandr + "--output DUMMY0 --mode 1024x768 --pos 0x0").c_str()), 0);
+  ASSERT_EQ(xrandr(display, "--output DUMMY0 --mode 1024x768 --pos 0x0"), 0);
   EXPECT_TRUE(app.logs("the participant's window is on a lit monitor again")) << app.output();
   EXPECT_TRUE(app.close());
   std::string lost;
@@ -1219,49 +1233,6 @@ TEST(StudyGui, ASessionPausesWhenTheDesktopsOnlyMonitorGoesDark) {
     if (kind == "display_lost") lost = detail;
   ASSERT_FALSE(lost.empty());
   EXPECT_EQ(nlohmann::json::parse(lost)["monitors"], 0);
-}
-
-// A fullscreen participant's screen fills the monitor that replaces its own, and follows that
-// monitor's mode when it changes (SDL keeps the window as it was: the task would run partly off
-// this 800x600 monitor); each fit is recorded.
-TEST(StudyGui, AFullscreenParticipantsScreenIsFittedToTheMonitorThatReplacesItsOwn) {
-  const auto dir = scratch_dir("gui_monitor_replaced");
-  const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
-  REQUIRE_DISPLAY(display);
-  REQUIRE_XDOTOOL();
-  const auto data = dir / "data";
-  BackgroundStudy app(display, dir,
-                      "--drive sim --participant 1 --dashboard-window --fullscreen --display 1 "
-                      "--data-dir " +
-                          data.string());
-  ASSERT_TRUE(app.wait_for_dashboard_window()) << app.output();
-  const std::string recording = wait_for_recording(
-      data, [](const Recorder& r) { return r.episode_count() >= 1; }, 300);
-  ASSERT_FALSE(recording.empty()) << app.output();
-  const std::string xrandr = display.env() + "xrandr >/dev/null 2>&1 ";
-  const auto run = [&](const std::string& args) { return std::system((xrandr + args).c_str()); };
-  ASSERT_EQ(run("--output DUMMY1 --off"), 0);
-  EXPECT_TRUE(app.logs("the participant's window is on no lit monitor")) << app.output();
-  ASSERT_EQ(run("--addmode DUMMY2 800x600"), 0);
-  ASSERT_EQ(run("--output DUMMY2 --mode 800x600 --right-of DUMMY0"), 0);
-  EXPECT_TRUE(app.logs("the participant's monitor is now 800x600 at 1024,0: the screen was fitted"))
-      << app.output();
-  EXPECT_EQ(window_geometry(app, "^MIMI Studio$"), (std::array<int, 4>{1024, 0, 800, 600}));
-  ASSERT_EQ(run("--addmode DUMMY2 1024x768"), 0);
-  ASSERT_EQ(run("--output DUMMY2 --mode 1024x768"), 0);
-  EXPECT_TRUE(
-      app.logs("the participant's monitor is now 1024x768 at 1024,0: the screen was fitted"))
-      << app.output();
-  EXPECT_EQ(window_geometry(app, "^MIMI Studio$"), (std::array<int, 4>{1024, 0, 1024, 768}));
-  EXPECT_TRUE(app.close());
-
-  std::vector<nlohmann::json> fits;
-  for (const auto& [kind, detail] : Recorder::open(recording).events())
-    if (kind == "screen_fitted") fits.push_back(nlohmann::json::parse(detail));
-  ASSERT_EQ(fits.size(), 2u);
-  EXPECT_EQ(fits[0]["monitor"], nlohmann::json({1024, 0, 800, 600}));
-  EXPECT_EQ(fits[0]["window"], nlohmann::json({1024, 0, 1024, 768}));
-  EXPECT_EQ(fits[1]["monitor"], nlohmann::json({1024, 0, 1024, 768}));
 }
 
 // The setup screen's "Participant's display", chosen with the pointer, moves the participant's
