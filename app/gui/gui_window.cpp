@@ -291,6 +291,12 @@ bool poll_events(const std::vector<GuiWindow*>& windows,
     for (GuiWindow* w : windows)
       if (w->id() == id) target = w;
     target->process_event(event);
+    // A press gives its window the keyboard, as a window manager does (a study machine often runs
+    // none): SDL captures the pointer for the window with the keyboard while a button is held, and
+    // a press held in another window of ours would be released over nothing there.
+    if (event.type == SDL_MOUSEBUTTONDOWN && windows.size() > 1 &&
+        !(SDL_GetWindowFlags(target->sdl()) & SDL_WINDOW_INPUT_FOCUS))
+      SDL_SetWindowInputFocus(target->sdl());
     // What is typed (an input method's Chinese, say) is drawn from the next frame on, in every
     // window, since one can show what another was typed in (the strategy answer typed on the
     // dashboard shows on the participant's screen); an Arabic letter in all its forms, as the

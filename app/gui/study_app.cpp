@@ -160,7 +160,14 @@ int run_study_app(const StudyAppOptions& o) {
   // The dashboard's own window, opened and closed between frames (F3 moves the dashboard there
   // and back).
   std::unique_ptr<GuiWindow> dash_window;
+  // The keys go back to the participant's window when the dashboard's, which has them since a
+  // click there, closes or hides: with no window manager, no window would have them.
+  const auto keys_back_from_dashboard = [&] {
+    if (dash_window && (SDL_GetWindowFlags(dash_window->sdl()) & SDL_WINDOW_INPUT_FOCUS))
+      SDL_SetWindowInputFocus(window.sdl());
+  };
   const auto own_dashboard_window = [&](bool on) {
+    if (!on) keys_back_from_dashboard();
     dash_window =
         on ? std::make_unique<GuiWindow>("MIMI Studio: experimenter dashboard", 640, 900, window)
            : nullptr;
@@ -278,6 +285,7 @@ int run_study_app(const StudyAppOptions& o) {
   };
   const auto show_dashboard = [&](bool on) {
     dash.visible = on;
+    if (!on) keys_back_from_dashboard();
     if (dash_window) dash_window->show(on);
   };
 

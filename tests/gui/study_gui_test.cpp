@@ -1360,17 +1360,15 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
   const std::string recording = wait_for_committed_episode(data, 2);
   ASSERT_FALSE(recording.empty()) << app.output();
 
-  // Pause, the first control of the dashboard, clicked in its own window (the session waits at
+  // Pause, the first control of the dashboard, clicked in its own window as a person clicks, the
+  // button held 150 ms, while the participant's window has the keyboard (the session waits at
   // phase A's instructions; the event is recorded when the session next writes, here its abort).
-  // Clicked again only if the app has not said within 3 s that it paused (a click on a loaded
-  // machine, under the sanitizers, was once lost), as a second click that lands resumes.
-  bool paused = false;
-  for (int i = 0; i < 3 && !paused; ++i) {
-    ASSERT_EQ(app.xdotool("search --name '" + dash_name + "' mousemove --window %1 70 30 click 1"),
-              0);
-    paused = app.logs("session paused by the experimenter", 3);
-  }
-  ASSERT_TRUE(paused) << app.output();
+  // SDL captures the pointer for the window with the keyboard while a button is held: the press
+  // must give its window the keyboard, or the button is released over nothing there.
+  ASSERT_EQ(app.xdotool("search --name '" + dash_name +
+                        "' mousemove --window %1 70 30 mousedown 1 sleep 0.15 mouseup 1"),
+            0);
+  ASSERT_TRUE(app.logs("session paused by the experimenter", 10)) << app.output();
   // F3 moves the dashboard back over the participant's screen, and out again.
   const std::string find_dash = "search --sync --name '" + dash_name + "'";
   ASSERT_EQ(app.xdotool("key F3"), 0);
