@@ -1369,6 +1369,15 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
                         "' mousemove --window %1 70 30 mousedown 1 sleep 0.15 mouseup 1"),
             0);
   ASSERT_TRUE(app.logs("session paused by the experimenter", 10)) << app.output();
+  // A note typed into the dashboard's window once its line is clicked: the click gives the
+  // window the keyboard (Enter held, as ImGui misses a key pressed and released in one frame).
+  ASSERT_EQ(app.xdotool("search --name '" + dash_name +
+                        "' mousemove --window %1 300 60 mousedown 1 sleep 0.1 mouseup 1"),
+            0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(app.xdotool("type --delay 60 'sneezed'"), 0);
+  ASSERT_EQ(app.xdotool("keydown Return sleep 0.15 keyup Return"), 0);
+  EXPECT_TRUE(app.logs("note: sneezed", 10)) << app.output();
   // F3 moves the dashboard back over the participant's screen, and out again.
   const std::string find_dash = "search --sync --name '" + dash_name + "'";
   ASSERT_EQ(app.xdotool("key F3"), 0);
