@@ -30,7 +30,10 @@ std::optional<std::vector<SDL_Rect>> lit_monitors(SDL_Window* window) {
 }
 
 bool display_is_lit(SDL_Window* any, int display) {
-  const std::optional<std::vector<SDL_Rect>> lit = lit_monitors(any);
+  return display_is_lit(lit_monitors(any), display);
+}
+
+bool display_is_lit(const std::optional<std::vector<SDL_Rect>>& lit, int display) {
   SDL_Rect bounds;
   if (!lit || lit->empty() || SDL_GetDisplayBounds(display, &bounds) != 0) return true;
   return shown_on_a_monitor(bounds, *lit);

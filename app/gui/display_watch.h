@@ -20,6 +20,8 @@ std::optional<std::vector<SDL_Rect>> lit_monitors(SDL_Window* window);
 // Whether SDL's display (found at start: SDL 2.26 keeps a monitor switched off since) is lit now;
 // true when RandR cannot tell. `any` is a window of the app, for its X display.
 bool display_is_lit(SDL_Window* any, int display);
+// The same against monitors as lit_monitors gave them (one RandR query for many displays).
+bool display_is_lit(const std::optional<std::vector<SDL_Rect>>& lit, int display);
 
 // True unless the centre of the window's rectangle lies on none of the monitors.
 bool shown_on_a_monitor(const SDL_Rect& window, const std::vector<SDL_Rect>& monitors);

@@ -492,6 +492,7 @@ int display_beside(int display) {
 }
 
 std::vector<std::string> display_names(SDL_Window* any) {
+  const std::optional<std::vector<SDL_Rect>> lit = lit_monitors(any);
   std::vector<std::string> names;
   for (int d = 0; d < SDL_GetNumVideoDisplays(); ++d) {
     SDL_Rect b{};
@@ -500,7 +501,7 @@ std::vector<std::string> display_names(SDL_Window* any) {
     names.push_back(std::to_string(d) + ": " + (name ? name : "display") + ", " +
                     std::to_string(b.w) + "x" + std::to_string(b.h) + " at " + std::to_string(b.x) +
                     "," + std::to_string(b.y) +
-                    (display_is_lit(any, d) ? "" : " (no picture: switched off or unplugged)"));
+                    (display_is_lit(lit, d) ? "" : " (no picture: switched off or unplugged)"));
   }
   return names;
 }
