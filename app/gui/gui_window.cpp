@@ -389,6 +389,7 @@ void GuiWindow::begin_frame() {
     ImGui::GetIO().MousePos = ImVec2(static_cast<float>(x), static_cast<float>(y));
   }
   ImGui::NewFrame();
+  wants_text_ = ImGui::GetIO().WantTextInput;
 }
 
 void GuiWindow::present() {

@@ -94,6 +94,8 @@ class GuiWindow {
 
   void set_fullscreen(bool on);
   bool fullscreen() const { return fullscreen_; }
+  // Whether a text field of this window had the keyboard at the start of its last frame.
+  bool wants_text() const { return wants_text_; }
   // Centres the window on display (a fullscreen one fills that display instead), no larger than
   // it; nothing happens for a display the desktop does not have.
   void move_to_display(int display);
@@ -131,6 +133,7 @@ class GuiWindow {
   bool mirror_arrows_ = false;
   bool left_mirrored_ = false, right_mirrored_ = false;  // held down since a mirrored press
   bool fullscreen_ = false;
+  bool wants_text_ = false;
   std::optional<SDL_Rect> monitor_;      // the monitor of the last move_to_monitor, while on it
   int windowed_w_ = 0, windowed_h_ = 0;  // the size to go back to from fullscreen there
   std::string screenshot_path_;

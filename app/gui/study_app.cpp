@@ -310,8 +310,13 @@ int run_study_app(const StudyAppOptions& o) {
       if (dash.typing_note) return;  // the keys are the note's
       if (e.key.keysym.sym == SDLK_RETURN || e.key.keysym.sym == SDLK_KP_ENTER)
         enter_pressed = true;
+      // Space is the participant's in either window: after a click on the dashboard's window that
+      // window has the one keyboard, and the participant must still be able to start a phase.
+      const bool in_dashboard = dash_window && e.key.windowID == dash_window->id();
+      if (e.key.keysym.sym == SDLK_SPACE &&
+          (e.key.windowID == window.id() || (in_dashboard && !dash_window->wants_text())))
+        space_pressed = true;
       if (e.key.windowID != window.id()) return;  // the rest are the participant's screen's
-      if (e.key.keysym.sym == SDLK_SPACE) space_pressed = true;
       if (e.key.keysym.sym == SDLK_F11) window.set_fullscreen(!window.fullscreen());
       if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen()) window.set_fullscreen(false);
     });

@@ -1378,6 +1378,15 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
   ASSERT_EQ(app.xdotool("type --delay 60 'sneezed'"), 0);
   ASSERT_EQ(app.xdotool("keydown Return sleep 0.15 keyup Return"), 0);
   EXPECT_TRUE(app.logs("note: sneezed", 10)) << app.output();
+  // Resume (where Pause was), then Space while the dashboard's window still has the keyboard and
+  // no field there takes text: Space is the participant's in either window, and the phase starts.
+  ASSERT_EQ(app.xdotool("search --name '" + dash_name +
+                        "' mousemove --window %1 70 30 mousedown 1 sleep 0.15 mouseup 1"),
+            0);
+  ASSERT_TRUE(app.logs("session resumed by the experimenter", 10)) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(app.xdotool("key space"), 0);
+  ASSERT_FALSE(wait_for_committed_episode(data, 3).empty()) << app.output();
   // F3 moves the dashboard back over the participant's screen, and out again.
   const std::string find_dash = "search --sync --name '" + dash_name + "'";
   ASSERT_EQ(app.xdotool("key F3"), 0);
