@@ -39,6 +39,13 @@ bool display_is_lit(const std::optional<std::vector<SDL_Rect>>& lit, int display
   return shown_on_a_monitor(bounds, *lit);
 }
 
+SDL_Rect display_bounds_now(const std::optional<std::vector<SDL_Rect>>& lit, int display) {
+  SDL_Rect bounds{};
+  if (SDL_GetDisplayBounds(display, &bounds) != 0) return SDL_Rect{};
+  if (!lit) return bounds;
+  return monitor_under(bounds, *lit).value_or(bounds);
+}
+
 bool shown_on_a_monitor(const SDL_Rect& window, const std::vector<SDL_Rect>& monitors) {
   return monitor_under(window, monitors).has_value();
 }

@@ -23,6 +23,11 @@ bool display_is_lit(SDL_Window* any, int display);
 // The same against monitors as lit_monitors gave them (one RandR query for many displays).
 bool display_is_lit(const std::optional<std::vector<SDL_Rect>>& lit, int display);
 
+// SDL's display as the monitor shows it now: SDL 2.26 keeps the size it first saw, so after a
+// mode change this is the lit monitor under the centre of SDL's rectangle. SDL's own rectangle
+// when RandR cannot tell or the display is dark; empty for no such display.
+SDL_Rect display_bounds_now(const std::optional<std::vector<SDL_Rect>>& lit, int display);
+
 // True unless the centre of the window's rectangle lies on none of the monitors.
 bool shown_on_a_monitor(const SDL_Rect& window, const std::vector<SDL_Rect>& monitors);
 // The monitor under the centre of the window's rectangle, if one is.

@@ -457,6 +457,12 @@ void GuiWindow::move_to_display(int display) {
   if (display < 0 || display >= SDL_GetNumVideoDisplays() ||
       SDL_GetDisplayUsableBounds(display, &usable) != 0)
     return;
+  // After a mode change SDL's rectangle is stale, and so would its fullscreen be: the monitor's
+  // own rectangle is the one to fit.
+  SDL_Rect bounds{};
+  SDL_GetDisplayBounds(display, &bounds);
+  const SDL_Rect now = display_bounds_now(lit_monitors(window_), display);
+  if (!SDL_RectEquals(&now, &bounds)) return move_to_monitor(now);
   const bool full = fullscreen_;
   if (full) set_fullscreen(false);  // fullscreen stays on the display it started on
   if (monitor_) {
@@ -496,8 +502,7 @@ std::vector<std::string> display_names(SDL_Window* any) {
   const std::optional<std::vector<SDL_Rect>> lit = lit_monitors(any);
   std::vector<std::string> names;
   for (int d = 0; d < SDL_GetNumVideoDisplays(); ++d) {
-    SDL_Rect b{};
-    SDL_GetDisplayBounds(d, &b);
+    const SDL_Rect b = display_bounds_now(lit, d);
     const char* name = SDL_GetDisplayName(d);
     names.push_back(std::to_string(d) + ": " + (name ? name : "display") + ", " +
                     std::to_string(b.w) + "x" + std::to_string(b.h) + " at " + std::to_string(b.x) +

@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include "app/gui/display_watch.h"
 #include "support/virtual_display.h"
@@ -88,6 +90,22 @@ TEST(GuiWindow, TheDisplayListSaysWhichDisplayShowsNoPicture) {
   ASSERT_EQ(names.size(), 2u);
   EXPECT_EQ(names[0], "0: DUMMY0, 1024x768 at 0,0");
   EXPECT_EQ(names[1], "1: DUMMY1, 1024x768 at 1024,0 (no picture: switched off or unplugged)");
+  // Lit again in another mode, which SDL does not hear of: the list gives the monitor's size,
+  // and a window moved to it fits it.
+  ASSERT_EQ(std::system((display.env() + "xrandr --addmode DUMMY1 800x600").c_str()), 0);
+  ASSERT_EQ(
+      std::system((display.env() + "xrandr --output DUMMY1 --mode 800x600 --pos 1024x0").c_str()),
+      0);
+  const std::string changed = "1: DUMMY1, 800x600 at 1024,0";
+  for (int i = 0; i < 30 && names[1] != changed; ++i) {  // the server takes a moment to tell
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    names = display_names(window.sdl());
+  }
+  EXPECT_EQ(names[1], changed);
+  window.move_to_display(1);
+  window.set_fullscreen(true);
+  const SDL_Rect r = window_rect(window.sdl());
+  EXPECT_EQ(std::vector<int>({r.x, r.y, r.w, r.h}), std::vector<int>({1024, 0, 800, 600}));
 }
 
 // A window shows while its centre is on a lit monitor: two side by side, then the right one dark.
