@@ -72,7 +72,10 @@ Subcommand add_replay_command(CLI::App& app) {
       sub->add_option("--screenshot", o->app.screenshot, "Write a PNG of the window and exit"),
       sub->add_option("--after-frames", o->app.after_frames,
                       "Frames before the screenshot (default 30)")
-          ->check(CLI::Range(1, 1000000))};
+          ->check(CLI::Range(1, 1000000)),
+      sub->add_option("--display", o->app.display,
+                      "The display the window opens on, numbered from 0 (default 0)")
+          ->check(CLI::Range(0, 63))};
   CLI::Option* video =
       sub->add_option("--export-video", o->video, "Render to this .mp4 without a display");
   const std::vector<CLI::Option*> video_only = {

@@ -172,7 +172,7 @@ int run_replay_app(const ReplayAppOptions& o) {
   s.playing = o.play;
   s.speed = o.speed;
 
-  GuiWindow window("MIMI Studio replay: " + o.recording, o.width, o.height);
+  GuiWindow window("MIMI Studio replay: " + o.recording, o.width, o.height, o.display);
   std::optional<CameraReplay> camera;  // a webcam session's kept frames
   const nlohmann::json& source = s.index.session.source;
   if (source.is_object() && source.value("device", "") == "webcam") camera.emplace(o.recording);

@@ -17,6 +17,7 @@ struct ReplayAppOptions {
   std::string screenshot;  // write a PNG of the window after after_frames frames, and exit
   int after_frames = 30;
   int width = 1280, height = 800;
+  int display = 0;  // SDL's numbering, from 0
 };
 
 int run_replay_app(const ReplayAppOptions& options);

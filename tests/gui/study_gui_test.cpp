@@ -67,9 +67,9 @@ std::string write_quarter_turn_practice_config(const std::filesystem::path& dir)
 class BackgroundStudy {
  public:
   BackgroundStudy(const VirtualDisplay& display, const std::filesystem::path& dir,
-                  const std::string& args)
+                  const std::string& args, const std::string& subcommand = "study")
       : env_(display.env()), dir_(dir) {
-    const std::string cmd = env_ + MIMI_BINARY + " study " + args + " >" +
+    const std::string cmd = env_ + MIMI_BINARY + " " + subcommand + " " + args + " >" +
                             (dir / "out.txt").string() + " 2>&1 & echo $! > " +
                             (dir / "pid").string();
     if (std::system(cmd.c_str()) == 0) pid_ = std::stoi(testing::read_text(dir / "pid"));
@@ -1119,6 +1119,31 @@ TEST(StudyGui, TheParticipantsWindowOpensOnTheDisplayAskedForAndTheDashboardOnTh
       << bad.err;
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir / "data"), {}), before);
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
+}
+
+// The replay viewer on the display asked for, of a desktop with two monitors side by side; a
+// display the desktop does not have is one line and status 2.
+TEST(StudyGui, TheReplayViewerOpensOnTheDisplayAskedFor) {
+  const auto dir = scratch_dir("gui_replay_display");
+  const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const std::string recording = (dir / "s.sqlite").string();
+  const auto sim = run_mimi("sim --config " + write_short_config(dir) + " --out " + recording);
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  BackgroundStudy replay(display, dir, recording + " --display 1", "replay");
+  std::array<int, 4> g{-1, -1, -1, -1};
+  for (int i = 0; i < 100 && g[2] <= 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    g = window_geometry(replay, "MIMI Studio replay");
+  }
+  EXPECT_GE(g[0], 1024) << replay.output();  // on the right-hand monitor
+  EXPECT_LE(g[0] + g[2], 2048) << replay.output();
+  EXPECT_TRUE(replay.close());
+  const auto bad = run_mimi("replay " + recording + " --display 2", display.env());
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("there is no display 2: this desktop has 2"), std::string::npos)
+      << bad.err;
 }
 
 // Runs xrandr with args on display, quietly; its exit status.
