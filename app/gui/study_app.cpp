@@ -304,18 +304,19 @@ int run_study_app(const StudyAppOptions& o) {
         show_dashboard(false);  // F2 brings it back
       if (e.type == SDL_DISPLAYEVENT) form.displays = display_names(window.sdl());  // plugged in
       if (e.type != SDL_KEYDOWN || e.key.repeat) return;
-      // F2, F3 and Enter (the end of the calibration) are the experimenter's, in either window.
+      // F2 and F3 are the experimenter's, in either window.
       if (e.key.keysym.sym == SDLK_F2) show_dashboard(!dash.visible);
       if (e.key.keysym.sym == SDLK_F3) move_dashboard = true;
       if (dash.typing_note) return;  // the keys are the note's
-      if (e.key.keysym.sym == SDLK_RETURN || e.key.keysym.sym == SDLK_KP_ENTER)
-        enter_pressed = true;
-      // Space is the participant's in either window: after a click on the dashboard's window that
-      // window has the one keyboard, and the participant must still be able to start a phase.
+      // Space and Enter count in either window while no field there takes text: after a click on
+      // the dashboard's window that window has the one keyboard, and the participant must still
+      // be able to start a phase.
       const bool in_dashboard = dash_window && e.key.windowID == dash_window->id();
-      if (e.key.keysym.sym == SDLK_SPACE &&
-          (e.key.windowID == window.id() || (in_dashboard && !dash_window->wants_text())))
-        space_pressed = true;
+      if (e.key.windowID == window.id() || (in_dashboard && !dash_window->wants_text())) {
+        if (e.key.keysym.sym == SDLK_SPACE) space_pressed = true;
+        if (e.key.keysym.sym == SDLK_RETURN || e.key.keysym.sym == SDLK_KP_ENTER)
+          enter_pressed = true;
+      }
       if (e.key.windowID != window.id()) return;  // the rest are the participant's screen's
       if (e.key.keysym.sym == SDLK_F11) window.set_fullscreen(!window.fullscreen());
       if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen()) window.set_fullscreen(false);
