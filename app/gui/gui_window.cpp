@@ -294,8 +294,7 @@ bool poll_events(const std::vector<GuiWindow*>& windows,
     // A press gives its window the keyboard, as a window manager does (a study machine often runs
     // none): SDL captures the pointer for the window with the keyboard while a button is held, and
     // a press held in another window of ours would be released over nothing there.
-    if (event.type == SDL_MOUSEBUTTONDOWN && windows.size() > 1 &&
-        !(SDL_GetWindowFlags(target->sdl()) & SDL_WINDOW_INPUT_FOCUS))
+    if (event.type == SDL_MOUSEBUTTONDOWN && windows.size() > 1 && !target->has_keyboard())
       SDL_SetWindowInputFocus(target->sdl());
     // What is typed (an input method's Chinese, say) is drawn from the next frame on, in every
     // window, since one can show what another was typed in (the strategy answer typed on the
@@ -411,8 +410,7 @@ void GuiWindow::present() {
   // give it): asked for until it is granted, for 10 s at most, and never again. Asked for after,
   // it would take the keys from where the experimenter put them (the dashboard's window).
   if (takes_focus_) {
-    if ((SDL_GetWindowFlags(window_) & SDL_WINDOW_INPUT_FOCUS) ||
-        Clock::now() - opened_at_ > std::chrono::seconds(10))
+    if (has_keyboard() || Clock::now() - opened_at_ > std::chrono::seconds(10))
       takes_focus_ = false;
     else
       SDL_SetWindowInputFocus(window_);

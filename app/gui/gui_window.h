@@ -94,6 +94,8 @@ class GuiWindow {
 
   void set_fullscreen(bool on);
   bool fullscreen() const { return fullscreen_; }
+  // Whether this window has the keyboard (SDL's input focus).
+  bool has_keyboard() const { return SDL_GetWindowFlags(window_) & SDL_WINDOW_INPUT_FOCUS; }
   // Whether a text field of this window had the keyboard at the start of its last frame.
   bool wants_text() const { return wants_text_; }
   // Centres the window on display (a fullscreen one fills that display instead), no larger than

@@ -163,8 +163,7 @@ int run_study_app(const StudyAppOptions& o) {
   // The keys go back to the participant's window when the dashboard's, which has them since a
   // click there, closes or hides: with no window manager, no window would have them.
   const auto keys_back_from_dashboard = [&] {
-    if (dash_window && (SDL_GetWindowFlags(dash_window->sdl()) & SDL_WINDOW_INPUT_FOCUS))
-      SDL_SetWindowInputFocus(window.sdl());
+    if (dash_window && dash_window->has_keyboard()) SDL_SetWindowInputFocus(window.sdl());
   };
   const auto own_dashboard_window = [&](bool on) {
     if (!on) keys_back_from_dashboard();

@@ -1384,30 +1384,30 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
             0);
   const std::string recording = wait_for_committed_episode(data, 2);
   ASSERT_FALSE(recording.empty()) << app.output();
+  // A press at (x, y) in the dashboard's window, released after `held` seconds.
+  const auto press_on_dashboard = [&](int x, int y, const std::string& held) {
+    return app.xdotool("search --name '" + dash_name + "' mousemove --window %1 " +
+                       std::to_string(x) + " " + std::to_string(y) + " mousedown 1 sleep " + held +
+                       " mouseup 1");
+  };
 
   // Pause, the first control of the dashboard, clicked in its own window as a person clicks, the
   // button held 150 ms, while the participant's window has the keyboard (the session waits at
   // phase A's instructions; the event is recorded when the session next writes, here its abort).
   // SDL captures the pointer for the window with the keyboard while a button is held: the press
   // must give its window the keyboard, or the button is released over nothing there.
-  ASSERT_EQ(app.xdotool("search --name '" + dash_name +
-                        "' mousemove --window %1 70 30 mousedown 1 sleep 0.15 mouseup 1"),
-            0);
+  ASSERT_EQ(press_on_dashboard(70, 30, "0.15"), 0);
   ASSERT_TRUE(app.logs("session paused by the experimenter", 10)) << app.output();
   // A note typed into the dashboard's window once its line is clicked: the click gives the
   // window the keyboard (Enter held, as ImGui misses a key pressed and released in one frame).
-  ASSERT_EQ(app.xdotool("search --name '" + dash_name +
-                        "' mousemove --window %1 300 60 mousedown 1 sleep 0.1 mouseup 1"),
-            0);
+  ASSERT_EQ(press_on_dashboard(300, 60, "0.1"), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(app.xdotool("type --delay 60 'sneezed'"), 0);
   ASSERT_EQ(app.xdotool("keydown Return sleep 0.15 keyup Return"), 0);
   EXPECT_TRUE(app.logs("note: sneezed", 10)) << app.output();
   // Resume (where Pause was), then Space while the dashboard's window still has the keyboard and
   // no field there takes text: Space is the participant's in either window, and the phase starts.
-  ASSERT_EQ(app.xdotool("search --name '" + dash_name +
-                        "' mousemove --window %1 70 30 mousedown 1 sleep 0.15 mouseup 1"),
-            0);
+  ASSERT_EQ(press_on_dashboard(70, 30, "0.15"), 0);
   ASSERT_TRUE(app.logs("session resumed by the experimenter", 10)) << app.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(app.xdotool("key space"), 0);
