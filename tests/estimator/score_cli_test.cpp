@@ -17,8 +17,9 @@ namespace {
 using testing::run_mimi;
 
 std::string write_csv(const std::string& name, const std::string& text) {
-  // One folder per process: ctest runs every test in its own process, possibly in parallel.
-  static const auto dir = testing::scratch_dir("score_" + std::to_string(::getpid()));
+  // One folder per test: ctest runs every test in its own process, possibly in parallel.
+  static const auto dir = testing::scratch_dir(
+      std::string("score_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   const auto path = dir / name;
   std::ofstream(path) << text;
   return path.string();
