@@ -165,7 +165,7 @@ Subcommand add_hands_command(CLI::App& app) {
                   "Folder of the ONNX hand models (default: models/hands)");
   sub->add_option("--min-span", opts->min_span,
                   "Narrowest range of a normalised distance, pixels (default 40)")
-      ->check(CLI::Range(0.0f, 10000.0f));
+      ->check(finite_range(0.0, 10000.0));
   sub->add_flag("--full", opts->full, "The full models instead of the lite ones");
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");
   return {sub, [opts] {

@@ -74,10 +74,10 @@ Subcommand add_pilot_command(CLI::App& app) {
       ->check(kUnsigned64);
   auto* offset = sub->add_option("--aim-offset", opts->aim_offset,
                                  "Cursor: rad added to the pilot's aim (default 0)")
-                     ->check(CLI::Range(-2.0 * std::numbers::pi, 2.0 * std::numbers::pi));
+                     ->check(angle_range());
   auto* noise = sub->add_option("--aim-noise", opts->aim_noise,
                                 "Cursor: sd (rad) of Gaussian noise on the aim, seeded by --seed")
-                    ->check(CLI::Range(0.0, 10.0));
+                    ->check(finite_range(0.0, 10.0));
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");
   return {sub, [opts, offset, noise] {
             if (opts->task != "cursor" && (offset->count() || noise->count()))

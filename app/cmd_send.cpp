@@ -93,7 +93,7 @@ Subcommand add_send_command(CLI::App& app) {
   sub->add_option("--episodes", o->episodes, "Episode numbers, e.g. 1,4,7-9 (default all)");
   sub->add_option("--period-ms", o->period_ms,
                   "Time between two commands (default: the recording's step period; 0: at once)")
-      ->check(CLI::Range(0.0, 60000.0));
+      ->check(finite_range(0.0, 60000.0));
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   return {sub, [o] { return run_send(*o); }};
 }

@@ -126,7 +126,8 @@ Subcommand add_sim_command(CLI::App& app) {
       "Simulated user: cursor adaptive|novice|expert|random|oracle (default adaptive), lander "
       "pilot|oracle (default pilot)");
   sub->add_option("--user-intuitive-angle", o->intuitive_angle,
-                  "Cursor: the rotation (rad) the user operates effortlessly");
+                  "Cursor: the rotation (rad) the user operates effortlessly")
+      ->check(angle_range());
   auto* participant =
       sub->add_option("--participant", o->participant, "Participant number (even: AB, odd: BA)")
           ->check(CLI::Range(0, 1000000));

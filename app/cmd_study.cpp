@@ -64,7 +64,8 @@ Subcommand add_study_command(CLI::App& app) {
           "IP:PORT"));
   sub->add_option("--user", o->user, "Simulated user profile with --drive sim (see mimi sim)");
   sub->add_option("--user-intuitive-angle", o->intuitive_angle,
-                  "Cursor: the simulated user's intuitive rotation");
+                  "Cursor: the simulated user's intuitive rotation (rad)")
+      ->check(angle_range());
   sub->add_flag("--start", o->start, "Skip the setup screen and start with these options");
   sub->add_option("--resume", o->resume, "Resume this unfinished recording at once");
   sub->add_option("--screenshot", o->screenshot, "Write a PNG of the window and exit");
@@ -89,7 +90,7 @@ Subcommand add_study_command(CLI::App& app) {
                   "The participant screens' text at this many times its usual size, 0.5 to 3 "
                   "(default: the config's text_scale, 1; with --resume, the size the session had "
                   "last)")
-      ->check(CLI::Range(kMinTextScale, kMaxTextScale));
+      ->check(finite_range(kMinTextScale, kMaxTextScale));
   sub->add_flag("--exit-when-done", o->exit_when_done,
                 "Close the window once the session has ended");
   sub->add_option("--width", o->width, "Window width (default 1280)")->check(CLI::Range(640, 8192));

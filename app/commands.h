@@ -4,9 +4,12 @@
 
 #include <CLI/CLI.hpp>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 
 namespace mimi {
@@ -27,6 +30,30 @@ inline const CLI::Validator kUnsigned64(
       return whole ? "" : value + " is not a whole number from 0 to 2^64 - 1";
     },
     "");
+
+// Accepts a finite number from min to max. CLI11's Range lets "nan" through (no comparison with
+// NaN fails), and a NaN angle or period would run into the session before anything noticed it.
+inline CLI::Validator finite_range(double min, double max) {
+  char range[64], help[64];
+  std::snprintf(range, sizeof range, "from %g to %g", min, max);
+  std::snprintf(help, sizeof help, "FLOAT in [%g - %g]", min, max);
+  const std::string wanted = range;
+  return CLI::Validator(
+      [min, max, wanted](std::string& value) -> std::string {
+        double parsed = 0.0;
+        const char* end = value.data() + value.size();
+        const auto [ptr, ec] = std::from_chars(value.data(), end, parsed);
+        const bool ok = !value.empty() && ec == std::errc() && ptr == end &&
+                        std::isfinite(parsed) && parsed >= min && parsed <= max;
+        return ok ? "" : value + " is not a number " + wanted;
+      },
+      help);
+}
+
+// An angle in radians, at most one turn either way (a value in degrees is refused, not wrapped).
+inline CLI::Validator angle_range() {
+  return finite_range(-2.0 * std::numbers::pi, 2.0 * std::numbers::pi);
+}
 
 Subcommand add_pilot_command(CLI::App& app);
 Subcommand add_render_command(CLI::App& app);

@@ -51,6 +51,27 @@ TEST(Cli, ASeedIsAWholeNumberThatFits) {
   EXPECT_EQ(run_mimi("sim --task cursor --seed -1 --out unused.sqlite").status, 2);
 }
 
+// CLI11's Range lets "nan" through; a NaN intuitive angle ran into the session and stopped it
+// at its first step with a recording left behind.
+TEST(Cli, ANumberFlagRefusesNanInfinityAndDegrees) {
+  const auto dir = testing::scratch_dir("number_flags");
+  const std::string out = (dir / "session.sqlite").string();
+  const std::string sim = "sim --task cursor --out " + out + " --user-intuitive-angle ";
+  for (const std::string& bad : std::vector<std::string>{
+           sim + "nan", sim + "-inf", sim + "90", "study --user-intuitive-angle nan",
+           "study --text-scale nan", "pilot --task cursor --aim-offset nan",
+           "pilot --task cursor --aim-noise inf", "send x.sqlite --period-ms nan",
+           "hands --min-span nan"}) {
+    const auto r = run_mimi(bad);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_EQ(count_lines(r.err), 1) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("is not a number from"), std::string::npos) << bad << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto ok = run_mimi("pilot --task cursor --episodes 1 --aim-offset -6.28 --aim-noise 1e-3");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+}
+
 TEST(Cli, PilotPrintsOneJsonObject) {
   const auto r = run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json");
   ASSERT_EQ(r.status, 0) << r.err;
