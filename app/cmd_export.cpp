@@ -41,11 +41,13 @@ void check_destination(const std::filesystem::path& dir, bool force) {
 int run_export(const ExportOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const Recorder recorder = Recorder::open(o.recording);
-  const std::filesystem::path dir(o.out);
+  std::filesystem::path dir(o.out);
+  if (!dir.has_filename()) dir = dir.parent_path();  // "out/" names the folder out
+  require_folder_of("--out", dir.string());          // a typo must not make a tree of folders
   check_destination(dir, o.force);
   const std::vector<CsvTable> tables = export_tables(recorder);
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
+  if (!std::filesystem::is_directory(dir)) std::filesystem::create_directory(dir, ec);
   if (ec) throw UsageError("--out " + dir.string() + ": cannot create the folder: " + ec.message());
   // Each file appears whole or not at all (written beside its name, then renamed).
   nlohmann::json rows = nlohmann::json::object();
@@ -69,7 +71,9 @@ Subcommand add_export_command(CLI::App& app) {
                                      "Write a recording's tables as CSV files: session, blocks, "
                                      "episodes, steps, questionnaire, events, notes");
   sub->add_option("recording", o->recording, "Recording (.sqlite)")->required();
-  sub->add_option("--out", o->out, "Folder for the CSV files (created if missing)")->required();
+  sub->add_option("--out", o->out,
+                  "Folder for the CSV files (created if missing, in a folder that exists)")
+      ->required();
   sub->add_flag("--force", o->force, "Replace tables already in the folder");
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   return {sub, [o] { return run_export(*o); }};

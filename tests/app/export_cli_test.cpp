@@ -232,6 +232,8 @@ TEST(ExportCli, BadInputIsOneLineAndExit2) {
         Case{"export " + damaged + " --out " + (dir / "o3").string(),
              "damaged.sqlite is damaged: its steps.command is not valid JSON"},
         Case{"export " + rec + " --out " + (dir / "a_file").string(), "a_file"},
+        // A mistyped parent is refused, not made (it was: the whole tree of folders).
+        Case{"export " + rec + " --out " + (dir / "typo" / "tables").string(), "no folder"},
         Case{"export " + rec, "--out"}}) {
     const auto r = run_mimi(c.args);
     EXPECT_EQ(r.status, 2) << c.args;
@@ -242,6 +244,11 @@ TEST(ExportCli, BadInputIsOneLineAndExit2) {
   EXPECT_FALSE(std::filesystem::exists(dir / "o1"));
   EXPECT_FALSE(std::filesystem::exists(dir / "o2"));
   EXPECT_FALSE(std::filesystem::exists(dir / "o3"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "typo"));
+  // A trailing slash still names the folder.
+  const auto slash = run_mimi("export " + rec + " --out " + (dir / "o4").string() + "/");
+  EXPECT_EQ(slash.status, 0) << slash.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "o4" / "steps.csv"));
 }
 
 }  // namespace
