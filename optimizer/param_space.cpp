@@ -87,6 +87,9 @@ ParamSpace param_space_from_json(const nlohmann::json& j) {
     }
     if (!(dim.low < dim.high))
       throw std::invalid_argument(at + " ('" + dim.name + "'): needs low < high");
+    // The optimizer works in [0, 1] per dimension: the width must be a number too.
+    if (!std::isfinite(dim.high - dim.low))
+      throw std::invalid_argument(at + " ('" + dim.name + "'): high - low is too large");
     space.dims.push_back(dim);
   }
   space.validate();

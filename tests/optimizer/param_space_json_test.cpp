@@ -44,6 +44,9 @@ TEST(ParamSpaceJson, ErrorsNameTheField) {
             std::string::npos);
   EXPECT_NE(parse_error(R"({"dims": [{"name": "a", "low": 1, "high": 1}]})").find("low < high"),
             std::string::npos);
+  EXPECT_NE(
+      parse_error(R"({"dims": [{"name": "a", "low": -1e308, "high": 1e308}]})").find("too large"),
+      std::string::npos);
   EXPECT_NE(parse_error(R"({"dims": [{"name": "a", "low": 0, "high": 1, "periodic": 1}]})")
                 .find("dims[0].periodic"),
             std::string::npos);
