@@ -192,6 +192,9 @@ EpisodeRecord StudySession::run_episode(const BlockRecord& block, int index) {
     if (realtime) {
       while (paused_ && !abort_) std::this_thread::sleep_for(std::chrono::milliseconds(10));
       std::this_thread::sleep_until(next_tick);
+      // More than a step late (after a pause, or a stall): the clock starts again from now, so
+      // the missed steps are not taken in one burst with the command held at that moment.
+      if (Clock::now() - next_tick > period) next_tick = Clock::now();
       next_tick += period;
     }
     if (abort_) break;

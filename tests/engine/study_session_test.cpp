@@ -341,6 +341,42 @@ TEST(StudySession, PostedEventsAndPausesAreRecorded) {
   }
 }
 
+// A pause in the middle of an episode: once resumed the steps come one period apart again. They
+// came all at once (one per missed tick, the command held at that moment), pinning the cursor to
+// a wall for a 15 s pause.
+TEST(StudySession, APausedEpisodeGoesOnAtItsPaceWithoutMakingUpTheMissedSteps) {
+  const auto dir = testing::scratch_dir("session_pause_pace");
+  SessionSetup setup = short_setup();
+  setup.config.step_period_ms = 5;
+  setup.paced = true;
+  CursorSimSource wanderer("random", 0.0, 99);  // never reaches the target by chance this soon
+  auto session = StudySession::create((dir / "s.sqlite").string(), setup, wanderer);
+  std::vector<double> wall_times;
+  std::thread resumer;
+  session->on_step = [&](const Task&, const StepRecord& s) {
+    wall_times.push_back(s.wall_time);
+    if (s.t == 5) {
+      session->set_paused(true);
+      resumer = std::thread([&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        session->set_paused(false);
+      });
+    }
+    if (s.t == 40) session->request_abort();
+  };
+  EXPECT_FALSE(session->run());
+  resumer.join();
+  ASSERT_EQ(wall_times.size(), 41u);
+  EXPECT_GT(wall_times[6] - wall_times[5], 0.15);  // the pause
+  // A late step (a busy machine) is followed by one short gap at most; a burst is a run of them.
+  int run = 0, longest_run = 0;
+  for (std::size_t t = 1; t < wall_times.size(); ++t) {
+    run = wall_times[t] - wall_times[t - 1] < 0.002 ? run + 1 : 0;
+    longest_run = std::max(longest_run, run);
+  }
+  EXPECT_LE(longest_run, 1) << "steps less than 2 ms apart in a row at a 5 ms step period";
+}
+
 // A simulated user whose device reports the step number with each command.
 class ReadingUser final : public CommandSource {
  public:
