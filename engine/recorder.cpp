@@ -408,8 +408,8 @@ int Recorder::add_block(const BlockRecord& b) {
   return static_cast<int>(sqlite3_last_insert_rowid(db_));
 }
 
-void Recorder::set_block_score(int block_id, double mi, double mi_std, double true_reward,
-                               double wait_seconds) {
+void Recorder::set_block_score(int block_id, std::optional<double> mi, std::optional<double> mi_std,
+                               double true_reward, double wait_seconds) {
   Statement q(
       db_,
       "UPDATE blocks SET mi = ?, mi_std = ?, true_reward = ?, wait_seconds = ?, scored_at = ?"

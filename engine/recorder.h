@@ -120,8 +120,9 @@ class Recorder {
   void set_status(const std::string& status);  // also stamps ended_at unless "running"
 
   int add_block(const BlockRecord& block);
-  void set_block_score(int block_id, double mi, double mi_std, double true_reward,
-                       double wait_seconds);
+  // mi and mi_std are null for a block that could not be scored (its true reward still counts).
+  void set_block_score(int block_id, std::optional<double> mi, std::optional<double> mi_std,
+                       double true_reward, double wait_seconds);
   // One transaction: the episode row and all its steps.
   void add_episode(const EpisodeRecord& episode);
   void add_questionnaire(const QuestionnaireRecord& answers);

@@ -28,10 +28,8 @@ SessionSummary summarize(const Recorder& recorder) {
   for (const BlockRecord& b : recorder.blocks()) {
     const auto episodes = recorder.episodes(b.id, false);
     out.episodes += static_cast<int>(episodes.size());
-    if (b.phase == "practice" || !b.mi) continue;
+    if (b.phase == "practice" || !b.true_reward) continue;  // not finished, or not scored yet
     ++out.blocks;
-    mis.push_back(*b.mi);
-    trues.push_back(*b.true_reward);
     waits.push_back(b.wait_seconds);
     auto& rewards = b.phase == "A" ? a_rewards : b_rewards;
     std::vector<double> block_rewards;
@@ -41,13 +39,14 @@ SessionSummary summarize(const Recorder& recorder) {
       even.push_back(halves->first);
       odd.push_back(halves->second);
     }
+    if (b.phase == "B") out.final_params = to_std(b.params);
+    if (!b.mi) continue;  // a block too short to score: its rewards count, it has no MI
+    mis.push_back(*b.mi);
+    trues.push_back(*b.true_reward);
     (b.phase == "A" ? a_mi : b_mi).push_back(*b.mi);
-    if (b.phase == "B") {
-      out.final_params = to_std(b.params);
-      if (*b.mi > best_mi) {
-        best_mi = *b.mi;
-        out.best_params = to_std(b.params);
-      }
+    if (b.phase == "B" && *b.mi > best_mi) {
+      best_mi = *b.mi;
+      out.best_params = to_std(b.params);
     }
   }
   out.a_true_reward = mean(a_rewards);

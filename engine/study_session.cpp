@@ -36,22 +36,31 @@ double unix_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// What the worker hands back for a finished block.
+// What the worker hands back for a finished block: its score, or why it has none.
 struct BlockOutcome {
-  double mi = 0, mi_std = 0;
+  std::optional<double> mi, mi_std;
+  std::string unscored_why;
 };
 
+// A block too short to score (one short episode a block, say) or one on which every estimator
+// seed diverged gets no score, and the session goes on: phase B's GP is not told of it.
 BlockOutcome score_block(const Task& task, const StudyConfig& config,
                          const std::vector<EpisodeRecord>& episodes, std::uint64_t seed) {
   const std::vector<EpisodeData> data = to_episode_data(task, episodes);
   EstimatorConfig estimator;
   estimator.steps = config.estimator_steps;
-  const MultiSeedResult r =
-      score_seeds(build_transitions(data, parse_delta(config.delta)), estimator,
-                  config.estimator_seeds, seed, resolve_threads(config.threads));
+  const TransitionSet transitions = build_transitions(data, parse_delta(config.delta));
+  const long n_val = validation_size(transitions.size(), estimator.train_fraction);
+  if (n_val < estimator.min_validation_samples || transitions.size() - n_val < 2)
+    return {std::nullopt, std::nullopt,
+            "too few samples to score: " + std::to_string(transitions.size()) +
+                " transitions give " + std::to_string(n_val) + " for validation, " +
+                std::to_string(estimator.min_validation_samples) + " are needed"};
+  const MultiSeedResult r = score_seeds(transitions, estimator, config.estimator_seeds, seed,
+                                        resolve_threads(config.threads));
   if (!std::isfinite(r.mean))
-    throw std::runtime_error("every estimator seed diverged on this block");
-  return {r.mean, r.std};
+    return {std::nullopt, std::nullopt, "every estimator seed diverged on this block"};
+  return {r.mean, r.std, ""};
 }
 }  // namespace
 
@@ -158,10 +167,10 @@ BlockRecord StudySession::open_block(std::size_t k, const std::vector<BlockRecor
       opt.emplace(space, o);
     } else {
       const BlockRecord& prev = done.back();
-      if (prev.phase != "B" || !prev.mi)
-        throw std::logic_error("phase B block without a scored predecessor");
+      if (prev.phase != "B" || !prev.true_reward)
+        throw std::logic_error("phase B block without a finished predecessor");
       opt.emplace(BayesOptimizer::from_json(prev.optimizer_state));
-      opt->tell(prev.params, *prev.mi);
+      if (prev.mi) opt->tell(prev.params, *prev.mi);  // an unscored block tells it nothing
     }
     const Proposal proposal = opt->ask();
     b.params = proposal.params;
@@ -256,10 +265,11 @@ void StudySession::report(std::size_t block, SessionStage stage, bool next_ready
   on_progress(p);
 }
 
-bool StudySession::finish_phase(const std::string& phase) {
+bool StudySession::finish_phase(std::size_t k, const std::string& phase) {
   if (!setup_.config.questionnaire || phase == "practice") return true;
   for (const QuestionnaireRecord& q : recorder_.questionnaires())
     if (q.phase == phase) return true;  // answered before a resume
+  report(k, SessionStage::kQuestionnaire);
   PhaseExperience experience{setup_.config.task, {}};
   for (const BlockRecord& b : recorder_.blocks())
     if (b.phase == phase)
@@ -350,7 +360,9 @@ bool StudySession::run() {
         return abort_session(k, "at the instructions of phase " + block.phase);
       instructed = true;
     }
-    report(k, SessionStage::kEpisode);
+    // A stage report says what comes now (the stream sends it as a marker): an episode only when
+    // one follows; the report after a block's last episode is whatever comes next.
+    if (run_now) report(k, SessionStage::kEpisode);
     for (int i = static_cast<int>(episodes.size()); i < plan_[k].episodes; ++i) {
       EpisodeRecord e = run_episode(block, i);
       if (abort_)
@@ -361,18 +373,17 @@ bool StudySession::run() {
       flush_events();
       episodes.push_back(std::move(e));
       ++episodes_done_;
-      report(k, SessionStage::kEpisode);
+      if (i + 1 < plan_[k].episodes) report(k, SessionStage::kEpisode);
     }
 
-    if (!block.mi && block.phase != "practice") {
+    if (!block.true_reward && block.phase != "practice") {  // not scored yet (or tried)
       if (!score_finished_block(k, block, episodes))
         return abort_session(k, "between blocks after block " + std::to_string(block.id));
       if (on_block) on_block(block);
     }
     done.push_back(block);
     if (k + 1 == plan_.size() || plan_[k + 1].phase != block.phase) {
-      report(k, SessionStage::kQuestionnaire);
-      if (!finish_phase(block.phase))
+      if (!finish_phase(k, block.phase))
         return abort_session(k, "at the questionnaire of phase " + block.phase);
     } else if (gate_ && run_now && rest_after(setup_.config, plan_, k)) {
       report(k, SessionStage::kRest);
@@ -422,13 +433,20 @@ bool StudySession::score_finished_block(std::size_t k, BlockRecord& block,
   std::vector<double> rewards;
   for (const EpisodeRecord& e : episodes) rewards.push_back(e.true_reward);
   recorder_.set_block_score(block.id, scored.mi, scored.mi_std, mean(rewards), waited);
+  if (!scored.mi)
+    recorder_.add_event("block_unscored",
+                        nlohmann::json({{"block", block.id}, {"why", scored.unscored_why}}).dump());
   block.mi = scored.mi;
   block.mi_std = scored.mi_std;
   block.true_reward = mean(rewards);
   block.wait_seconds = waited;
-  spdlog::info("block {} ({} {}): mi {:.3f} +- {:.3f}, true reward {:.4f}, waited {:.0f} ms",
-               block.id, block.phase, block.phase_index, scored.mi, scored.mi_std, mean(rewards),
-               1000 * waited);
+  if (scored.mi)
+    spdlog::info("block {} ({} {}): mi {:.3f} +- {:.3f}, true reward {:.4f}, waited {:.0f} ms",
+                 block.id, block.phase, block.phase_index, *scored.mi, *scored.mi_std,
+                 mean(rewards), 1000 * waited);
+  else
+    spdlog::warn("block {} ({} {}) has no score ({}); true reward {:.4f}; the session goes on",
+                 block.id, block.phase, block.phase_index, scored.unscored_why, mean(rewards));
   return true;
 }
 

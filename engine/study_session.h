@@ -136,7 +136,8 @@ class StudySession {
   StudySession(RecordingLock lock, Recorder recorder, SessionSetup setup, CommandSource& source);
   BlockRecord open_block(std::size_t k, const std::vector<BlockRecord>& done);
   EpisodeRecord run_episode(const BlockRecord& block, int index);
-  bool finish_phase(const std::string& phase);
+  // The phase's questionnaire, if it has one still unanswered (k: the phase's last block).
+  bool finish_phase(std::size_t k, const std::string& phase);
   void report(std::size_t block, SessionStage stage, bool next_ready = true);
   // Scores a finished block on the worker while the between-block screen shows; false if aborted.
   bool score_finished_block(std::size_t k, BlockRecord& block,

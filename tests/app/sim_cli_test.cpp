@@ -46,6 +46,26 @@ TEST(SimCli, ShortSessionPrintsTheSummary) {
   EXPECT_NE(testing::read_text(dir / "s.log").find("block 2"), std::string::npos);
 }
 
+// Blocks of one oracle episode are too short to score: the session still ends, exit 0, with the
+// rewards of every block and no MI (it stopped at the first block, exit 2).
+TEST(SimCli, BlocksTooShortToScoreLeaveTheMiFiguresEmpty) {
+  const auto dir = testing::scratch_dir("sim_unscored");
+  const auto config = dir / "one_episode.json";
+  std::ofstream(config) << R"({"task": "cursor", "practice_episodes": 0, "episodes_per_block": 1,
+    "phase_a_interfaces": 2, "phase_b_interfaces": 3, "n_initial": 2, "threads": 1})";
+  const auto r = run_mimi("sim --config " + config.string() + " --user oracle --out " +
+                          (dir / "s.sqlite").string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["blocks"], 5);
+  EXPECT_EQ(j["episodes"], 5);
+  EXPECT_TRUE(j["spearman_mi_true"].is_null());
+  EXPECT_TRUE(j["phases"]["B"]["mi"].is_null());
+  EXPECT_NEAR(j["phases"]["B"]["true_reward"].get<double>(), -0.0769, 1e-3);
+  EXPECT_EQ(j["final_params"].size(), 1u);
+  EXPECT_NE(r.err.find("has no score (too few samples"), std::string::npos) << r.err;
+}
+
 TEST(SimCli, RefusesToOverwriteUnlessForced) {
   const auto dir = testing::scratch_dir("sim_overwrite");
   const std::string config = write_short_config(dir), out = (dir / "s.sqlite").string();

@@ -145,6 +145,57 @@ TEST(StudySession, ResumeAfterAbortEndsLikeAnUninterruptedRun) {
   EXPECT_GE(Recorder::open(path).events().size(), 6u);  // start, aborts, resumes, finish
 }
 
+// One oracle episode a block is 23 steps, 3 validation samples where the estimator needs 5: such a
+// block is recorded with its rewards and no score, and the session goes on (it stopped there, and
+// every resume stopped again). Phase B's GP, told nothing, goes on proposing initial points.
+TEST(StudySession, ABlockTooShortToScoreIsRecordedUnscoredAndTheSessionGoesOn) {
+  const auto dir = testing::scratch_dir("session_unscored");
+  SessionSetup setup = short_setup();
+  setup.config.practice_episodes = 0;
+  setup.config.episodes_per_block = 1;
+  const auto run = [&](const std::string& path, int stop_after) {
+    CursorSimSource oracle("oracle", 0.0, 99);
+    auto session = std::filesystem::exists(path) ? StudySession::resume(path, oracle)
+                                                 : StudySession::create(path, setup, oracle);
+    StudySession* s = session.get();
+    session->on_progress = [s, stop_after](const SessionProgress& p) {
+      if (p.episodes_done >= stop_after) s->request_abort();
+    };
+    return session->run();
+  };
+  const std::string whole = (dir / "whole.sqlite").string();
+  ASSERT_TRUE(run(whole, 1000));
+  const Recorder r = Recorder::open(whole);
+  EXPECT_EQ(r.session().status, "finished");
+  const std::vector<BlockRecord> blocks = r.blocks();
+  ASSERT_EQ(blocks.size(), 6u);
+  for (const BlockRecord& b : blocks) {
+    EXPECT_FALSE(b.mi) << b.id;
+    EXPECT_FALSE(b.mi_std) << b.id;
+    ASSERT_TRUE(b.true_reward) << b.id;
+    EXPECT_NEAR(*b.true_reward, -0.0769, 1e-3) << b.id;
+    EXPECT_EQ(b.acquisition, b.phase == "A" ? "random" : "initial") << b.id;
+  }
+  EXPECT_NE(blocks[2].params, blocks[3].params);
+  int unscored = 0;
+  for (const auto& [kind, detail] : r.events())
+    if (kind == "block_unscored") {
+      ++unscored;
+      EXPECT_NE(detail.find("too few samples"), std::string::npos) << detail;
+    }
+  EXPECT_EQ(unscored, 6);
+  const SessionSummary summary = summarize(r);
+  EXPECT_EQ(summary.blocks, 6);
+  EXPECT_NEAR(summary.b_true_reward, -0.0769, 1e-3);
+  EXPECT_EQ(summary.final_params, std::vector<double>{blocks.back().params[0]});
+
+  // Stopped between two unscored blocks and resumed, it ends as the whole run did.
+  const std::string resumed = (dir / "resumed.sqlite").string();
+  EXPECT_FALSE(run(resumed, 3));
+  EXPECT_TRUE(run(resumed, 1000));
+  EXPECT_EQ(testing::recording_text(resumed), testing::recording_text(whole));
+}
+
 TEST(StudySession, FinishedRecordingCannotBeResumed) {
   const auto dir = testing::scratch_dir("session_finished");
   const std::string path = (dir / "s.sqlite").string();

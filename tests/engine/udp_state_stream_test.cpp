@@ -109,11 +109,14 @@ TEST(UdpStateStream, StreamsEveryStepStageAndBlockAsTheRecordingHasThem) {
   EXPECT_EQ(step, steps.size());
   EXPECT_EQ(ended_episodes, static_cast<int>(episodes.size()));
   EXPECT_EQ(scored_blocks, 2);  // phase A's block and phase B's
-  ASSERT_FALSE(stages.empty());
-  EXPECT_EQ(stages.front(), "episode practice block 1 episode 1");
-  EXPECT_NE(std::find(stages.begin(), stages.end(), "episode A block 2 episode 3"), stages.end());
-  EXPECT_NE(std::find(stages.begin(), stages.end(), "episode A block 2 episode 4"), stages.end());
-  EXPECT_EQ(stages.back().substr(0, 8), "finished");
+  // Each stage as it comes, and only stages that come: no episode after a block's last (there was
+  // "episode A block 2 episode 4" before the scoring), no questionnaire after the practice.
+  EXPECT_EQ(stages, (std::vector<std::string>{
+                        "episode practice block 1 episode 1", "episode A block 2 episode 2",
+                        "episode A block 2 episode 3", "between_blocks A block 2 episode 4",
+                        "questionnaire A block 2 episode 4", "episode B block 3 episode 4",
+                        "episode B block 3 episode 5", "between_blocks B block 3 episode 6",
+                        "questionnaire B block 3 episode 6", "finished B block 3 episode 6"}));
 }
 
 TEST(UdpStateStream, WhatTheNetworkRefusesIsCountedAndTheSessionGoesOn) {
