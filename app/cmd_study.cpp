@@ -68,13 +68,16 @@ Subcommand add_study_command(CLI::App& app) {
       ->check(angle_range());
   sub->add_flag("--start", o->start, "Skip the setup screen and start with these options");
   sub->add_option("--resume", o->resume, "Resume this unfinished recording at once");
-  sub->add_option("--screenshot", o->screenshot, "Write a PNG of the window and exit");
+  auto* screenshot =
+      sub->add_option("--screenshot", o->screenshot, "Write a PNG of the window and exit");
   sub->add_option("--after-frames", o->after_frames, "Frames after the screen shows (default 30)")
-      ->check(CLI::Range(1, 1000000));
+      ->check(CLI::Range(1, 1000000))
+      ->needs(screenshot);
   sub->add_option("--screenshot-screen", o->screenshot_screen,
                   "The screen to capture (default: the first); --drive sim waits at its gate")
       ->check(CLI::IsMember({"setup", "calibration", "instructions", "task", "between_blocks",
-                             "questionnaire", "rest", "paused", "thanks", "stopped"}));
+                             "questionnaire", "rest", "paused", "thanks", "stopped"}))
+      ->needs(screenshot);
   sub->add_flag("--dashboard", o->dashboard, "Open the experimenter dashboard at once");
   sub->add_flag("--dashboard-window", o->dashboard_window,
                 "The dashboard in a window of its own (on another display when there is one): "

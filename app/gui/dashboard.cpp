@@ -171,6 +171,7 @@ void watch_session(Dashboard& d, const std::string& recording, const std::string
     d.run_started_at = now;
     d.episodes_before_run = view.progress.episodes_done;
   }
+  if (d.run_ended_at < 0 && view.ended && d.run_started_at >= 0) d.run_ended_at = now;
   if (now - d.disk_read_at < 2.0) return;
   d.disk =
       session_disk_use(recording, task, view.progress.episodes_done, view.progress.episodes_total);
@@ -299,10 +300,14 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
       (std::to_string(p.episodes_done) + " / " + std::to_string(p.episodes_total) + " episodes")
           .c_str());
   if (d.run_started_at >= 0) {
-    const double elapsed = now - d.run_started_at;
+    const double elapsed = (d.run_ended_at >= 0 ? d.run_ended_at : now) - d.run_started_at;
     const std::optional<double> to_go = seconds_to_go(
         elapsed, p.episodes_done - d.episodes_before_run, p.episodes_total - p.episodes_done);
-    ImGui::Text("Time: %s so far%s", clock_text(elapsed).c_str(),
+    // A resumed session's clock counts from the resume: the recording has no time for the gap.
+    const char* span = d.episodes_before_run > 0 ? " since the resume"
+                       : view.ended              ? ""
+                                                 : " so far";
+    ImGui::Text("Time: %s%s%s", clock_text(elapsed).c_str(), span,
                 view.ended || !to_go ? "" : (", about " + clock_text(*to_go) + " to go").c_str());
   }
   if (!d.blocks.empty()) {
@@ -312,7 +317,7 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   }
   std::vector<double> waits;
   for (const BlockRecord& b : d.blocks)
-    if (b.mi) waits.push_back(b.wait_seconds);
+    if (b.true_reward) waits.push_back(b.wait_seconds);  // set once the worker is done with it
   ImGui::Text("Wait beyond the pause screen: last %.0f ms, p95 %.0f ms",
               waits.empty() ? 0.0 : 1000 * waits.back(),
               waits.empty() ? 0.0 : 1000 * percentile(waits, 0.95));
@@ -373,14 +378,14 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
       if (it->mi)
         ImGui::Text("%.3f +- %.3f", *it->mi, it->mi_std.value_or(0));
       else
-        ImGui::TextUnformatted("-");
+        ImGui::TextUnformatted(it->true_reward ? "not scored" : "-");
       ImGui::TableNextColumn();
       if (it->true_reward)
         ImGui::Text("%.4f", *it->true_reward);
       else
         ImGui::TextUnformatted("-");
       ImGui::TableNextColumn();
-      if (it->mi)
+      if (it->true_reward)
         ImGui::Text("%.0f", 1000 * it->wait_seconds);
       else
         ImGui::TextUnformatted("-");

@@ -28,6 +28,7 @@ struct Dashboard {
   // What watch_session follows: the session's pace since this run of it began (a resumed
   // session's earlier episodes ran at another time) and the recording's disk.
   double run_started_at = -1;
+  double run_ended_at = -1;  // the clock stops when the session ends
   int episodes_before_run = 0;
   SessionDiskUse disk;
   double disk_read_at = -1e9;

@@ -66,6 +66,11 @@ vision::CaptureSource capture_source(const WebcamSettings& settings) {
                                 std::to_string(settings.height) + " is out of range");
   vision::CaptureSource source;
   if (is_index(settings.camera)) {
+    // Asked before a session is recorded: once it runs, a camera that fails only pauses it.
+    const std::string device = "/dev/video" + std::to_string(std::stoi(settings.camera));
+    if (!std::filesystem::exists(device))
+      throw std::invalid_argument("camera " + settings.camera + ": there is no " + device +
+                                  " (is the camera plugged in?)");
     source = vision::CaptureSource::camera(std::stoi(settings.camera));
   } else {
     if (!std::filesystem::is_regular_file(settings.camera))

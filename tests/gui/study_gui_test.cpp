@@ -1881,7 +1881,7 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
         std::string("study --task lander --device udp --udp-port 70000"),
         std::string("study --device udp --udp-from lab-pc"),
         std::string("study --udp-state-to 127.0.0.1"), std::string("study --text-scale 4"),
-        std::string("study --text-scale 0.2"),
+        std::string("study --text-scale 0.2"), std::string("study --after-frames 5"),
         std::string("replay ") + (dir / "missing.sqlite").string()}) {
     const auto r = run_mimi(args, "DISPLAY= ");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
@@ -1892,6 +1892,35 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no display"), std::string::npos) << r.err;
   EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
+}
+
+// Refused before a session is recorded: a screenshot the app could not write (it ran the practice
+// first, then left an aborted recording) and a camera that is not there (it recorded a session
+// that the camera then paused).
+TEST(StudyGui, AScreenshotOrCameraThatCannotWorkIsRefusedBeforeAnythingIsRecorded) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_refused_first");
+  const std::string cursor = write_short_config(dir), lander = (dir / "lander.json").string();
+  std::ofstream(lander) << R"({"task": "lander", "practice_episodes": 1})";
+  const auto data = dir / "data";
+  struct Case {
+    std::string args, mentions;
+  };
+  for (const Case& c :
+       {Case{"--config " + cursor + " --drive sim --screenshot " +
+                 (dir / "typo" / "shot.png").string(),
+             "no folder"},
+        Case{"--config " + lander + " --device webcam --camera 63", "there is no /dev/video63"}}) {
+    const auto r =
+        run_mimi("study --start --data-dir " + data.string() + " " + c.args, display.env());
+    EXPECT_EQ(r.status, 2) << c.args << ": " << r.err;
+    // The window's info line comes first; then the one error line.
+    EXPECT_EQ(r.err.find("error: "), r.err.rfind("error: ")) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find("mimi study: error: "), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.mentions), std::string::npos) << c.args << ": " << r.err;
+  }
+  EXPECT_TRUE(!std::filesystem::exists(data) || std::filesystem::is_empty(data));
 }
 
 TEST(StudyGui, AFullDiskStopsTheSessionOnScreenAndTheAppEndsWithStatusOne) {
