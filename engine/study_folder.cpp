@@ -45,7 +45,11 @@ FolderSession read_session(const std::string& path) {
   out.path = path;
   out.task = s.task;
   out.order = s.phase_order;
-  out.device = s.source.value("device", s.source.value("profile", std::string("?")));
+  // A simulated user is named as the log names it: sim:adaptive (the profile alone read as a
+  // device).
+  out.device = s.source.contains("device")    ? s.source.value("device", std::string("?"))
+               : s.source.contains("profile") ? "sim:" + s.source.value("profile", std::string("?"))
+                                              : "?";
   out.started_at = s.started_at;
   out.ended_at = s.ended_at;
   out.state = s.status;

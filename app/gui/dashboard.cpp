@@ -333,15 +333,16 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   PlotSeries mi_a{{}, {}, {}, {}, IM_COL32(160, 160, 170, 255)},
       mi_b{{}, {}, {}, {}, IM_COL32(250, 140, 40, 255)};
   PlotSeries true_a = mi_a, true_b = mi_b;
-  int scored = 0;
+  // x: the block's number in the session from 1 (the recording's block id, as the replay viewer
+  // and the session stream number blocks).
   for (const BlockRecord& b : d.blocks) {
-    if (!b.mi) continue;
-    PlotSeries& mi = b.phase == "A" ? mi_a : mi_b;
+    if (b.phase == "practice" || !b.true_reward) continue;  // not done with yet
     PlotSeries& tr = b.phase == "A" ? true_a : true_b;
-    mi.x.push_back(scored), mi.y.push_back(*b.mi);
+    tr.x.push_back(b.id), tr.y.push_back(*b.true_reward);
+    if (!b.mi) continue;  // too short to score: its reward shows, no MI
+    PlotSeries& mi = b.phase == "A" ? mi_a : mi_b;
+    mi.x.push_back(b.id), mi.y.push_back(*b.mi);
     mi.lo.push_back(*b.mi - b.mi_std.value_or(0)), mi.hi.push_back(*b.mi + b.mi_std.value_or(0));
-    tr.x.push_back(scored), tr.y.push_back(b.true_reward.value_or(NAN));
-    ++scored;
   }
   for (PlotSeries* s : {&mi_a, &mi_b}) s->lines = false;
   for (PlotSeries* s : {&true_a, &true_b}) s->lines = false;
@@ -349,9 +350,9 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   ImGui::TextColored(ImColor(IM_COL32(160, 160, 170, 255)), "grey: random interfaces (A)");
   ImGui::SameLine();
   ImGui::TextColored(ImColor(IM_COL32(250, 140, 40, 255)), "orange: MIMI (B)");
-  draw_plot({"MI score per block (nats, +- std over seeds)", "scored block"}, {mi_a, mi_b},
+  draw_plot({"MI score per block (nats, +- std over seeds)", "block"}, {mi_a, mi_b},
             ImVec2(w, 150));
-  draw_plot({"Ground-truth reward per block", "scored block"}, {true_a, true_b}, ImVec2(w, 150));
+  draw_plot({"Ground-truth reward per block", "block"}, {true_a, true_b}, ImVec2(w, 150));
   if (!d.gp_theta.empty()) {
     PlotSeries band{d.gp_theta, d.gp_mean, d.gp_lo, d.gp_hi, IM_COL32(90, 160, 255, 255)};
     band.points = false;

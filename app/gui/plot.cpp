@@ -11,9 +11,9 @@ namespace {
 std::string format_tick(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf,
-                std::abs(v) >= 100 ? "%.0f"
-                : std::abs(v) >= 1 ? "%.2f"
-                                   : "%.3f",
+                std::abs(v) >= 100 || v == std::round(v) ? "%.0f"  // block numbers stay whole
+                : std::abs(v) >= 1                       ? "%.2f"
+                                                         : "%.3f",
                 v);
   return buf;
 }
@@ -47,6 +47,8 @@ void draw_plot(const PlotAxes& axes, const std::vector<PlotSeries>& series, ImVe
     ImGui::Dummy(ImVec2(size.x, 0));
     return;
   }
+  // The x labels name the data's ends (one point: its x once), not the padding around them.
+  const std::string xl = format_tick(x0), xr = x1 > x0 ? format_tick(x1) : "";
   if (x1 <= x0) x0 -= 0.5, x1 += 0.5;
   const double margin = y1 > y0 ? 0.08 * (y1 - y0) : 0.5 * std::max(1e-3, std::abs(y0));
   y0 -= margin, y1 += margin;
@@ -66,7 +68,6 @@ void draw_plot(const PlotAxes& axes, const std::vector<PlotSeries>& series, ImVe
                   t.c_str());
     list->AddLine(ImVec2(box_min.x, p.y), ImVec2(box_max.x, p.y), IM_COL32(60, 60, 68, 255));
   }
-  const std::string xl = format_tick(x0), xr = format_tick(x1);
   list->AddText(ImVec2(box_min.x, box_max.y + 3), label, xl.c_str());
   list->AddText(ImVec2(box_max.x - ImGui::CalcTextSize(xr.c_str()).x, box_max.y + 3), label,
                 xr.c_str());

@@ -54,6 +54,22 @@ void add_episode(const std::string& path) {
   r.add_episode(e);
 }
 
+TEST(StudyFolder, ASimulatedUsersSessionNamesItsDeviceAsSim) {
+  const fs::path dir = testing::scratch_dir("study_folder_sim");
+  const std::string path =
+      add_recording(dir, "s.sqlite", "cursor", 1, "BA", "finished", "2026-12-01T09:00:00Z");
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  EXPECT_EQ(
+      sqlite3_exec(db, R"(UPDATE session SET source = '{"kind": "sim", "profile": "adaptive"}')",
+                   nullptr, nullptr, nullptr),
+      SQLITE_OK);
+  sqlite3_close(db);
+  const StudyFolder folder = scan_study_folder(dir.string());
+  ASSERT_EQ(folder.sessions.size(), 1u);
+  EXPECT_EQ(folder.sessions[0].device, "sim:adaptive");
+}
+
 TEST(StudyFolder, ListsEveryRecordingWithItsStateNewestFirst) {
   const fs::path dir = testing::scratch_dir("study_folder_list");
   const std::string finished =
