@@ -350,8 +350,11 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   ImGui::TextColored(ImColor(IM_COL32(160, 160, 170, 255)), "grey: random interfaces (A)");
   ImGui::SameLine();
   ImGui::TextColored(ImColor(IM_COL32(250, 140, 40, 255)), "orange: MIMI (B)");
-  draw_plot({"MI score per block (nats, +- std over seeds)", "block"}, {mi_a, mi_b},
-            ImVec2(w, 150));
+  const bool none_scored =
+      mi_a.y.empty() && mi_b.y.empty() && (!true_a.y.empty() || !true_b.y.empty());
+  draw_plot({"MI score per block (nats, +- std over seeds)", "block", 0, 0,
+             none_scored ? "none of the blocks so far could be scored" : "no data yet"},
+            {mi_a, mi_b}, ImVec2(w, 150));
   draw_plot({"Ground-truth reward per block", "block"}, {true_a, true_b}, ImVec2(w, 150));
   if (!d.gp_theta.empty()) {
     PlotSeries band{d.gp_theta, d.gp_mean, d.gp_lo, d.gp_hi, IM_COL32(90, 160, 255, 255)};

@@ -42,7 +42,7 @@ void draw_plot(const PlotAxes& axes, const std::vector<PlotSeries>& series, ImVe
   list->AddRect(box_min, box_max, IM_COL32(110, 110, 120, 255));
   if (!std::isfinite(y0)) {
     list->AddText(ImVec2(box_min.x + 10, box_min.y + 10), IM_COL32(160, 160, 170, 255),
-                  "no data yet");
+                  axes.empty_text);
     ImGui::SetCursorScreenPos(ImVec2(origin.x, origin.y + size.y));
     ImGui::Dummy(ImVec2(size.x, 0));
     return;

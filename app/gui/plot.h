@@ -18,7 +18,8 @@ struct PlotSeries {
 
 struct PlotAxes {
   std::string title, x_label;
-  double x_min = 0, x_max = 0;  // fixed x range; with x_min == x_max it follows the data
+  double x_min = 0, x_max = 0;             // fixed x range; with x_min == x_max it follows the data
+  const char* empty_text = "no data yet";  // shown while no series has a point
   // The y range follows the data (bands included), with a margin.
 };
 
