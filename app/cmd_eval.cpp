@@ -17,6 +17,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "engine/offline_eval.h"
+#include "engine/recorder.h"
 #include "estimator/episode_csv.h"
 #include "estimator/multi_seed.h"
 
@@ -125,7 +126,14 @@ std::vector<EvalBlock> keep_conditions(std::vector<EvalBlock> blocks, const Eval
 std::vector<EvalBlock> load_blocks(const EvalOptions& o) {
   if (o.csv.empty()) {
     std::vector<EvalBlock> all;
+    std::string first_task;
     for (const std::string& path : o.recordings) {
+      // The cursor's distance and the lander's success do not rank on one scale.
+      const std::string task = Recorder::open(path).session().task;
+      if (first_task.empty()) first_task = task;
+      if (task != first_task)
+        throw UsageError(path + " is a " + task + " recording, " + o.recordings[0] + " a " +
+                         first_task + " one: evaluate one task at a time");
       for (EvalBlock& b : recording_blocks(path)) all.push_back(std::move(b));
     }
     return all;

@@ -230,6 +230,13 @@ TEST(EvalCli, BadInputIsOneLineAndExit2) {
   const std::string csv = write_dataset(dir);
   std::ofstream(dir / "text.sqlite") << "not a database";
   std::ofstream(dir / "empty.csv") << "";
+  // A lander recording beside the cursor one: their rewards do not rank on one scale.
+  std::ofstream(dir / "lander.json") << R"({"task": "lander", "practice_episodes": 0,
+    "episodes_per_block": 1, "phase_a_interfaces": 1, "phase_b_interfaces": 1, "n_initial": 1,
+    "estimator_steps": 20, "estimator_seeds": 1, "threads": 1})";
+  const std::string lander = (dir / "l.sqlite").string();
+  ASSERT_EQ(run_mimi("sim --config " + (dir / "lander.json").string() + " --out " + lander).status,
+            0);
   const std::string cols =
       " --x ux,uy --s px,py --episode trial --condition interface --true-reward score";
   struct Case {
@@ -242,6 +249,7 @@ TEST(EvalCli, BadInputIsOneLineAndExit2) {
                         Case{"eval " + rec + " --delta-sweep 1,,end", "--delta-sweep"},
                         Case{"eval " + rec + " --delta-sweep 1,x", "'x'"},
                         Case{"eval " + rec + " " + rec, "twice"},
+                        Case{"eval " + rec + " " + lander, "evaluate one task at a time"},
                         Case{"eval " + rec + " --seed 3", "--seed"},
                         Case{"eval " + rec + " --x ux", "--x"},
                         Case{"eval", "recordings"},
