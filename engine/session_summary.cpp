@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/stats.h"
+#include "engine/study_config.h"
 
 namespace mimi {
 
@@ -25,12 +26,17 @@ SessionSummary summarize(const Recorder& recorder) {
   out.finished = s.status == "finished";
   std::vector<double> mis, trues, a_rewards, b_rewards, a_mi, b_mi, waits, even, odd;
   double best_mi = -INFINITY;
+  const int per_block =
+      parse_study_config(s.config, recorder.path() + " (session config)").episodes_per_block;
   for (const BlockRecord& b : recorder.blocks()) {
     const auto episodes = recorder.episodes(b.id, false);
     out.episodes += static_cast<int>(episodes.size());
-    if (b.phase == "practice" || !b.true_reward) continue;  // not finished, or not scored yet
+    // A block counts once all its episodes are in, scored or not (a session killed while the
+    // worker scored its last block still has that block's rewards).
+    const bool complete = b.true_reward || static_cast<int>(episodes.size()) >= per_block;
+    if (b.phase == "practice" || !complete) continue;
     ++out.blocks;
-    waits.push_back(b.wait_seconds);
+    if (b.true_reward) waits.push_back(b.wait_seconds);
     auto& rewards = b.phase == "A" ? a_rewards : b_rewards;
     std::vector<double> block_rewards;
     for (const EpisodeRecord& e : episodes) block_rewards.push_back(e.true_reward);

@@ -13,7 +13,7 @@ namespace mimi {
 
 struct SessionSummary {
   std::string task, user, order;
-  int blocks = 0;    // finished blocks of phases A and B (a block too short to score included)
+  int blocks = 0;    // complete blocks of phases A and B, scored or not
   int episodes = 0;  // all recorded episodes, practice included
   std::vector<double> final_params, best_params;  // the last phase-B interface; the best-MI one
   double a_true_reward = 0, a_mi = 0, b_true_reward = 0, b_mi = 0, b_last50_true_reward = 0;

@@ -108,6 +108,33 @@ TEST(StudySession, CompleteSessionIsRecorded) {
   EXPECT_DOUBLE_EQ(s.reward_split_half, reward_split_half(recording_blocks(path)).pooled);
 }
 
+// Stopped while the worker scored a block, the session has that block's episodes but no score:
+// the summary (mimi sessions) still counts its rewards, as mimi eval does.
+TEST(StudySession, ABlockStoppedWhileBeingScoredStillCountsInTheSummary) {
+  const auto dir = testing::scratch_dir("session_stopped_scoring");
+  const std::string path = (dir / "s.sqlite").string();
+  CursorSimSource user("adaptive", 0.0, 99);
+  auto session = StudySession::create(path, short_setup(), user);
+  StudySession* s = session.get();
+  session->on_progress = [s](const SessionProgress& p) {
+    if (p.stage == SessionStage::kBetweenBlocks && p.block == 2) s->request_abort();
+  };
+  EXPECT_FALSE(session->run());
+  session.reset();
+  const Recorder r = Recorder::open(path);
+  const std::vector<BlockRecord> blocks = r.blocks();
+  ASSERT_EQ(blocks.size(), 3u);  // practice, A 1, A 2
+  EXPECT_FALSE(blocks[2].true_reward);
+  double sum = 0;
+  int n = 0;
+  for (const int k : {1, 2})
+    for (const EpisodeRecord& e : r.episodes(blocks[k].id, false)) sum += e.true_reward, ++n;
+  ASSERT_EQ(n, 6);
+  const SessionSummary summary = summarize(r);
+  EXPECT_EQ(summary.blocks, 2);
+  EXPECT_DOUBLE_EQ(summary.a_true_reward, sum / n);
+}
+
 TEST(StudySession, OddParticipantStartsWithPhaseB) {
   const auto dir = testing::scratch_dir("session_order");
   const std::string path = (dir / "s.sqlite").string();
