@@ -29,10 +29,14 @@ std::string replay_caption(const ReplayItem& item, int frame, int frames) {
   if (b.phase != "practice") block.append(" ").append(std::to_string(b.phase_index + 1));
   char mi[48] = "not scored";
   if (b.mi) std::snprintf(mi, sizeof mi, "MI %.3f", *b.mi);
-  char text[512];
-  std::snprintf(text, sizeof text, "episode %d  |  block %s  |  params %s  |  %s  |  step %d / %d",
-                item.number, block.c_str(), vector_text(b.params).c_str(), mi, frame, frames - 1);
+  char text[256];
+  std::snprintf(text, sizeof text, "episode %d  |  block %s  |  %s  |  step %d / %d", item.number,
+                block.c_str(), mi, frame, frames - 1);
   return text;
+}
+
+std::string params_caption(const BlockRecord& block) {
+  return "params " + vector_text(block.params);
 }
 
 namespace {
@@ -98,13 +102,14 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
   PartialFile partial{(target.parent_path() / (target.stem().string() + ".partial.mp4")).string()};
   VideoReport report;
   report.fps = 1000.0 / index.step_period_ms;
-  const int header = 56;
+  const int header = 80;  // three caption lines above the scene, inside the height asked for
+  const int scene_h = height - header;
   require_folder_of("--export-video", out);
   if (std::filesystem::is_directory(target))
     throw UsageError("--export-video " + out + ": a folder has that name");
   // FFmpeg's MPEG-4 writer, asked for by name: OpenCV would otherwise try GStreamer first.
   cv::VideoWriter writer(partial.path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
-                         report.fps, cv::Size(width, height + header));
+                         report.fps, cv::Size(width, height));
   if (!writer.isOpened())
     throw UsageError("--export-video " + out + ": cannot write a video there");
   Recorder recorder = Recorder::open(recording);
@@ -122,26 +127,28 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
       frames = replay_episode(index.session.task, episode);
     } catch (const std::invalid_argument& e) {
       // A damaged episode is said in its place; the others are still exported.
-      write_damaged_card(writer, report, item, e.what(), {width, height + header});
+      write_damaged_card(writer, report, item, e.what(), {width, height});
       continue;
     }
     const int count = static_cast<int>(frames.scenes.size());
     for (int t = 0; t < count; ++t) {
-      cv::Mat frame(height + header, width, CV_8UC3, cv::Scalar(24, 20, 20));
-      rasterize_scene(frames.scenes[t], scene_w, height)
-          .copyTo(frame(cv::Rect(0, header, scene_w, height)));
+      cv::Mat frame(height, width, CV_8UC3, cv::Scalar(24, 20, 20));
+      rasterize_scene(frames.scenes[t], scene_w, scene_h)
+          .copyTo(frame(cv::Rect(0, header, scene_w, scene_h)));
       // The final state's frame shows the last step's camera frame.
       if (camera && !episode.steps.empty()) {
         const StepRecord& step = episode.steps[std::min<std::size_t>(t, episode.steps.size() - 1)];
         report.camera_frames += draw_camera_frame(*camera, step.device, frame,
-                                                  cv::Rect(scene_w, header, camera_w, height));
+                                                  cv::Rect(scene_w, header, camera_w, scene_h));
       }
       cv::putText(frame, replay_caption(item, t, count), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                  {235, 235, 235}, 1, cv::LINE_AA);
+      cv::putText(frame, params_caption(item.block), {10, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
                   {235, 235, 235}, 1, cv::LINE_AA);
       cv::putText(frame,
                   "command " + vector_text(frames.commands[t]) + "   action " +
                       vector_text(frames.actions[t]),
-                  {10, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {40, 180, 240}, 1, cv::LINE_AA);
+                  {10, 70}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {40, 180, 240}, 1, cv::LINE_AA);
       writer.write(frame);
       ++report.frames;
     }

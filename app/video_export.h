@@ -29,8 +29,11 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
                                 const std::vector<int>& numbers, const std::string& out, int width,
                                 int height);
 
-// The text shown over a replayed frame: which episode, block and interface, and the step.
+// The text shown over a replayed frame: which episode and block, its MI, and the step.
 std::string replay_caption(const ReplayItem& item, int frame, int frames);
+// The block's interface, "params (0.12, -0.53, ...)": a line of its own, as the lander's eight
+// values do not fit beside the caption.
+std::string params_caption(const BlockRecord& block);
 std::string vector_text(const Eigen::VectorXd& v);
 
 }  // namespace mimi

@@ -206,6 +206,7 @@ int run_replay_app(const ReplayAppOptions& o) {
       ImGui::PopTextWrapPos();
     } else {
       ImGui::TextUnformatted(replay_caption(item, s.frame, count).c_str());
+      ImGui::TextUnformatted(params_caption(item.block).c_str());
       if (s.frames.diverged_at >= 0)
         ImGui::TextColored(ImColor(gui_colors::kWarn),
                            "The re-simulation departs from the recorded states at step %d.",

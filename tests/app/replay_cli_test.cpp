@@ -79,12 +79,13 @@ std::pair<nlohmann::json, std::string> export_video(const std::string& recording
   return {r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json(), r.err};
 }
 
-// The frames of dir/v.mp4 (-1 if it does not open) and their width.
-std::pair<int, int> video_frames(const std::filesystem::path& dir) {
+// The frames of dir/v.mp4 (-1 if it does not open) and their size, "960x720".
+std::pair<int, std::string> video_frames(const std::filesystem::path& dir) {
   cv::VideoCapture capture((dir / "v.mp4").string());
-  if (!capture.isOpened()) return {-1, 0};
+  if (!capture.isOpened()) return {-1, ""};
   return {static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT)),
-          static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH))};
+          std::to_string(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH))) + "x" +
+              std::to_string(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT)))};
 }
 
 TEST(ReplayCli, ExportsTheChosenEpisodesAsAVideo) {
@@ -97,7 +98,8 @@ TEST(ReplayCli, ExportsTheChosenEpisodesAsAVideo) {
   const ReplayIndex index = load_replay_index(recording);
   const int expected = index.items[1].episode.length + 1 + index.items[2].episode.length + 1;
   EXPECT_EQ(report["frames"], expected);
-  EXPECT_EQ(video_frames(dir), std::pair(expected, 960));
+  // The size asked for (the default), the caption inside it (it was 56 pixels taller).
+  EXPECT_EQ(video_frames(dir), std::pair(expected, std::string("960x720")));
 }
 
 TEST(ReplayCli, ADamagedEpisodeIsASecondSayingWhyAndTheOthersAreExported) {
