@@ -148,7 +148,7 @@ std::vector<EvalBlock> load_blocks(const EvalOptions& o) {
 
 std::string block_name(const EvalBlock& b) {
   return b.block_id
-             ? "block " + b.label + " (" + b.phase + " " + std::to_string(b.phase_index) + ")"
+             ? "block " + b.label + " (" + b.phase + " " + std::to_string(b.phase_index + 1) + ")"
              : "block '" + b.label + "'";
 }
 
@@ -315,11 +315,12 @@ void print_plain(const std::vector<EvalBlock>& blocks, const Evaluation& e) {
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const EvalBlock& b = blocks[i];
     const BlockScore& s = e.scores[i];
-    rows.push_back(
-        {b.file,
-         b.block_id ? b.label + " (" + b.phase + std::to_string(b.phase_index) + ")" : b.label,
-         b.condition, std::to_string(b.episodes.size()), s.mi ? fixed(*s.mi, 3) : "-",
-         s.mi ? fixed(s.mi_std, 3) : "-", fixed(b.true_reward, 4)});
+    rows.push_back({b.file,
+                    b.block_id
+                        ? b.label + " (" + b.phase + " " + std::to_string(b.phase_index + 1) + ")"
+                        : b.label,
+                    b.condition, std::to_string(b.episodes.size()), s.mi ? fixed(*s.mi, 3) : "-",
+                    s.mi ? fixed(s.mi_std, 3) : "-", fixed(b.true_reward, 4)});
   }
   print_table(rows);
   std::cout << "\nspearman rho (mi vs true reward)\n";

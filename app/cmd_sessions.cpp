@@ -62,7 +62,7 @@ nlohmann::json task_json(const StudyFolder& folder, const std::string& task) {
 
 void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) {
   constexpr const char* kRow =
-      "{:>11}  {:6}  {:5}  {:11}  {:>9}  {:>8}  {:>8}  {:>5}  {:>5}  {:8}  {:24}  {}\n";
+      "{:>11}  {:6}  {:5}  {:11}  {:>9}  {:>8}  {:>8}  {:>5}  {:>5}  {:12}  {:24}  {}\n";
   if (folder.sessions.empty()) std::cout << folder.dir << ": no recordings\n";
   if (!folder.sessions.empty())
     std::cout << fmt::format(kRow, "participant", "task", "order", "state", "episodes", "A reward",

@@ -62,7 +62,7 @@ std::vector<EvalBlock> recording_blocks(const std::string& path) {
     const std::vector<EpisodeRecord> episodes = recorder.episodes(b.id, true);
     if (static_cast<int>(episodes.size()) < config.episodes_per_block) {
       spdlog::warn("{}: block {} ({} {}) has {} of its {} episodes: left out", path, b.id, b.phase,
-                   b.phase_index, episodes.size(), config.episodes_per_block);
+                   b.phase_index + 1, episodes.size(), config.episodes_per_block);
       continue;
     }
     EvalBlock block;

@@ -442,11 +442,11 @@ bool StudySession::score_finished_block(std::size_t k, BlockRecord& block,
   block.wait_seconds = waited;
   if (scored.mi)
     spdlog::info("block {} ({} {}): mi {:.3f} +- {:.3f}, true reward {:.4f}, waited {:.0f} ms",
-                 block.id, block.phase, block.phase_index, *scored.mi, *scored.mi_std,
+                 block.id, block.phase, block.phase_index + 1, *scored.mi, *scored.mi_std,
                  mean(rewards), 1000 * waited);
   else
     spdlog::warn("block {} ({} {}) has no score ({}); true reward {:.4f}; the session goes on",
-                 block.id, block.phase, block.phase_index, scored.unscored_why, mean(rewards));
+                 block.id, block.phase, block.phase_index + 1, scored.unscored_why, mean(rewards));
   return true;
 }
 
