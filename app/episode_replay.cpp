@@ -80,6 +80,12 @@ std::vector<int> parse_episode_list(const std::string& list, int count) {
     for (int n = a; n <= b; ++n) out.push_back(n);
   }
   if (out.empty()) throw UsageError("--episodes: empty list");
+  std::vector<bool> listed(count + 1, false);  // an episode twice is a typo, not a wish
+  for (const int n : out) {
+    if (listed[n])
+      throw UsageError("--episodes: episode " + std::to_string(n) + " is listed twice");
+    listed[n] = true;
+  }
   return out;
 }
 

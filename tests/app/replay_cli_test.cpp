@@ -44,7 +44,8 @@ TEST(EpisodeReplay, ResimulationReproducesTheRecordedStates) {
 
 TEST(EpisodeReplay, EpisodeListsAreParsedOrRefused) {
   EXPECT_EQ(parse_episode_list("1,4,7-9", 10), (std::vector<int>{1, 4, 7, 8, 9}));
-  for (const std::string bad : {"0", "11", "3-1", "a", "2x", "", "1,,2"})
+  EXPECT_EQ(parse_episode_list("3,1-2", 10), (std::vector<int>{3, 1, 2}));  // in the order asked
+  for (const std::string bad : {"0", "11", "3-1", "a", "2x", "", "1,,2", "2,1,1", "1-3,2"})
     EXPECT_THROW(parse_episode_list(bad, 10), UsageError) << bad;
 }
 
