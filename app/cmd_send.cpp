@@ -60,9 +60,18 @@ int run_send(const SendOptions& o) {
   const auto period = std::chrono::duration<double, std::milli>(period_ms);
   const auto start = std::chrono::steady_clock::now();
   long sent = 0;
+  nlohmann::json damaged = nlohmann::json::array();
   for (int n : numbers) {
     const ReplayItem& item = index.items[n - 1];
-    const EpisodeRecord episode = recorder.episode(item.episode.id, true);
+    EpisodeRecord episode;
+    try {
+      episode = recorder.episode(item.episode.id, true);
+    } catch (const std::invalid_argument& e) {
+      // A damaged row is said and its episode skipped, as the replay does; the others are sent.
+      spdlog::warn("episode {} of {} cannot be sent: {}", n, count, e.what());
+      damaged.push_back({{"episode", n}, {"why", e.what()}});
+      continue;
+    }
     for (const StepRecord& step : episode.steps) {
       std::this_thread::sleep_until(
           start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(sent * period));
@@ -75,7 +84,8 @@ int run_send(const SendOptions& o) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   print_report({{"to", where},
-                {"episodes", numbers.size()},
+                {"episodes", numbers.size() - damaged.size()},
+                {"damaged_episodes", damaged},
                 {"datagrams", sent},
                 {"period_ms", period_ms},
                 {"seconds", seconds}},

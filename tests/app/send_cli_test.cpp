@@ -8,6 +8,7 @@
 #include "engine/recorder.h"
 #include "engine/udp_command_stream.h"
 #include "support/loopback_udp.h"
+#include "support/recording_damage.h"
 #include "support/run_mimi.h"
 #include "support/short_session.h"
 
@@ -63,6 +64,36 @@ TEST(SendCli, TheRecordingsStepPeriodIsTheDefault) {
       run_mimi("send " + recording + " --to " + receiver.address() + " --episodes 1 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["period_ms"], 75);  // the cursor study's
+}
+
+// A damaged step row (edited by hand) costs its episode, said on stderr and in the report; the
+// other episodes are sent. It was an error that sent nothing.
+TEST(SendCli, ADamagedEpisodeIsSkippedAndTheOthersAreSent) {
+  const auto dir = scratch_dir("send_cli_damaged");
+  const std::string recording = testing::simulate_short_session(dir, "s", 3);
+  ASSERT_EQ(testing::exec_sql(recording,
+                              "UPDATE steps SET state = '[0.5, 0' || char(2) || ']' WHERE t = 3 "
+                              "AND episode_id = (SELECT id FROM episodes ORDER BY id LIMIT 1 "
+                              "OFFSET 2)"),
+            1);
+  long steps = 0;
+  {
+    const Recorder recorder = Recorder::open(recording);
+    for (const EpisodeRecord& e : recorder.episodes(recorder.blocks().at(1).id, false))
+      if (e.index == 0) steps += e.length;  // episode 2
+    for (const EpisodeRecord& e : recorder.episodes(recorder.blocks().at(2).id, false))
+      if (e.index == 0) steps += e.length;  // episode 5
+  }
+  const LoopbackUdpSocket receiver;
+  const CommandResult r = run_mimi("send " + recording + " --to " + receiver.address() +
+                                   " --episodes 2,3,5 --period-ms 0 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["episodes"], 2);
+  ASSERT_EQ(report["damaged_episodes"].size(), 1u);
+  EXPECT_EQ(report["damaged_episodes"][0]["episode"], 3);
+  EXPECT_EQ(report["datagrams"], steps);
+  EXPECT_NE(r.err.find("cannot be sent"), std::string::npos) << r.err;
 }
 
 TEST(SendCli, BadInputIsOneLineAndStatusTwo) {
