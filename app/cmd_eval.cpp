@@ -128,7 +128,8 @@ std::vector<EvalBlock> load_blocks(const EvalOptions& o) {
     std::vector<EvalBlock> all;
     std::string first_task;
     for (const std::string& path : o.recordings) {
-      // The cursor's distance and the lander's success do not rank on one scale.
+      // The cursor's distance and the lander's success do not rank on one scale. Asked of the
+      // session, not of the blocks: a recording with no complete block still names its task.
       const std::string task = Recorder::open(path).session().task;
       if (first_task.empty()) first_task = task;
       if (task != first_task)
@@ -146,10 +147,15 @@ std::vector<EvalBlock> load_blocks(const EvalOptions& o) {
   return blocks;
 }
 
+// A recording's block as the logs name it, "3 (A 1)" (its phase's blocks counted from 1); a CSV
+// dataset's by its label.
+std::string block_label(const EvalBlock& b) {
+  return b.block_id ? b.label + " (" + b.phase + " " + std::to_string(b.phase_index + 1) + ")"
+                    : b.label;
+}
+
 std::string block_name(const EvalBlock& b) {
-  return b.block_id
-             ? "block " + b.label + " (" + b.phase + " " + std::to_string(b.phase_index + 1) + ")"
-             : "block '" + b.label + "'";
+  return b.block_id ? "block " + block_label(b) : "block '" + b.label + "'";
 }
 
 // Data too small for the estimator in every block is bad input, not a table of nulls; told
@@ -315,12 +321,9 @@ void print_plain(const std::vector<EvalBlock>& blocks, const Evaluation& e) {
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const EvalBlock& b = blocks[i];
     const BlockScore& s = e.scores[i];
-    rows.push_back({b.file,
-                    b.block_id
-                        ? b.label + " (" + b.phase + " " + std::to_string(b.phase_index + 1) + ")"
-                        : b.label,
-                    b.condition, std::to_string(b.episodes.size()), s.mi ? fixed(*s.mi, 3) : "-",
-                    s.mi ? fixed(s.mi_std, 3) : "-", fixed(b.true_reward, 4)});
+    rows.push_back({b.file, block_label(b), b.condition, std::to_string(b.episodes.size()),
+                    s.mi ? fixed(*s.mi, 3) : "-", s.mi ? fixed(s.mi_std, 3) : "-",
+                    fixed(b.true_reward, 4)});
   }
   print_table(rows);
   std::cout << "\nspearman rho (mi vs true reward)\n";

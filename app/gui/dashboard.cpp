@@ -350,11 +350,10 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   ImGui::TextColored(ImColor(IM_COL32(160, 160, 170, 255)), "grey: random interfaces (A)");
   ImGui::SameLine();
   ImGui::TextColored(ImColor(IM_COL32(250, 140, 40, 255)), "orange: MIMI (B)");
-  const bool none_scored =
-      mi_a.y.empty() && mi_b.y.empty() && (!true_a.y.empty() || !true_b.y.empty());
-  draw_plot({"MI score per block (nats, +- std over seeds)", "block", 0, 0,
-             none_scored ? "none of the blocks so far could be scored" : "no data yet"},
-            {mi_a, mi_b}, ImVec2(w, 150));
+  PlotAxes mi_axes{"MI score per block (nats, +- std over seeds)", "block"};
+  if (mi_a.y.empty() && mi_b.y.empty() && (!true_a.y.empty() || !true_b.y.empty()))
+    mi_axes.empty_text = "none of the blocks so far could be scored";
+  draw_plot(mi_axes, {mi_a, mi_b}, ImVec2(w, 150));
   draw_plot({"Ground-truth reward per block", "block"}, {true_a, true_b}, ImVec2(w, 150));
   if (!d.gp_theta.empty()) {
     PlotSeries band{d.gp_theta, d.gp_mean, d.gp_lo, d.gp_hi, IM_COL32(90, 160, 255, 255)};

@@ -67,11 +67,12 @@ vision::CaptureSource capture_source(const WebcamSettings& settings) {
   vision::CaptureSource source;
   if (is_index(settings.camera)) {
     // Asked before a session is recorded: once it runs, a camera that fails only pauses it.
-    const std::string device = "/dev/video" + std::to_string(std::stoi(settings.camera));
+    const int index = std::stoi(settings.camera);
+    const std::string device = "/dev/video" + std::to_string(index);
     if (!std::filesystem::exists(device))
       throw std::invalid_argument("camera " + settings.camera + ": there is no " + device +
                                   " (is the camera plugged in?)");
-    source = vision::CaptureSource::camera(std::stoi(settings.camera));
+    source = vision::CaptureSource::camera(index);
   } else {
     if (!std::filesystem::is_regular_file(settings.camera))
       throw std::invalid_argument("camera '" + settings.camera +
