@@ -6,6 +6,8 @@
 #include <fstream>
 #include <iostream>
 
+#include "app/removed_on_signal.h"
+
 namespace mimi {
 
 namespace {
@@ -51,6 +53,7 @@ void require_folder_of(const std::string& flag, const std::string& path) {
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".part";
+  const RemovedOnSignal on_signal(tmp);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw UsageError("cannot write " + path);

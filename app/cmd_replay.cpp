@@ -18,7 +18,7 @@ struct ReplayCliOptions {
   ReplayAppOptions app;
   std::string video, episodes;
   int video_width = 960, video_height = 720;
-  bool json = false;
+  bool json = false, force = false;
 };
 
 int run_replay(const ReplayCliOptions& o) {
@@ -38,8 +38,8 @@ int run_replay(const ReplayCliOptions& o) {
     for (int n = 1; n <= count; ++n) numbers.push_back(n);
   else
     numbers = parse_episode_list(o.episodes, count);
-  const VideoReport r =
-      export_replay_video(o.app.recording, index, numbers, o.video, o.video_width, o.video_height);
+  const VideoReport r = export_replay_video(o.app.recording, index, numbers, o.video, o.video_width,
+                                            o.video_height, o.force);
   nlohmann::json damaged = nlohmann::json::array();
   for (const DamagedEpisode& d : r.damaged) {
     spdlog::warn("episode {} cannot be shown: {}", d.number, d.why);
@@ -85,6 +85,7 @@ Subcommand add_replay_command(CLI::App& app) {
           ->check(CLI::Range(160, 4096)),
       sub->add_option("--video-height", o->video_height, "Video height (default 720)")
           ->check(CLI::Range(120, 4096)),
+      sub->add_flag("--force", o->force, "Replace an existing video (with --export-video)"),
       sub->add_flag("--json", o->json, "Print one JSON object on stdout (with --export-video)")};
   for (CLI::Option* flag : window) flag->excludes(video);
   for (CLI::Option* flag : video_only) flag->needs(video);

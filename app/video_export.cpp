@@ -9,6 +9,7 @@
 
 #include "app/camera_frames.h"
 #include "app/cli_util.h"
+#include "app/removed_on_signal.h"
 #include "app/scene_raster.h"
 
 namespace mimi {
@@ -82,9 +83,10 @@ void write_damaged_card(cv::VideoWriter& writer, VideoReport& report, const Repl
   report.damaged.push_back({item.number, why});
 }
 
-// Removes the partial file unless the export got to renaming it.
+// Removes the partial file unless the export got to renaming it, also when a signal stops it.
 struct PartialFile {
   std::string path;
+  RemovedOnSignal on_signal{path};
   bool kept = false;
   ~PartialFile() {
     std::error_code ec;
@@ -95,10 +97,12 @@ struct PartialFile {
 
 VideoReport export_replay_video(const std::string& recording, const ReplayIndex& index,
                                 const std::vector<int>& numbers, const std::string& out, int width,
-                                int height) {
+                                int height, bool replace) {
   const std::filesystem::path target(out);
   if (target.extension() != ".mp4")
     throw UsageError("--export-video " + out + ": the file must end in .mp4");
+  if (!replace && std::filesystem::is_regular_file(target))
+    throw UsageError("--export-video " + out + " exists; pass --force to replace it");
   PartialFile partial{(target.parent_path() / (target.stem().string() + ".partial.mp4")).string()};
   VideoReport report;
   report.fps = 1000.0 / index.step_period_ms;

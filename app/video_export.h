@@ -24,10 +24,10 @@ struct VideoReport {
 
 // Writes the episodes numbered in `numbers` to out (an .mp4), beside it first and renamed once
 // complete; a damaged episode is a second saying why, in its place. Throws UsageError when the
-// file cannot be written, and then leaves none.
+// file cannot be written, or exists and `replace` is false, and then leaves none.
 VideoReport export_replay_video(const std::string& recording, const ReplayIndex& index,
                                 const std::vector<int>& numbers, const std::string& out, int width,
-                                int height);
+                                int height, bool replace);
 
 // The text shown over a replayed frame: which episode and block, its MI, and the step.
 std::string replay_caption(const ReplayItem& item, int frame, int frames);

@@ -148,5 +148,38 @@ TEST(ReplayCli, BadVideoRequestsLeaveNoFile) {
   EXPECT_FALSE(std::filesystem::exists(dir / "folder.partial.mp4"));
 }
 
+TEST(ReplayCli, AVideoAlreadyThereIsReplacedOnlyWithForce) {
+  const auto dir = scratch_dir("replay_video_exists");
+  const std::string recording = short_recording(dir);
+  std::ofstream(dir / "v.mp4") << "an earlier export";
+  const std::string args = "replay " + recording + " --export-video " + (dir / "v.mp4").string();
+  testing::expect_refused(run_mimi(args), "exists; pass --force to replace it");
+  EXPECT_EQ(testing::read_text(dir / "v.mp4"), "an earlier export");
+  ASSERT_EQ(run_mimi(args + " --force").status, 0);
+  EXPECT_GT(video_frames(dir).first, 0);
+}
+
+// Ctrl-C or a kill in the middle of a long export leaves neither the video nor its partial file.
+TEST(ReplayCli, AnExportEndedBySignalLeavesNoFile) {
+  const auto dir = scratch_dir("replay_video_signal");
+  const std::string recording = short_recording(dir, "lander");
+  for (int signal : {SIGINT, SIGTERM}) {
+    // The largest frames: seconds of encoding, so the signal comes while the file is written.
+    const pid_t pid =
+        testing::spawn_mimi({"replay", recording, "--export-video", (dir / "v.mp4").string(),
+                             "--video-width", "4096", "--video-height", "4096"});
+    bool writing = false;
+    for (int i = 0; i < 20000 && !writing; ++i) {
+      writing = std::filesystem::exists(dir / "v.partial.mp4");
+      if (!writing) ::usleep(1000);
+    }
+    ::kill(pid, signal);
+    EXPECT_EQ(testing::wait_for(pid), -1) << signal;
+    EXPECT_TRUE(writing) << "the export ended before the signal";
+    EXPECT_FALSE(std::filesystem::exists(dir / "v.partial.mp4")) << signal;
+    EXPECT_FALSE(std::filesystem::exists(dir / "v.mp4")) << signal;
+  }
+}
+
 }  // namespace
 }  // namespace mimi

@@ -1702,7 +1702,7 @@ TEST(StudyGui, WebcamHandDrivesTheLanderAndIsRecorded) {
   // The video export puts them beside the task too, one on every frame.
   const auto exported = [&] {
     const auto x = run_mimi("replay " + recording + " --export-video " +
-                            (dir / "replay.mp4").string() + " --json");
+                            (dir / "replay.mp4").string() + " --force --json");
     EXPECT_EQ(x.status, 0) << x.err;
     return x.status == 0 ? nlohmann::json::parse(x.out) : nlohmann::json();
   };
