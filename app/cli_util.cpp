@@ -51,7 +51,17 @@ void require_folder_of(const std::string& flag, const std::string& path) {
     throw UsageError(flag + " " + path + ": no folder " + folder.string());
 }
 
+void require_file_or_nothing_at(const std::string& flag, const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status) || std::filesystem::is_regular_file(status)) return;
+  const std::string prefix = flag.empty() ? path : flag + " " + path;
+  if (std::filesystem::is_directory(status)) throw UsageError(prefix + ": a folder has that name");
+  throw UsageError(prefix + ": not a regular file (a device or a pipe), so not replaced");
+}
+
 void write_file_atomically(const std::string& path, const std::string& bytes) {
+  require_file_or_nothing_at("", path);
   const std::string tmp = path + ".part";
   const RemovedOnSignal on_signal(tmp);
   {

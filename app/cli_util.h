@@ -20,12 +20,17 @@ void print_report(const nlohmann::json& report, bool as_json);
 // (a typo must not make directories).
 void require_folder_of(const std::string& flag, const std::string& path);
 
+// Throws UsageError naming the flag when something other than a regular file has that path: an
+// output replaces only a file, never a folder or a device such as /dev/null.
+void require_file_or_nothing_at(const std::string& flag, const std::string& path);
+
 // A figure for a plain table: `digits` decimals, "-" when it is undefined (NaN).
 std::string fixed(double v, int digits);
 // A figure for a JSON report: JSON has no NaN, so an undefined one is null.
 nlohmann::json number(double v);
 
 // Writes text to path through a temporary file and a rename, so no partial file is left behind.
+// Refuses a path that holds something other than a regular file.
 void write_file_atomically(const std::string& path, const std::string& bytes);
 
 }  // namespace mimi

@@ -54,6 +54,7 @@ int run_note(const NoteOptions& o) {
     added = SessionNote{utc_now(), text, note_where_after(recorder)};
     recorder.add_event(kNoteEvent, note_detail(*added), added->time);
   }
+  (void)recorder.session();  // a damaged session row is refused when listing too, not only adding
   const std::vector<SessionNote> notes = notes_of(recorder);
   if (o.json) {
     nlohmann::json all = nlohmann::json::array();
@@ -68,8 +69,13 @@ int run_note(const NoteOptions& o) {
   if (recovered > 0)
     std::cout << recovered << " note(s) that the session could not record are in it now\n";
   if (notes.empty()) std::cout << o.recording << ": no notes\n";
-  for (const SessionNote& n : notes)
-    std::cout << n.time << "  (" << where_text(n.where) << ")  " << n.text << "\n";
+  // A note of several lines goes on under its first, indented, so that each note starts a line.
+  for (const SessionNote& n : notes) {
+    std::string text = n.text;
+    for (std::size_t at = 0; (at = text.find('\n', at)) != std::string::npos; at += 5)
+      text.replace(at, 1, "\n    ");
+    std::cout << n.time << "  (" << where_text(n.where) << ")  " << text << "\n";
+  }
   return 0;
 }
 }  // namespace

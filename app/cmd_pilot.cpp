@@ -66,8 +66,8 @@ Subcommand add_pilot_command(CLI::App& app) {
       "Fly the scripted pilot: gym's heuristic on the lander, straight-to-target on the cursor");
   sub->add_option("--task", opts->task, "cursor or lander")
       ->check(CLI::IsMember({"cursor", "lander"}));
-  sub->add_option("--pad", opts->pad, "Lander pad: center (gym) or random (the paper)")
-      ->check(CLI::IsMember({"center", "random"}));
+  auto* pad = sub->add_option("--pad", opts->pad, "Lander pad: center (gym) or random (the paper)")
+                  ->check(CLI::IsMember({"center", "random"}));
   sub->add_option("--episodes", opts->episodes, "Number of episodes")
       ->check(CLI::Range(1, 1000000));
   sub->add_option("--seed", opts->seed, "Seed of the first episode (then seed+1, ...)")
@@ -79,9 +79,11 @@ Subcommand add_pilot_command(CLI::App& app) {
                                 "Cursor: sd (rad) of Gaussian noise on the aim, seeded by --seed")
                     ->check(finite_range(0.0, 10.0));
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");
-  return {sub, [opts, offset, noise] {
+  return {sub, [opts, offset, noise, pad] {
             if (opts->task != "cursor" && (offset->count() || noise->count()))
               throw UsageError("--aim-offset and --aim-noise are for --task cursor");
+            if (opts->task != "lander" && pad->count())
+              throw UsageError("--pad is for --task lander");
             const auto start = std::chrono::steady_clock::now();
             nlohmann::json report = {{"task", opts->task}};
             PilotSummary summary;

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <memory>
 #include <sstream>
 
@@ -31,14 +30,6 @@ struct ProposeOptions {
   std::uint64_t seed = 0;
   bool json = false;
 };
-
-std::string read_text(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError(std::string("cannot read ") + what + " file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 ParamSpace read_space(const std::string& path) {
   const nlohmann::json j = read_json_file(path, "a parameter space");
@@ -74,7 +65,7 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 // HISTORY.csv: a header naming every dimension and `reward` (other columns are ignored), then one
 // row per evaluation. Blank lines are skipped. Errors name the line and the column.
 std::vector<Observation> read_history(const std::string& path, const ParamSpace& space) {
-  std::istringstream in(read_text(path, "history"));
+  std::istringstream in(read_regular_file(path, "a history"));
   std::string line;
   int line_no = 0;
   std::vector<std::string> header;

@@ -32,6 +32,7 @@ struct SimOptions {
   bool force = false;
   bool pauses = false;
   bool json = false;
+  const CLI::App* cli = nullptr;  // to ask which flags were given
 };
 
 // A one-line progress bar on a terminal; a line per block otherwise.
@@ -64,12 +65,50 @@ int finish_sim(const SimOptions& o, StudySession& session,
   return 0;
 }
 
+// A resumed session keeps the settings it was started with. A flag given with --resume that says
+// otherwise (another recording was meant, say) is refused rather than ignored; the same command
+// line as the first run is welcome (scripts/sweep repeats it).
+void check_flags_agree_with(const SimOptions& o, const SessionRecord& s) {
+  const auto given = [&](const char* flag) { return o.cli->count(flag) > 0; };
+  const auto refuse = [&](const std::string& flag, const std::string& recorded) {
+    throw UsageError(flag + " disagrees with " + o.out + ", which was started with " + recorded +
+                     " (a resumed session keeps its settings)");
+  };
+  if (!o.task.empty() && o.task != s.task) refuse("--task " + o.task, "task " + s.task);
+  if (given("--seed") && o.seed != s.seed)
+    refuse("--seed " + std::to_string(o.seed), "seed " + std::to_string(s.seed));
+  if (given("--participant") && o.participant != s.participant)
+    refuse("--participant " + std::to_string(o.participant),
+           "participant " + std::to_string(s.participant));
+  if (given("--order") && o.order != s.phase_order)
+    refuse("--order " + o.order, "order " + s.phase_order);
+  const nlohmann::json& source = s.source;
+  if (given("--user") && source.is_object() && o.user != source.value("profile", ""))
+    refuse("--user " + o.user, "user " + source.value("profile", "?"));
+  if (given("--user-intuitive-angle") && source.is_object() &&
+      o.intuitive_angle != source.value("intuitive_angle", 0.0))
+    refuse(
+        "--user-intuitive-angle " + o.cli->get_option("--user-intuitive-angle")->as<std::string>(),
+        "angle " + source.value("intuitive_angle", nlohmann::json()).dump());
+  if (!o.config.empty()) {
+    // Threads change how fast a block is scored, never its score: they may differ.
+    nlohmann::json wanted = to_json(load_study_config(o.config));
+    nlohmann::json recorded = s.config;
+    wanted.erase("threads");
+    if (recorded.is_object()) recorded.erase("threads");
+    if (wanted != recorded) refuse("--config " + o.config, "another config");
+  }
+}
+
 int run_sim(const SimOptions& o) {
   const auto start = std::chrono::steady_clock::now();
+  if (o.out.empty()) throw UsageError("--out: an empty path");
+  require_file_or_nothing_at("--out", o.out);
   const bool exists = std::filesystem::exists(o.out);
   if (o.resume && exists) {
-    const std::unique_ptr<CommandSource> source =
-        source_from(Recorder::open(o.out).session().source);
+    const SessionRecord recorded = Recorder::open(o.out).session();
+    check_flags_agree_with(o, recorded);
+    const std::unique_ptr<CommandSource> source = source_from(recorded.source);
     SessionLog log(o.out);
     const std::unique_ptr<StudySession> session = StudySession::resume(o.out, *source);
     warn_if_disk_is_nearly_full(o.out, session->setup().config.task, false);
@@ -92,6 +131,9 @@ int run_sim(const SimOptions& o) {
   // Threads change how fast a block is scored, never its score, so sweeps may pick them.
   if (o.threads >= 0) setup.config.threads = o.threads;
   const std::string task = setup.config.task;
+  if (task != "cursor" && o.cli->count("--user-intuitive-angle"))
+    throw UsageError("--user-intuitive-angle is for the cursor task (this session's is " + task +
+                     ")");
   const std::string user = o.user.empty() ? (task == "cursor" ? "adaptive" : "pilot") : o.user;
   setup.seed = o.seed;
   setup.participant = o.participant;
@@ -146,6 +188,7 @@ Subcommand add_sim_command(CLI::App& app) {
       "--with-pauses", o->pauses,
       "Show the between-block screen to the simulated user too, recording the wait beyond it");
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
+  o->cli = sub;
   return {sub, [o] { return run_sim(*o); }};
 }
 

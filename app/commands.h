@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -35,8 +36,9 @@ inline const CLI::Validator kUnsigned64(
 // NaN fails), and a NaN angle or period would run into the session before anything noticed it.
 inline CLI::Validator finite_range(double min, double max) {
   char range[64], help[64];
-  std::snprintf(range, sizeof range, "from %g to %g", min, max);
-  std::snprintf(help, sizeof help, "FLOAT in [%g - %g]", min, max);
+  // Seven digits: with six, -6.28319 (outside a turn) was said to be outside "-6.28319 to ...".
+  std::snprintf(range, sizeof range, "from %.7g to %.7g", min, max);
+  std::snprintf(help, sizeof help, "FLOAT in [%.7g - %.7g]", min, max);
   const std::string wanted = range;
   return CLI::Validator(
       [min, max, wanted](std::string& value) -> std::string {
@@ -53,6 +55,37 @@ inline CLI::Validator finite_range(double min, double max) {
 // An angle in radians, at most one turn either way (a value in degrees is refused, not wrapped).
 inline CLI::Validator angle_range() {
   return finite_range(-2.0 * std::numbers::pi, 2.0 * std::numbers::pi);
+}
+
+// Checks every option of app and its subcommands could leave unchecked:
+// - a whole number is read in decimal: CLI11 alone takes "010" as octal 8 and "0x10" as 16, so a
+//   participant typed as 010 was recorded as participant 8. "010" is 10; "0x10" is refused;
+// - a flag's text is not empty: `--config ''` had run the default protocol, `--user ''` the default
+// user.
+inline void check_option_values(CLI::App& app) {
+  const CLI::Validator decimal(
+      [](std::string& value) -> std::string {
+        const std::size_t sign = !value.empty() && (value[0] == '-' || value[0] == '+');
+        if (value.size() == sign ||
+            value.find_first_not_of("0123456789", sign) != std::string::npos)
+          return (value.empty() ? std::string("an empty value") : value) + " is not a whole number";
+        const std::size_t first = std::min(value.find_first_not_of('0', sign), value.size() - 1);
+        value = value.substr(0, sign) + value.substr(first);
+        return "";
+      },
+      "");
+  const CLI::Validator not_empty(
+      [](const std::string& value) { return value.empty() ? "an empty value" : ""; }, "");
+  const auto is = [](const std::string& type, const char* name) {
+    return type == name || type.starts_with(std::string(name) + ":");
+  };
+  for (CLI::Option* option : app.get_options()) {
+    const std::string type = option->get_type_name();
+    if (is(type, "INT") || is(type, "UINT")) option->transform(decimal);
+    if (is(type, "TEXT") && option->nonpositional()) option->check(not_empty);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    check_option_values(*sub);
 }
 
 Subcommand add_pilot_command(CLI::App& app);

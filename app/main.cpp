@@ -10,6 +10,16 @@
 #include "app/commands.h"
 #include "engine/recorder.h"
 
+namespace {
+// An error as the one line it must be: a newline or an escape sequence in a file name or a value
+// the user gave would break the line, or reach the terminal.
+std::string one_line(std::string text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return text;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("mimi");
   spdlog::set_default_logger(logger);
@@ -28,6 +38,7 @@ int main(int argc, char** argv) {
       mimi::add_texts_command(app),    mimi::add_note_command(app),
       mimi::add_sessions_command(app),
   };
+  mimi::check_option_values(app);
 
   // CLI11 reports a mistyped subcommand as a missing one; name it instead.
   auto is_subcommand = [&](const std::string& name) {
@@ -36,7 +47,8 @@ int main(int argc, char** argv) {
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !is_subcommand(argv[1])) {
-    std::cerr << "mimi: error: unknown subcommand '" << argv[1] << "' (see mimi --help)\n";
+    std::cerr << "mimi: error: unknown subcommand '" << one_line(argv[1])
+              << "' (see mimi --help)\n";
     return 2;
   }
   try {
@@ -48,7 +60,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "mimi: error: " << e.what() << " (see mimi --help)\n";
+    std::cerr << "mimi: error: " << one_line(e.what()) << " (see mimi --help)\n";
     return 2;
   }
 
@@ -57,16 +69,17 @@ int main(int argc, char** argv) {
     try {
       return sub.run();
     } catch (const mimi::UsageError& e) {
-      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << e.what() << "\n";
+      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << one_line(e.what()) << "\n";
       return 2;
     } catch (const std::invalid_argument& e) {
-      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << e.what() << "\n";
+      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << one_line(e.what()) << "\n";
       return 2;
     } catch (const mimi::RecordingWriteError& e) {  // a full disk, say: not a bug
-      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << e.what() << "\n";
+      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << one_line(e.what()) << "\n";
       return 1;
     } catch (const std::exception& e) {
-      std::cerr << "mimi " << sub.cli->get_name() << ": internal error: " << e.what() << "\n";
+      std::cerr << "mimi " << sub.cli->get_name() << ": internal error: " << one_line(e.what())
+                << "\n";
       return 1;
     }
   }

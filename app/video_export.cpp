@@ -101,16 +101,15 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
   const std::filesystem::path target(out);
   if (target.extension() != ".mp4")
     throw UsageError("--export-video " + out + ": the file must end in .mp4");
-  if (!replace && std::filesystem::is_regular_file(target))
-    throw UsageError("--export-video " + out + " exists; pass --force to replace it");
   PartialFile partial{(target.parent_path() / (target.stem().string() + ".partial.mp4")).string()};
   VideoReport report;
   report.fps = 1000.0 / index.step_period_ms;
   const int header = 80;  // three caption lines above the scene, inside the height asked for
   const int scene_h = height - header;
   require_folder_of("--export-video", out);
-  if (std::filesystem::is_directory(target))
-    throw UsageError("--export-video " + out + ": a folder has that name");
+  require_file_or_nothing_at("--export-video", out);
+  if (!replace && std::filesystem::exists(target))
+    throw UsageError("--export-video " + out + " exists; pass --force to replace it");
   // FFmpeg's MPEG-4 writer, asked for by name: OpenCV would otherwise try GStreamer first.
   cv::VideoWriter writer(partial.path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
                          report.fps, cv::Size(width, height));

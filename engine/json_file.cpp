@@ -2,7 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <iterator>
 #include <stdexcept>
 
 namespace mimi {
@@ -20,16 +20,29 @@ std::string json_error_text(const nlohmann::json::exception& error) {
   return text;
 }
 
-nlohmann::json read_json_file(const std::string& path, const std::string& what) {
+std::string read_regular_file(const std::string& path, const std::string& what) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status))
+    throw std::invalid_argument(path + ": cannot read " + what + " (no such file)");
+  if (std::filesystem::is_directory(status))
     throw std::invalid_argument(path + ": a folder, not " + what);
+  if (!std::filesystem::is_regular_file(status))
+    throw std::invalid_argument(path + ": not a regular file, so not " + what);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot read " + what);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
+  in.exceptions(std::ios::badbit);
   try {
-    return nlohmann::json::parse(bytes.str());
+    if (!in) throw std::ios::failure("open");
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::ios::failure&) {  // permissions, or a read error (/proc/self/mem)
+    throw std::invalid_argument(path + ": cannot read " + what);
+  }
+}
+
+nlohmann::json read_json_file(const std::string& path, const std::string& what) {
+  const std::string bytes = read_regular_file(path, what);
+  try {
+    return nlohmann::json::parse(bytes);
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
     const std::string why = json_error_text(e);
     throw std::invalid_argument(path + ": not valid JSON" + (why.rfind("at ", 0) ? ": " : " ") +

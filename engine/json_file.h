@@ -6,8 +6,13 @@
 
 namespace mimi {
 
+// The bytes of the file at path. Throws std::invalid_argument naming the file and `what` it
+// should be when it is missing, a folder, not a regular file (a FIFO would block the read for
+// ever, a device never ends) or cannot be read.
+std::string read_regular_file(const std::string& path, const std::string& what);
+
 // The document in the file at path. Throws std::invalid_argument naming the file and `what` it
-// should be ("a study config") when it is a folder or cannot be read, and naming the line and
+// should be ("a study config") as read_regular_file does, and naming the line and
 // column when it is not valid JSON.
 nlohmann::json read_json_file(const std::string& path, const std::string& what);
 

@@ -301,8 +301,15 @@ Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
 }
 
 Recorder Recorder::open(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status))
     throw std::invalid_argument("recording " + path + " does not exist");
+  if (std::filesystem::is_directory(status))
+    throw std::invalid_argument("recording " + path + " is a folder, not a recording");
+  if (!std::filesystem::is_regular_file(status))
+    throw std::invalid_argument("recording " + path +
+                                " is not a regular file (a device or a pipe)");
   Recorder r(open_db(path, SQLITE_OPEN_READWRITE), path);
   try {
     long long v = 0;

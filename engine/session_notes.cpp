@@ -13,7 +13,13 @@ std::string checked_note_text(const std::string& text) {
   const char* space = " \t\r\n\f\v";
   const std::size_t first = text.find_first_not_of(space);
   if (first == std::string::npos) throw std::invalid_argument("the note is empty");
-  const std::string trimmed = text.substr(first, text.find_last_not_of(space) - first + 1);
+  std::string trimmed = text.substr(first, text.find_last_not_of(space) - first + 1);
+  // Lines and tabs are kept; a pasted CRLF becomes a newline. Any other control character (an
+  // escape sequence, say) would act on the terminal that lists the notes: refused.
+  for (std::size_t at; (at = trimmed.find("\r\n")) != std::string::npos;) trimmed.erase(at, 1);
+  for (const char c : trimmed)
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') || c == 0x7f)
+      throw std::invalid_argument("the note holds a control character (only lines and tabs may)");
   try {
     (void)nlohmann::json(trimmed).dump();  // nlohmann refuses to write what is not UTF-8
   } catch (const nlohmann::json::type_error&) {

@@ -163,7 +163,17 @@ StudyConfig parse_study_config(const nlohmann::json& json, const std::string& so
     }
   }
   try {
-    make_task_interface(task)->set_params(config.practice_params);  // the size and the bounds
+    const std::unique_ptr<Interface> interface = make_task_interface(task);
+    interface->set_params(config.practice_params);  // the size and the bounds
+    // An angle is wrapped by the interface, but one typed outside a turn (90, in degrees) is
+    // refused here rather than taken as 90 rad.
+    const ParamSpace& space = interface->space();
+    for (int i = 0; i < space.size(); ++i)
+      if (space.dims[i].periodic && (config.practice_params[i] < space.dims[i].low ||
+                                     config.practice_params[i] >= space.dims[i].high))
+        throw std::invalid_argument(fmt::format("{} = {:g} is outside [{:g}, {:g}) (radians)",
+                                                space.dims[i].name, config.practice_params[i],
+                                                space.dims[i].low, space.dims[i].high));
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source + ": practice_params: " + e.what());
   }

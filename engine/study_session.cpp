@@ -128,6 +128,10 @@ std::unique_ptr<StudySession> StudySession::resume(const std::string& path, Comm
     throw std::invalid_argument("recording " + path + " is already finished");
   SessionSetup setup;
   setup.config = parse_study_config(s.config, path + " (session config)");
+  if (setup.config.task != s.task)
+    throw std::invalid_argument("recording " + path +
+                                " is damaged: its session config is for the " + setup.config.task +
+                                " task, its session for the " + s.task);
   setup.seed = s.seed;
   setup.participant = s.participant;
   setup.phase_order = s.phase_order;
@@ -331,7 +335,13 @@ bool StudySession::run() {
   for (auto it = recorded.rbegin(); it != recorded.rend(); ++it) {
     const auto episodes = recorder_.episodes(it->id, false);
     if (episodes.empty()) continue;
-    source_.load_state(episodes.back().source_state);
+    try {
+      source_.load_state(episodes.back().source_state);
+    } catch (const nlohmann::json::exception&) {  // null, or a field of the wrong type
+      throw std::invalid_argument("recording " + recorder_.path() +
+                                  " is damaged: its episodes.source_state of episode " +
+                                  std::to_string(episodes.back().id) + " cannot be restored");
+    }
     break;
   }
   bool instructed = false;  // the instructions of the phase being run were shown in this run
@@ -343,7 +353,19 @@ bool StudySession::run() {
       if (block.phase != plan_[k].phase || block.phase_index != plan_[k].phase_index)
         throw std::invalid_argument("recording's block " + std::to_string(block.id) +
                                     " does not match its protocol");
+      if (block.params.size() != interface_->space().size())
+        throw std::invalid_argument(
+            "recording " + recorder_.path() + " is damaged: its block " + std::to_string(block.id) +
+            " has " + std::to_string(block.params.size()) + " params, its interface " +
+            std::to_string(interface_->space().size()));
       episodes = recorder_.episodes(block.id, true);
+      // The episodes run next are numbered on from the count: a gap would clash with a later one.
+      for (std::size_t i = 0; i < episodes.size(); ++i)
+        if (episodes[i].index != static_cast<int>(i))
+          throw std::invalid_argument("recording " + recorder_.path() + " is damaged: its block " +
+                                      std::to_string(block.id) + " lacks episode " +
+                                      std::to_string(i) + " (episodes.idx goes on at " +
+                                      std::to_string(episodes[i].index) + ")");
     } else {
       block = open_block(k, done);
     }

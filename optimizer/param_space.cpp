@@ -63,6 +63,16 @@ bool ParamSpace::contains(const Eigen::VectorXd& x) const {
 ParamSpace param_space_from_json(const nlohmann::json& j) {
   if (!j.is_object() || !j.contains("dims"))
     throw std::invalid_argument("missing field 'dims' (expected {\"dims\": [...]})");
+  // A mistyped key ("perodic") is refused, as in a study config; "_comment" and the like are not.
+  const auto refuse_unknown = [](const nlohmann::json& object, const std::string& at,
+                                 std::initializer_list<const char*> known) {
+    for (const auto& [key, value] : object.items()) {
+      if (key.starts_with("_")) continue;
+      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; }))
+        throw std::invalid_argument(at + "unknown key '" + key + "'");
+    }
+  };
+  refuse_unknown(j, "", {"dims"});
   const nlohmann::json& dims = j.at("dims");
   if (!dims.is_array() || dims.empty())
     throw std::invalid_argument("'dims' must be a non-empty array");
@@ -71,6 +81,7 @@ ParamSpace param_space_from_json(const nlohmann::json& j) {
     const std::string at = "dims[" + std::to_string(i) + "]";
     const nlohmann::json& d = dims[i];
     if (!d.is_object()) throw std::invalid_argument(at + ": expected an object");
+    refuse_unknown(d, at + ": ", {"name", "low", "high", "periodic"});
     for (const char* key : {"name", "low", "high"})
       if (!d.contains(key)) throw std::invalid_argument(at + ": missing field '" + key + "'");
     ParamDim dim;

@@ -72,6 +72,18 @@ TEST(Cli, ANumberFlagRefusesNanInfinityAndDegrees) {
   EXPECT_EQ(ok.status, 0) << ok.err;
 }
 
+// A whole number is read in decimal whatever its leading zeros; hex and exponents are refused.
+TEST(Cli, AWholeNumberFlagIsDecimal) {
+  const auto ten = run_mimi("pilot --task cursor --episodes 010 --json");
+  ASSERT_EQ(ten.status, 0) << ten.err;
+  EXPECT_EQ(nlohmann::json::parse(ten.out)["episodes"], 10);
+  for (const char* bad : {"0x10", "1e1", "", "+", "1.0"})
+    testing::expect_refused(run_mimi(std::string("pilot --task cursor --episodes '") + bad + "'"),
+                            "--episodes: ");
+  testing::expect_refused(run_mimi("pilot --task cursor --pad center"),
+                          "--pad is for --task lander");
+}
+
 TEST(Cli, PilotPrintsOneJsonObject) {
   const auto r = run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json");
   ASSERT_EQ(r.status, 0) << r.err;

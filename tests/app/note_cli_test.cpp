@@ -8,6 +8,7 @@
 #include "engine/recorder.h"
 #include "engine/recording_lock.h"
 #include "engine/session_notes.h"
+#include "support/recording_damage.h"
 #include "support/run_mimi.h"
 #include "support/short_session.h"
 
@@ -49,9 +50,12 @@ TEST(NoteCli, AddsNotesAfterTheSessionAndListsThemAll) {
   EXPECT_EQ(report["notes"][1]["time"], "2026-12-16T10:00:00.000Z");
   EXPECT_EQ(report["notes"][2], report["added"]);
 
+  // A note of two lines lists its second under its first, indented.
+  ASSERT_EQ(run_mimi("note " + rec + " \"$(printf 'two\\nlines')\"").status, 0);
   const CommandResult listed = run_mimi("note " + rec);
   ASSERT_EQ(listed.status, 0) << listed.err;
-  EXPECT_EQ(testing::count_lines(listed.out), 3) << listed.out;
+  EXPECT_EQ(testing::count_lines(listed.out), 5) << listed.out;
+  EXPECT_NE(listed.out.find(")  two\n    lines\n"), std::string::npos) << listed.out;
   EXPECT_NE(listed.out.find("(episode, block 2, 4 episodes recorded)  participant sneezed"),
             std::string::npos)
       << listed.out;
@@ -72,6 +76,7 @@ TEST(NoteCli, BadNotesAndRecordingsAreOneLineAndStatusTwo) {
   expect_refused(run_mimi("note " + rec + " '  \t '"), "the note is empty");
   // Latin-1, not UTF-8 (the shell is sh: printf writes the byte).
   expect_refused(run_mimi("note " + rec + " \"$(printf 'caf\\351')\""), "not UTF-8");
+  expect_refused(run_mimi("note " + rec + " \"$(printf 'x\\033[2J')\""), "control character");
   EXPECT_EQ(Recorder::open(rec).event_records().size(), events_before);
 
   const std::string missing = (dir / "missing.sqlite").string();
@@ -82,6 +87,12 @@ TEST(NoteCli, BadNotesAndRecordingsAreOneLineAndStatusTwo) {
                  "damaged or not a MIMI recording");
   expect_refused(run_mimi("note " + (dir / "junk.sqlite").string()),
                  "damaged or not a MIMI recording");
+  // A damaged session row is refused when listing, as when adding.
+  std::filesystem::copy_file(rec, dir / "status.sqlite");
+  ASSERT_EQ(
+      testing::exec_sql((dir / "status.sqlite").string(), "UPDATE session SET status = 'weird'"),
+      1);
+  expect_refused(run_mimi("note " + (dir / "status.sqlite").string()), "damaged");
 
   // A session that is still running writes its own notes (its dashboard): refused, and nothing
   // is written beside it.

@@ -1,5 +1,6 @@
 // mimi sim end to end: a short session, refusals, bad configs, and SIGKILL at random moments.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <filesystem>
@@ -106,6 +107,9 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
   std::ofstream(dir / "garbage.sqlite") << "not a database at all, just text";
   std::ofstream(dir / "texts.json") << R"({"likert_1": "Ich hatte die Kontrolle"})";
   std::ofstream(dir / "translated.json") << R"({"participant_texts": "texts.json"})";
+  std::ofstream(dir / "degrees.json") << R"({"practice_params": [90]})";
+  std::filesystem::create_directory(dir / "folder");
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
   const std::string out = " --out " + (dir / "s.sqlite").string();
   struct Case {
     std::string args, mentions;
@@ -120,7 +124,18 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
         Case{"sim --participant 2 --order BA" + out, "order"},
         Case{"sim --resume --out " + (dir / "garbage.sqlite").string(), "garbage.sqlite"},
         Case{"sim --out " + (dir / "no_such_folder" / "s.sqlite").string(), "no folder"},
-        Case{"sim", "--out"}}) {
+        Case{"sim", "--out"},
+        // Empty values were taken as the defaults: the paper's protocol, the adaptive user.
+        Case{"sim --config ''" + out, "--config: an empty value"},
+        Case{"sim --user ''" + out, "--user: an empty value"}, Case{"sim --out ''", "--out"},
+        Case{"sim --participant 0x10" + out, "--participant: 0x10 is not a whole number"},
+        Case{"sim --config " + (dir / "degrees.json").string() + out,
+             "practice_params: theta = 90 is outside [0, 6.28319)"},
+        // Only a file is ever replaced: --force on a folder or a device is refused.
+        Case{"sim --force --out " + (dir / "folder").string(), "a folder has that name"},
+        Case{"sim --out " + (dir / "folder").string(), "a folder has that name"},
+        Case{"sim --force --out " + (dir / "fifo").string(), "not a regular file"},
+        Case{"sim --task lander --user-intuitive-angle 1" + out, "is for the cursor task"}}) {
     const auto r = run_mimi(c.args);
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_EQ(count_lines(r.err), 1) << c.args << ": " << r.err;
@@ -130,6 +145,41 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
   EXPECT_FALSE(std::filesystem::exists(dir / "s.sqlite"));
   EXPECT_FALSE(std::filesystem::exists(dir / "s.log"));  // nor the log beside it
   EXPECT_FALSE(std::filesystem::exists(dir / "no_such_folder"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "folder"));
+  EXPECT_EQ(std::filesystem::status(dir / "fifo").type(), std::filesystem::file_type::fifo);
+  EXPECT_FALSE(std::filesystem::exists(dir / "fifo.log"));
+}
+
+// A flag given with --resume that disagrees with the recording is refused, not ignored; the first
+// run's own command line is taken (here it reaches "already finished").
+TEST(SimCli, AResumeRefusesFlagsThatDisagreeWithTheRecording) {
+  const auto dir = testing::scratch_dir("sim_resume_flags");
+  const std::string config = write_short_config(dir), out = (dir / "s.sqlite").string();
+  const std::string first = "sim --config " + config + " --seed 5 --participant 3 --user novice " +
+                            "--user-intuitive-angle 1.5 --out " + out;
+  ASSERT_EQ(run_mimi(first).status, 0);
+  testing::expect_refused(run_mimi(first + " --resume --threads 2"), "is already finished");
+  std::ofstream(dir / "other.json") << R"({"practice_episodes": 1})";
+  for (const std::string& flag :
+       {std::string("--seed 6"), std::string("--participant 4"), std::string("--order AB"),
+        std::string("--user expert"), std::string("--user-intuitive-angle 1.4"),
+        std::string("--task lander"), "--config " + (dir / "other.json").string()})
+    testing::expect_refused(run_mimi("sim --out " + out + " --resume " + flag),
+                            flag.substr(0, flag.find(' ')) + " ");
+  testing::expect_refused(
+      run_mimi("sim --out " + out + " --resume --config " + (dir / "none.json").string()),
+      "none.json: cannot read");
+}
+
+// A participant typed with a leading zero is that number in decimal (CLI11 alone read 010 as
+// octal 8 and recorded participant 8).
+TEST(SimCli, AParticipantNumberWithALeadingZeroIsDecimal) {
+  const auto dir = testing::scratch_dir("sim_participant_decimal");
+  const std::string out = (dir / "s.sqlite").string();
+  const auto r = run_mimi("sim --config " + write_short_config(dir) + " --participant 010 --out " +
+                          out + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Recorder::open(out).session().participant, 10);
 }
 
 TEST(SimCli, ABadConfigWithForceKeepsTheRecordingItWouldReplace) {

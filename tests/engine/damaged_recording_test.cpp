@@ -86,5 +86,33 @@ TEST(DamagedRecording, EveryReaderReadsItOrRefusesItInOneLine) {
   EXPECT_GT(refused, 5);
 }
 
+// Damage a resume cannot go on from is refused in one line before anything is recorded: the
+// user's state after the last episode, an episode missing inside a block (the next would take a
+// number in use), a session config of another task.
+TEST(DamagedRecording, AResumeRefusesWhatItCannotGoOnFrom) {
+  const auto dir = testing::scratch_dir("damaged_resume");
+  const std::string killed = record(dir / "killed.sqlite", 4);
+  const std::string copy = (dir / "copy.sqlite").string();
+  for (const std::string sql :
+       {"UPDATE episodes SET source_state = NULL WHERE id = (SELECT max(id) FROM episodes)",
+        "UPDATE episodes SET source_state = '{\"belief\": \"x\"}' WHERE id = "
+        "(SELECT max(id) FROM episodes)",
+        "DELETE FROM episodes WHERE block_id = 2 AND idx = 0",
+        "UPDATE session SET config = '{\"task\": \"lander\"}'"}) {
+    for (const char* leftover : {"", "-wal", "-shm"}) std::filesystem::remove(copy + leftover);
+    std::filesystem::copy_file(killed, copy);
+    ASSERT_EQ(testing::exec_sql(copy, sql), 1) << sql;
+    const int before = Recorder::open(copy).episode_count();
+    try {
+      CursorSimSource user("adaptive", 0.0, 3);
+      StudySession::resume(copy, user)->run();
+      ADD_FAILURE() << "resumed: " << sql;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("is damaged"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(Recorder::open(copy).episode_count(), before) << sql;  // nothing added
+  }
+}
+
 }  // namespace
 }  // namespace mimi

@@ -29,13 +29,16 @@ SessionNote note(const std::string& text, int block) {
   return {utc_now(), text, {{"stage", "episode"}, {"block", block}, {"episodes_done", 3 * block}}};
 }
 
-TEST(SessionNotes, TextIsTrimmedAndMustBeUtf8) {
+TEST(SessionNotes, TextIsTrimmedAndMustBeUtf8WithoutControlCharacters) {
   EXPECT_EQ(checked_note_text("  sneezed in block 7\n"), "sneezed in block 7");
   EXPECT_EQ(checked_note_text("two\nlines"), "two\nlines");
   EXPECT_EQ(checked_note_text("נבדק עייף"), "נבדק עייף");
   EXPECT_THROW(checked_note_text(""), std::invalid_argument);
   EXPECT_THROW(checked_note_text(" \t\n "), std::invalid_argument);
   EXPECT_THROW(checked_note_text("caf\xe9"), std::invalid_argument);  // Latin-1, not UTF-8
+  EXPECT_EQ(checked_note_text("pasted\r\nfrom\tmail"), "pasted\nfrom\tmail");
+  for (const std::string bad : {"clear\x1b[2J", "bell\x07", "back\rwards", "del\x7f"})
+    EXPECT_THROW(checked_note_text(bad), std::invalid_argument) << bad;
 }
 
 TEST(SessionNotes, DetailRoundTripsAndOtherEventsAreNotNotes) {

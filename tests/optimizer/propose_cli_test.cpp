@@ -117,7 +117,7 @@ TEST_F(ProposeCli, BadInputIsOneLineAndExitStatusTwo) {
   write("history.csv", "theta,w,reward\n1.0,0.5,0.3\n");
   expect_usage_error("--space " + path("nope.json") + " --history " + path("history.csv"),
                      "nope.json: cannot read a parameter space");
-  expect_usage_error(standard_args("nope.csv"), "cannot read history file");
+  expect_usage_error(standard_args("nope.csv"), "nope.csv: cannot read a history");
   write("bad.json", "{\"dims\": [");
   expect_usage_error("--space " + path("bad.json") + " --history " + path("history.csv"),
                      "not valid JSON");
