@@ -14,6 +14,7 @@
 #include "engine/recording_lock.h"
 #include "engine/session_summary.h"
 #include "engine/study_session.h"
+#include "estimator/dense.h"
 
 namespace mimi {
 
@@ -61,6 +62,7 @@ int finish_sim(const SimOptions& o, StudySession& session,
   report["seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report["recording"] = o.out;
+  report["estimator_kernels"] = dense_kernels().isa;  // same seed, same kernels: the same session
   print_report(report, o.json);
   return 0;
 }
@@ -108,6 +110,8 @@ int run_sim(const SimOptions& o) {
   if (o.resume && exists) {
     const SessionRecord recorded = Recorder::open(o.out).session();
     check_flags_agree_with(o, recorded);
+    if (recorded.status == "finished")  // said before its log is opened, which would make one
+      throw UsageError("recording " + o.out + " is already finished");
     const std::unique_ptr<CommandSource> source = source_from(recorded.source);
     SessionLog log(o.out);
     const std::unique_ptr<StudySession> session = StudySession::resume(o.out, *source);

@@ -57,11 +57,10 @@ inline CLI::Validator angle_range() {
   return finite_range(-2.0 * std::numbers::pi, 2.0 * std::numbers::pi);
 }
 
-// Checks every option of app and its subcommands could leave unchecked:
+// Two checks for every option of app and its subcommands:
 // - a whole number is read in decimal: CLI11 alone takes "010" as octal 8 and "0x10" as 16, so a
 //   participant typed as 010 was recorded as participant 8. "010" is 10; "0x10" is refused;
-// - a flag's text is not empty: `--config ''` had run the default protocol, `--user ''` the default
-// user.
+// - a flag's text is not empty: `--config ''` ran the default protocol, `--user ''` its user.
 inline void check_option_values(CLI::App& app) {
   const CLI::Validator decimal(
       [](std::string& value) -> std::string {

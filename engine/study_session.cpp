@@ -5,18 +5,21 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <future>
 #include <stdexcept>
 #include <thread>
 
 #include "engine/episode_data.h"
 #include "engine/stats.h"
+#include "estimator/dense.h"
 #include "estimator/multi_seed.h"
 #include "optimizer/bayes_optimizer.h"
 
 namespace mimi {
 
 namespace {
+constexpr const char* kKernelsTag = ", estimator kernels ";
 using Clock = std::chrono::steady_clock;
 
 // Independent streams from one session seed: splitmix64 over (seed, purpose, index).
@@ -100,6 +103,15 @@ std::unique_ptr<StudySession> StudySession::create(const std::string& path, Sess
   return create(RecordingLock(path), path, std::move(setup), source);
 }
 
+std::string recorded_kernels(const Recorder& recorder) {
+  for (const EventRecord& e : recorder.event_records()) {
+    if (e.kind != "start") continue;
+    const std::size_t at = e.detail.find(kKernelsTag);
+    return at == std::string::npos ? "" : e.detail.substr(at + std::strlen(kKernelsTag));
+  }
+  return "";
+}
+
 std::unique_ptr<StudySession> StudySession::create(RecordingLock lock, const std::string& path,
                                                    SessionSetup setup, CommandSource& source) {
   if (setup.phase_order.empty()) setup.phase_order = phase_order(setup.config, setup.participant);
@@ -115,7 +127,7 @@ std::unique_ptr<StudySession> StudySession::create(RecordingLock lock, const std
   s.source = setup.source;
   s.app_version = MIMI_ENGINE_VERSION;
   Recorder recorder = Recorder::create(path, s);
-  recorder.add_event("start", "source " + source.name());
+  recorder.add_event("start", "source " + source.name() + kKernelsTag + dense_kernels().isa);
   return std::unique_ptr<StudySession>(
       new StudySession(std::move(lock), std::move(recorder), std::move(setup), source));
 }
@@ -136,8 +148,17 @@ std::unique_ptr<StudySession> StudySession::resume(const std::string& path, Comm
   setup.participant = s.participant;
   setup.phase_order = s.phase_order;
   setup.source = s.source;
+  // The estimator's kernels differ per CPU in their last bits, and so would the scores and the
+  // proposals after this point: said, since such a resume no longer ends as one run would have.
+  const std::string recorded = recorded_kernels(recorder), used = dense_kernels().isa;
+  if (!recorded.empty() && recorded != used)
+    spdlog::warn(
+        "recording {} was scored with the {} estimator kernels and this run has {}: its "
+        "scores and proposals from here on will not be those of an uninterrupted run "
+        "(MIMI_ISA={} picks the recording's, where this CPU runs them)",
+        path, recorded, used, recorded);
   recorder.set_status("running");
-  recorder.add_event("resume", "source " + source.name());
+  recorder.add_event("resume", "source " + source.name() + kKernelsTag + used);
   return std::unique_ptr<StudySession>(
       new StudySession(std::move(lock), std::move(recorder), std::move(setup), source));
 }

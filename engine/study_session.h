@@ -161,4 +161,9 @@ class StudySession {
   std::vector<EventRecord> posted_events_;  // stamped when posted, written at the next write
 };
 
+// The estimator kernels (dense_kernels().isa: avx512, avx2 or generic) that scored the recording,
+// from its start event; "" for one recorded before they were noted. Scores agree in every bit only
+// between runs with the same kernels, so a resume with others is warned of.
+std::string recorded_kernels(const Recorder& recorder);
+
 }  // namespace mimi

@@ -8,6 +8,7 @@
 
 #include "engine/offline_eval.h"
 #include "engine/session_summary.h"
+#include "estimator/dense.h"
 #include "support/recording_text.h"
 #include "support/run_mimi.h"
 
@@ -170,6 +171,8 @@ TEST(StudySession, ResumeAfterAbortEndsLikeAnUninterruptedRun) {
   std::string resumed = testing::recording_text(path);
   EXPECT_EQ(resumed, whole);
   EXPECT_GE(Recorder::open(path).events().size(), 6u);  // start, aborts, resumes, finish
+  // The kernels that scored it are noted, for a resume on another CPU to be warned of.
+  EXPECT_EQ(recorded_kernels(Recorder::open(path)), dense_kernels().isa);
 }
 
 // One oracle episode a block is 23 steps, 3 validation samples where the estimator needs 5: such a
