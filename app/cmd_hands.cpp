@@ -45,12 +45,23 @@ nlohmann::json point_list(const vision::HandLandmarks& landmarks) {
 }
 
 void require_file(const std::string& flag, const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
-    throw UsageError(flag + " " + path + ": no such file");
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw UsageError(flag + " " + path + ": no such file");
+  if (!std::filesystem::is_regular_file(status))
+    throw UsageError(flag + " " + path + ": not a regular file");
+}
+
+// An output that names the input would replace what is being read.
+void require_other_than(const std::string& flag, const std::string& out, const std::string& in) {
+  std::error_code ec;
+  if (std::filesystem::equivalent(out, in, ec))
+    throw UsageError(flag + " " + out + " is the input itself: it would be overwritten");
 }
 
 int run_image(const HandsOptions& o) {
   require_file("--image", o.image);
+  if (!o.annotate.empty()) require_other_than("--annotate", o.annotate, o.image);
   const vision::HandTrackerOptions options =
       tracker_options(o, false);  // the flags before the file's content
   const cv::Mat image = cv::imread(o.image, cv::IMREAD_COLOR);
@@ -109,6 +120,7 @@ void append_number(std::string& row, double value, bool present = true) {
 int run_video(const HandsOptions& o) {
   require_file("--video", o.video);
   if (!o.out.empty()) require_folder_of("--out", o.out);
+  if (!o.out.empty()) require_other_than("--out", o.out, o.video);
   cv::VideoCapture capture;
   if (!vision::open_video_file(capture, o.video))
     throw UsageError("--video " + o.video + ": cannot read a video from it");

@@ -18,8 +18,9 @@ Subcommand add_study_command(CLI::App& app) {
                          "Run a study with a participant: setup screen, task, questionnaires, "
                          "experimenter dashboard (F2)");
   sub->add_option("--config", o->config, "Study config (JSON); default: the task's paper protocol");
-  sub->add_option("--task", o->task, "cursor or lander, when no config names it")
-      ->check(CLI::IsMember({"cursor", "lander"}));
+  auto* task = sub->add_option("--task", o->task,
+                               "cursor or lander (with --config, it must be the config's)")
+                   ->check(CLI::IsMember({"cursor", "lander"}));
   sub->add_option("--data-dir", o->data_dir, "Folder of the recordings (default: data)");
   auto* p = sub->add_option("--participant", *participant, "Participant number (even: AB, odd: BA)")
                 ->check(CLI::Range(0, 1000000));
@@ -67,7 +68,15 @@ Subcommand add_study_command(CLI::App& app) {
                   "Cursor: the simulated user's intuitive rotation (rad)")
       ->check(angle_range());
   sub->add_flag("--start", o->start, "Skip the setup screen and start with these options");
-  sub->add_option("--resume", o->resume, "Resume this unfinished recording at once");
+  auto* resume = sub->add_option(
+      "--resume", o->resume,
+      "Resume this unfinished recording at once, with the settings it was started with");
+  // Those settings are the recording's: a flag that would set them is refused, not ignored.
+  for (const char* flag :
+       {"--config", "--task", "--data-dir", "--participant", "--seed", "--device", "--drive",
+        "--camera", "--camera-size", "--save-camera-video", "--full-models", "--udp-host",
+        "--udp-port", "--udp-from", "--user", "--user-intuitive-angle", "--start"})
+    sub->get_option(flag)->excludes(resume);
   auto* screenshot =
       sub->add_option("--screenshot", o->screenshot, "Write a PNG of the window and exit");
   sub->add_option("--after-frames", o->after_frames, "Frames after the screen shows (default 30)")
@@ -100,7 +109,14 @@ Subcommand add_study_command(CLI::App& app) {
   sub->add_option("--height", o->height, "Window height (default 800)")
       ->check(CLI::Range(480, 8192));
   sub->add_flag("--json", o->json, "Print a JSON report at exit");
-  return {sub, [o, participant, seed, p, s] {
+  return {sub, [o, participant, seed, p, s, task] {
+            // As mimi sim: a config without "task" is for the cursor, and says so.
+            if (task->count() && !o->config.empty()) {
+              const std::string config_task = load_study_config(o->config).task;
+              if (config_task != o->task)
+                throw UsageError("--task " + o->task + " disagrees with the task of " + o->config +
+                                 " (" + config_task + ")");
+            }
             if (p->count()) o->participant = *participant;
             if (s->count()) o->seed = *seed;
             try {

@@ -51,6 +51,18 @@ int main(int argc, char** argv) {
               << "' (see mimi --help)\n";
     return 2;
   }
+  // CLI11 takes "--data-dir=" (an empty value) as "--data-dir" and then the next argument as its
+  // value: `--data-dir= --json` made a folder named --json. Refused as the empty value it is.
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;  // what follows is positional
+    if (arg.starts_with("--") && arg.size() > 3 && arg.back() == '=' &&
+        arg.find('=') == arg.size() - 1) {
+      std::cerr << "mimi: error: " << one_line(arg.substr(0, arg.size() - 1))
+                << ": an empty value (see mimi --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -18,11 +18,19 @@
 #include <stdexcept>
 #include <thread>
 
+#include "app/cli_util.h"
 #include "app/gui/bidi_text.h"
 #include "app/gui/display_watch.h"
 #include "engine/stats.h"
 
 namespace mimi {
+
+void require_screenshot_path(const std::string& flag, const std::string& path) {
+  require_folder_of(flag, path);
+  require_file_or_nothing_at(flag, path);
+  if (!cv::haveImageWriter(path))
+    throw UsageError(flag + " " + path + ": not an image file name (.png or .jpg)");
+}
 
 namespace {
 using Clock = std::chrono::steady_clock;

@@ -46,6 +46,11 @@ struct FrameStats {
   nlohmann::json summary() const;
 };
 
+// Throws UsageError naming the flag unless a screenshot can be written to path: its folder
+// exists, nothing but a file has its name, and OpenCV writes its extension (.png, .jpg). Asked
+// before a session starts, which a screenshot that cannot be written would end at once.
+void require_screenshot_path(const std::string& flag, const std::string& path);
+
 class GuiWindow {
  public:
   // The main window, centred on display (SDL's numbering, from 0) and no larger than it, taking

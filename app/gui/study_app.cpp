@@ -143,9 +143,9 @@ int run_study_app(const StudyAppOptions& o) {
   std::snprintf(form.udp_from.data(), form.udp_from.size(), "%s", o.udp_from.c_str());
   if (o.after_frames < 1) throw UsageError("--after-frames must be at least 1");
   // Checked before a session starts: a screenshot that cannot be written would end it at once.
-  if (!o.screenshot.empty()) require_folder_of("--screenshot", o.screenshot);
+  if (!o.screenshot.empty()) require_screenshot_path("--screenshot", o.screenshot);
   if (!o.dashboard_screenshot.empty())
-    require_folder_of("--dashboard-screenshot", o.dashboard_screenshot);
+    require_screenshot_path("--dashboard-screenshot", o.dashboard_screenshot);
   if (!o.dashboard_screenshot.empty() && (!o.dashboard_window || o.screenshot.empty()))
     throw UsageError("--dashboard-screenshot needs --dashboard-window and --screenshot");
 

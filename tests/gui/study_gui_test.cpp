@@ -1873,6 +1873,7 @@ TEST(StudyGui, StoppedSessionIsListedAndResumesToTheEnd) {
 
 TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
   const auto dir = scratch_dir("gui_bad");
+  std::ofstream(dir / "cursor.json") << R"({"practice_episodes": 1})";
   for (const std::string& args :
        {std::string("study --config ") + (dir / "missing.json").string(),
         std::string("study --device keyboard"),
@@ -1882,6 +1883,14 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
         std::string("study --device udp --udp-from lab-pc"),
         std::string("study --udp-state-to 127.0.0.1"), std::string("study --text-scale 4"),
         std::string("study --text-scale 0.2"), std::string("study --after-frames 5"),
+        // An empty value took the next argument as its own: a data folder named --json.
+        std::string("study --data-dir= --json"),
+        // A resume keeps the recording's settings: one that would set them is refused.
+        std::string("study --resume x.sqlite --config c.json"),
+        std::string("study --resume x.sqlite --participant 3"),
+        std::string("study --config ") + (dir / "cursor.json").string() + " --task lander",
+        std::string("study --start --screenshot ") + dir.string(),
+        std::string("study --start --screenshot ") + (dir / "shot").string(),
         std::string("replay ") + (dir / "missing.sqlite").string()}) {
     const auto r = run_mimi(args, "DISPLAY= ");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;

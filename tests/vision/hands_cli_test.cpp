@@ -94,6 +94,13 @@ TEST(HandsCli, BadInputIsOneLineAndExit2) {
       {"hands --video " + (dir / "text.avi").string() + models_flag(), "cannot read a video"},
       {"hands --image " + photo + " --out x.csv", "--out goes with --video"},
       {"hands --image " + photo + " --models " + (dir / "nowhere").string(), "no such folder"},
+      {"hands --image " + dir.string(), "not a regular file"},
+      // An output naming the input would replace it (a video became its own CSV).
+      {"hands --image " + (dir / "text.jpg").string() + " --annotate " +
+           (dir / "." / "text.jpg").string(),
+       "is the input itself"},
+      {"hands --video " + (dir / "text.avi").string() + " --out " + (dir / "text.avi").string(),
+       "is the input itself"},
   };
   for (const auto& [args, message] : cases) {
     const auto r = run_mimi(args);
@@ -102,6 +109,7 @@ TEST(HandsCli, BadInputIsOneLineAndExit2) {
     EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
     EXPECT_TRUE(r.out.empty()) << args;
   }
+  EXPECT_EQ(mimi::testing::read_text(dir / "text.avi"), "not a video");
 }
 
 TEST(HandsCli, MissingModelsNameTheFileAndTheFix) {
