@@ -84,6 +84,15 @@ TEST(Cli, AWholeNumberFlagIsDecimal) {
                           "--pad is for --task lander");
 }
 
+// A newline or an escape sequence in a name the user gave stays inside the one error line.
+TEST(Cli, AnErrorIsOneLineWhateverTheNameHolds) {
+  const auto r = run_mimi("sim --config \"$(printf 'x\\ny\\033[2J.json')\" --out unused.sqlite");
+  testing::expect_refused(r, "x?y?[2J.json");
+  // The range's ends are printed precisely enough to tell the value from them.
+  testing::expect_refused(run_mimi("sim --user-intuitive-angle -6.28319 --out unused.sqlite"),
+                          "-6.28319 is not a number from -6.283185 to 6.283185");
+}
+
 TEST(Cli, PilotPrintsOneJsonObject) {
   const auto r = run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json");
   ASSERT_EQ(r.status, 0) << r.err;

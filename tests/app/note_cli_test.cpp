@@ -82,6 +82,8 @@ TEST(NoteCli, BadNotesAndRecordingsAreOneLineAndStatusTwo) {
   const std::string missing = (dir / "missing.sqlite").string();
   expect_refused(run_mimi("note " + missing + " 'x'"), "does not exist");
   EXPECT_FALSE(std::filesystem::exists(lock_path_for(missing)));
+  std::filesystem::create_directory(dir / "folder.sqlite");  // it had said "does not exist"
+  expect_refused(run_mimi("note " + (dir / "folder.sqlite").string()), "is a folder");
   std::ofstream(dir / "junk.sqlite") << "not a database";
   expect_refused(run_mimi("note " + (dir / "junk.sqlite").string() + " 'x'"),
                  "damaged or not a MIMI recording");

@@ -1,5 +1,6 @@
 // `mimi propose` through the real binary: output, determinism, and one-line errors (exit 2).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstdio>
@@ -147,6 +148,18 @@ TEST_F(ProposeCli, BadInputIsOneLineAndExitStatusTwo) {
   expect_usage_error(standard_args("h.csv"), "line 2: 2 cells");
   write("h.csv", "theta,w,reward\n1,1.5,0.2\n");
   expect_usage_error(standard_args("h.csv"), "line 2, column 'w': 1.5 is outside [-1, 1]");
+
+  // A folder as the history had been read as an empty one (a random proposal, status 0), and a
+  // FIFO hung for ever; a mistyped key silently made a dimension non-periodic.
+  fs::create_directory(path("folder"));
+  expect_usage_error(standard_args("folder"), "folder: a folder, not a history");
+  ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
+  expect_usage_error(standard_args("fifo"), "fifo: not a regular file");
+  expect_usage_error("--space " + path("fifo") + " --history " + path("history.csv"),
+                     "not a regular file");
+  write("bad.json", R"({"dims": [{"name": "theta", "low": 0, "high": 1, "perodic": true}]})");
+  expect_usage_error("--space " + path("bad.json") + " --history " + path("history.csv"),
+                     "dims[0]: unknown key 'perodic'");
 
   expect_usage_error(standard_args() + " --acq ucb", "--acq");
   expect_usage_error(standard_args() + " --n-initial -1", "--n-initial");
