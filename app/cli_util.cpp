@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app/removed_on_signal.h"
+#include "engine/path_kind.h"
 
 namespace mimi {
 
@@ -52,11 +53,10 @@ void require_folder_of(const std::string& flag, const std::string& path) {
 }
 
 void require_file_or_nothing_at(const std::string& flag, const std::string& path) {
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status) || std::filesystem::is_regular_file(status)) return;
+  const PathKind kind = path_kind(path);
+  if (kind == PathKind::nothing || kind == PathKind::regular_file) return;
   const std::string prefix = flag.empty() ? path : flag + " " + path;
-  if (std::filesystem::is_directory(status)) throw UsageError(prefix + ": a folder has that name");
+  if (kind == PathKind::folder) throw UsageError(prefix + ": a folder has that name");
   throw UsageError(prefix + ": not a regular file (a device or a pipe), so not replaced");
 }
 

@@ -9,6 +9,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "engine/path_kind.h"
 #include "vision/camera_capture.h"
 #include "vision/command_features.h"
 #include "vision/hand_skeleton.h"
@@ -45,11 +46,9 @@ nlohmann::json point_list(const vision::HandLandmarks& landmarks) {
 }
 
 void require_file(const std::string& flag, const std::string& path) {
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw UsageError(flag + " " + path + ": no such file");
-  if (!std::filesystem::is_regular_file(status))
-    throw UsageError(flag + " " + path + ": not a regular file");
+  const PathKind kind = path_kind(path);
+  if (kind == PathKind::nothing) throw UsageError(flag + " " + path + ": no such file");
+  if (kind != PathKind::regular_file) throw UsageError(flag + " " + path + ": not a regular file");
 }
 
 // An output that names the input would replace what is being read.

@@ -7,6 +7,7 @@ add_library(engine STATIC
   lander_user.cpp
   offline_eval.cpp
   participant_texts.cpp
+  path_kind.cpp
   recorder.cpp
   recording_export.cpp
   recording_lock.cpp

@@ -1,9 +1,10 @@
 #include "engine/json_file.h"
 
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
+
+#include "engine/path_kind.h"
 
 namespace mimi {
 
@@ -21,13 +22,11 @@ std::string json_error_text(const nlohmann::json::exception& error) {
 }
 
 std::string read_regular_file(const std::string& path, const std::string& what) {
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status))
+  const PathKind kind = path_kind(path);
+  if (kind == PathKind::nothing)
     throw std::invalid_argument(path + ": cannot read " + what + " (no such file)");
-  if (std::filesystem::is_directory(status))
-    throw std::invalid_argument(path + ": a folder, not " + what);
-  if (!std::filesystem::is_regular_file(status))
+  if (kind == PathKind::folder) throw std::invalid_argument(path + ": a folder, not " + what);
+  if (kind != PathKind::regular_file)
     throw std::invalid_argument(path + ": not a regular file, so not " + what);
   std::ifstream in(path, std::ios::binary);
   in.exceptions(std::ios::badbit);

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "engine/interface.h"
+#include "engine/path_kind.h"
 #include "engine/questionnaire.h"
 #include "engine/task.h"
 
@@ -301,13 +302,12 @@ Recorder Recorder::create(const std::string& path, const SessionRecord& s) {
 }
 
 Recorder Recorder::open(const std::string& path) {
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status))
+  const PathKind kind = path_kind(path);
+  if (kind == PathKind::nothing)
     throw std::invalid_argument("recording " + path + " does not exist");
-  if (std::filesystem::is_directory(status))
+  if (kind == PathKind::folder)
     throw std::invalid_argument("recording " + path + " is a folder, not a recording");
-  if (!std::filesystem::is_regular_file(status))
+  if (kind != PathKind::regular_file)
     throw std::invalid_argument("recording " + path +
                                 " is not a regular file (a device or a pipe)");
   Recorder r(open_db(path, SQLITE_OPEN_READWRITE), path);

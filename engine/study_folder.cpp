@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "engine/path_kind.h"
 #include "engine/recorder.h"
 #include "engine/recording_lock.h"
 #include "engine/session_notes.h"
@@ -64,8 +65,10 @@ FolderSession read_session(const std::string& path) {
 StudyFolder scan_study_folder(const std::string& dir, const StudyFolder* previous) {
   StudyFolder folder;
   folder.dir = dir;
+  const PathKind kind = path_kind(dir);
+  folder.not_a_folder = kind != PathKind::nothing && kind != PathKind::folder;
+  if (dir.empty() || kind != PathKind::folder) return folder;
   std::error_code ec;
-  if (dir.empty() || !fs::is_directory(dir, ec)) return folder;
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir, ec))
     if (entry.path().extension() == ".sqlite") files.push_back(entry.path());

@@ -32,6 +32,7 @@ struct UnreadableRecording {
 
 struct StudyFolder {
   std::string dir;
+  bool not_a_folder = false;            // dir names a file (or a device): no recording can go there
   std::vector<FolderSession> sessions;  // newest first
   std::vector<UnreadableRecording> unreadable;
   // What each file looked like when read ("size:mtime" of the file and its WAL), so that a rescan
@@ -39,7 +40,8 @@ struct StudyFolder {
   std::map<std::string, std::string> stamps;
 };
 
-// Reads every *.sqlite of dir (not its subfolders). A folder that does not exist is empty.
+// Reads every *.sqlite of dir (not its subfolders). A folder that does not exist is empty (it is
+// created for the first recording).
 // previous: an earlier scan of the same folder, whose unchanged files are not opened again (the
 // setup screen rescans every few seconds, and a study's folder holds dozens of recordings).
 StudyFolder scan_study_folder(const std::string& dir, const StudyFolder* previous = nullptr);

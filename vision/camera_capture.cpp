@@ -34,6 +34,13 @@ bool open_video_file(cv::VideoCapture& capture, const std::filesystem::path& pat
          capture.open(path.string(), cv::CAP_OPENCV_MJPEG);
 }
 
+bool video_file_has_a_frame(const std::filesystem::path& path) {
+  cv::VideoCapture capture;
+  cv::Mat image;
+  return open_video_file(capture, path) && capture.read(image) && !image.empty() &&
+         image.type() == CV_8UC3;
+}
+
 const char* to_string(CaptureState state) {
   switch (state) {
     case CaptureState::opening:

@@ -43,6 +43,8 @@ struct CapturedFrame {
 // Opens a video file with FFmpeg, else OpenCV's own motion-JPEG reader (GStreamer is never
 // tried: it prints warnings for files it cannot play). False if neither reads it.
 bool open_video_file(cv::VideoCapture& capture, const std::filesystem::path& path);
+// True when OpenCV reads at least one colour frame from the file (a text file opens as nothing).
+bool video_file_has_a_frame(const std::filesystem::path& path);
 
 enum class CaptureState { opening, running, ended, failed, stopped };
 const char* to_string(CaptureState state);

@@ -187,9 +187,10 @@ void GuiWindow::open(const std::string& title, int width, int height, int displa
   SDL_GL_SetAttribute(SDL_GL_SHARE_WITH_CURRENT_CONTEXT, 0);
   if (!gl_) fail("no OpenGL 3.3 core context: ");
   SDL_GL_MakeCurrent(window_, gl_);
-  spdlog::info("window {}x{} on SDL's {} driver, OpenGL {} ({})", width, height,
-               SDL_GetCurrentVideoDriver(), reinterpret_cast<const char*>(glGetString(GL_VERSION)),
-               reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+  description_ = fmt::format("window {}x{} on SDL's {} driver, OpenGL {} ({})", width, height,
+                             SDL_GetCurrentVideoDriver(),
+                             reinterpret_cast<const char*>(glGetString(GL_VERSION)),
+                             reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
   SDL_GL_SetSwapInterval(0);  // the loop paces itself: a vsync that Xvfb lacks must not decide it
 
   IMGUI_CHECKVERSION();

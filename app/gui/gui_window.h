@@ -121,6 +121,9 @@ class GuiWindow {
   const GuiFonts& fonts() const { return fonts_; }
   const FrameStats& frames() const { return frames_; }
   long frame_count() const { return frame_count_; }
+  // "window 1280x800 on SDL's x11 driver, OpenGL 4.5 (...)": the app logs it once it has started
+  // (an error in starting is then the one line on stderr), so a session's log names its renderer.
+  const std::string& description() const { return description_; }
 
  private:
   void open(const std::string& title, int width, int height, int display, const GuiWindow* main);
@@ -144,6 +147,7 @@ class GuiWindow {
   bool wants_text_ = false;
   std::optional<SDL_Rect> monitor_;      // the monitor of the last move_to_monitor, while on it
   int windowed_w_ = 0, windowed_h_ = 0;  // the size to go back to from fullscreen there
+  std::string description_;
   std::string screenshot_path_;
   bool screenshot_failed_ = false;
   FrameStats frames_;

@@ -177,6 +177,7 @@ int run_replay_app(const ReplayAppOptions& o) {
   std::optional<CameraReplay> camera;  // a webcam session's kept frames
   const nlohmann::json& source = s.index.session.source;
   if (source.is_object() && source.value("device", "") == "webcam") camera.emplace(o.recording);
+  spdlog::info("{}", window.description());
   auto last = std::chrono::steady_clock::now();
   bool open = true;
   while (open) {

@@ -189,6 +189,7 @@ int run_study_app(const StudyAppOptions& o) {
     running = resume_session(o.resume, o);
   else if (o.start || form.device == "sim")
     running = start_new_session(form, o);
+  spdlog::info("{}", window.description());
 
   long screenshot_trigger = -1;  // the frame the screenshot's screen first showed
   bool screenshot_taken = false;

@@ -77,6 +77,9 @@ vision::CaptureSource capture_source(const WebcamSettings& settings) {
     if (!std::filesystem::is_regular_file(settings.camera))
       throw std::invalid_argument("camera '" + settings.camera +
                                   "' is neither a camera index nor a video file");
+    if (!vision::video_file_has_a_frame(settings.camera))
+      throw std::invalid_argument("camera '" + settings.camera +
+                                  "': not a video OpenCV can read a frame from");
     source = vision::CaptureSource::video_file(settings.camera, true);
   }
   source.width = settings.width;

@@ -91,6 +91,11 @@ TEST(Cli, AnErrorIsOneLineWhateverTheNameHolds) {
   // The range's ends are printed precisely enough to tell the value from them.
   testing::expect_refused(run_mimi("sim --user-intuitive-angle -6.28319 --out unused.sqlite"),
                           "-6.28319 is not a number from -6.283185 to 6.283185");
+  // A Latin-1 name (0xe9, a lone byte) is folded; UTF-8 is kept as it is.
+  const auto latin1 = run_mimi("sim --config \"$(printf 'caf\\351.json')\" --out unused.sqlite");
+  testing::expect_refused(latin1, "caf?.json");
+  testing::expect_refused(run_mimi("sim --config caf\u00e9.json --out unused.sqlite"),
+                          "caf\u00e9.json");
 }
 
 TEST(Cli, PilotPrintsOneJsonObject) {

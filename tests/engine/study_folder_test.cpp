@@ -185,6 +185,16 @@ TEST(StudyFolder, ARescanReadsOnlyTheRecordingsThatChanged) {
 TEST(StudyFolder, AFolderThatIsNotThereIsEmpty) {
   EXPECT_TRUE(scan_study_folder("/nonexistent/mimi/folder").sessions.empty());
   EXPECT_TRUE(scan_study_folder("").sessions.empty());
+  EXPECT_FALSE(scan_study_folder("/nonexistent/mimi/folder").not_a_folder);  // made when needed
+}
+
+// The setup screen must not say Ready for a data folder that no recording can go into.
+TEST(StudyFolder, AFileOrADeviceIsNotAFolder) {
+  const fs::path dir = testing::scratch_dir("study_folder_not_a_folder");
+  std::ofstream(dir / "notes.txt") << "a file";
+  EXPECT_TRUE(scan_study_folder((dir / "notes.txt").string()).not_a_folder);
+  EXPECT_TRUE(scan_study_folder("/dev/null").not_a_folder);
+  EXPECT_FALSE(scan_study_folder(dir.string()).not_a_folder);
 }
 
 }  // namespace

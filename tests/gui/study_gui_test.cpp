@@ -1904,8 +1904,8 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
 }
 
 // Refused before a session is recorded: a screenshot the app could not write (it ran the practice
-// first, then left an aborted recording) and a camera that is not there (it recorded a session
-// that the camera then paused).
+// first, then left an aborted recording) and a camera that is not there or a file that is not a
+// video (each recorded a session that the camera then paused).
 TEST(StudyGui, AScreenshotOrCameraThatCannotWorkIsRefusedBeforeAnythingIsRecorded) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
@@ -1920,12 +1920,15 @@ TEST(StudyGui, AScreenshotOrCameraThatCannotWorkIsRefusedBeforeAnythingIsRecorde
        {Case{"--config " + cursor + " --drive sim --screenshot " +
                  (dir / "typo" / "shot.png").string(),
              "no folder"},
-        Case{"--config " + lander + " --device webcam --camera 63", "there is no /dev/video63"}}) {
+        Case{"--config " + lander + " --device webcam --camera 63", "there is no /dev/video63"},
+        // A file that is not a video had started a session that the camera at once paused.
+        Case{"--config " + lander + " --device webcam --camera " + lander,
+             "not a video OpenCV can read a frame from"}}) {
     const auto r =
         run_mimi("study --start --data-dir " + data.string() + " " + c.args, display.env());
     EXPECT_EQ(r.status, 2) << c.args << ": " << r.err;
-    // The window's info line comes first; then the one error line.
-    EXPECT_EQ(r.err.find("error: "), r.err.rfind("error: ")) << c.args << ": " << r.err;
+    // The window's info line waits until the app has started: the error is all there is.
+    EXPECT_EQ(testing::count_lines(r.err), 1) << c.args << ": " << r.err;
     EXPECT_NE(r.err.find("mimi study: error: "), std::string::npos) << c.args << ": " << r.err;
     EXPECT_NE(r.err.find(c.mentions), std::string::npos) << c.args << ": " << r.err;
   }
