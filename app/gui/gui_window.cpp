@@ -104,9 +104,17 @@ double FrameStats::max_ms() const {
   return intervals_ms.empty() ? 0.0 : *std::max_element(intervals_ms.begin(), intervals_ms.end());
 }
 
+FrameStats FrameStats::since(std::size_t intervals) const {
+  FrameStats later;
+  later.intervals_ms.assign(intervals_ms.begin() + std::min(intervals, intervals_ms.size()),
+                            intervals_ms.end());
+  later.frames = static_cast<long>(later.intervals_ms.size());
+  return later;
+}
+
 nlohmann::json FrameStats::summary() const {
   const double total_ms = std::accumulate(intervals_ms.begin(), intervals_ms.end(), 0.0);
-  return {{"frames", intervals_ms.size()},
+  return {{"frames", frames},
           {"fps", total_ms > 0 ? 1000.0 * intervals_ms.size() / total_ms : 0.0},
           {"p50_ms", percentile_ms(0.5)},
           {"p99_ms", percentile_ms(0.99)},
@@ -373,6 +381,7 @@ void GuiWindow::begin_frame() {
     frames_.intervals_ms.push_back(
         std::chrono::duration<double, std::milli>(now - frame_start_).count());
   frame_start_ = now;
+  ++frames_.frames;
   SDL_GL_MakeCurrent(window_, gl_);
   ImGui::SetCurrentContext(imgui_);
   if (fonts_stale_) {

@@ -38,10 +38,13 @@ struct GuiFonts {
 
 // Frame intervals (start to start) in milliseconds, for the "never freezes" figures.
 struct FrameStats {
-  std::vector<double> intervals_ms;
-  double fps() const;                    // over the last second of frames
+  long frames = 0;                   // begun so far
+  std::vector<double> intervals_ms;  // from each frame's start to the next's: frames - 1 of them
+  double fps() const;                // over the last second of frames
   double percentile_ms(double q) const;  // over every frame so far
   double max_ms() const;
+  // The frames that ended after the first `intervals` intervals (one an interval).
+  FrameStats since(std::size_t intervals) const;
   // {"frames", "fps" (over all of them), "p50_ms", "p99_ms", "max_ms"}: what the events record.
   nlohmann::json summary() const;
 };

@@ -122,7 +122,7 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
 void post_frame_times(RunningSession& r, const FrameStats& frames) {
   const auto& all = frames.intervals_ms;
   if (static_cast<int>(all.size()) <= r.frames_posted) return;
-  const FrameStats recent{{all.begin() + r.frames_posted, all.end()}};
+  const FrameStats recent = frames.since(r.frames_posted);
   r.frames_posted = static_cast<int>(all.size());
   r.session->post_event("frame_times", recent.summary().dump());
 }

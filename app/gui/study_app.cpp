@@ -543,9 +543,8 @@ int run_study_app(const StudyAppOptions& o) {
     const auto& all = window.frames().intervals_ms;
     try {
       if (static_cast<int>(all.size()) > running->frames_posted)
-        recorder.add_event(
-            "frame_times",
-            FrameStats{{all.begin() + running->frames_posted, all.end()}}.summary().dump());
+        recorder.add_event("frame_times",
+                           window.frames().since(running->frames_posted).summary().dump());
       recorder.add_event("frame_times_session", window.frames().summary().dump());
     } catch (const RecordingWriteError& e) {  // a full disk: the episodes are what matters
       spdlog::warn("the frame times were not recorded: {}", e.what());

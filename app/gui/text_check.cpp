@@ -3,10 +3,28 @@
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "app/gui/bidi_text.h"
 #include "app/gui/gui_window.h"
 
 namespace mimi {
+
+namespace {
+// The distinct characters of a UTF-8 text beyond U+FFFF (four-byte sequences), in order.
+std::vector<char32_t> beyond_ucs2(const std::string& text) {
+  std::vector<char32_t> found;
+  for (std::size_t i = 0; i + 3 < text.size(); ++i) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[i + k]); };
+    if ((byte(0) & 0xf8) != 0xf0) continue;
+    const char32_t c = (char32_t(byte(0) & 0x07) << 18) | (char32_t(byte(1) & 0x3f) << 12) |
+                       (char32_t(byte(2) & 0x3f) << 6) | char32_t(byte(3) & 0x3f);
+    if (c > 0xffff && std::find(found.begin(), found.end(), c) == found.end()) found.push_back(c);
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+}  // namespace
 
 TextProblems find_text_problems(const ParticipantTexts& texts, const ImFont& font) {
   TextProblems problems;
@@ -14,7 +32,9 @@ TextProblems find_text_problems(const ParticipantTexts& texts, const ImFont& fon
   for (const auto& [key, value] : all.items()) {
     const std::string& text = value.get_ref<const std::string&>();
     for (const ImWchar c : characters_of(shaped(text)))  // the forms drawn
-      if (c >= 0x20 && !font.FindGlyphNoFallback(c)) problems.missing[key].push_back(c);
+      if (c >= 0x20 && c != IM_UNICODE_CODEPOINT_INVALID && !font.FindGlyphNoFallback(c))
+        problems.missing[key].push_back(c);
+    for (const char32_t c : beyond_ucs2(text)) problems.missing[key].push_back(c);
     if (has_right_to_left(text)) problems.right_to_left.push_back(key);
   }
   return problems;
@@ -45,9 +65,9 @@ void warn_of_text_problems(const TextProblems& problems) {
                  key, code_points(characters));
 }
 
-std::string code_points(const std::vector<ImWchar>& characters) {
+std::string code_points(const std::vector<char32_t>& characters) {
   std::string text;
-  for (const ImWchar c : characters)
+  for (const char32_t c : characters)
     text += fmt::format("{}U+{:04X}", text.empty() ? "" : " ", static_cast<unsigned>(c));
   return text;
 }

@@ -1,5 +1,6 @@
 // Whether the fonts can show a study's participant texts: characters no font here has (ImGui
-// draws them as '?'). Texts written right to left are listed too, for the researcher to look at
+// draws them as '?'), and those beyond U+FFFF, which this ImGui cannot draw at all (an emoji
+// shows as U+FFFD). Texts written right to left are listed too, for the researcher to look at
 // (they are drawn right to left, Arabic letters joined: bidi_text.h). The app checks the fonts it
 // draws with when a session starts; `mimi texts` checks a translation before any session, with
 // fonts of its own.
@@ -16,8 +17,8 @@
 namespace mimi {
 
 struct TextProblems {
-  std::map<std::string, std::vector<ImWchar>> missing;  // key: the characters no font has
-  std::vector<std::string> right_to_left;               // keys, in key order: not a problem
+  std::map<std::string, std::vector<char32_t>> missing;  // key: the characters no font has
+  std::vector<std::string> right_to_left;                // keys, in key order: not a problem
   bool none() const { return missing.empty(); }
 };
 
@@ -34,6 +35,6 @@ ImFontGlyphRangesBuilder glyphs_of(const ParticipantTexts& texts);
 void warn_of_text_problems(const TextProblems& problems);
 
 // "U+5099 U+6E96"
-std::string code_points(const std::vector<ImWchar>& characters);
+std::string code_points(const std::vector<char32_t>& characters);
 
 }  // namespace mimi

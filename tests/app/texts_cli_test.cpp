@@ -42,7 +42,7 @@ TEST(TextsCli, ATranslationsCharactersAreCheckedAgainstTheFonts) {
   texts["thanks_title"] = "谢谢您的参与！";           // Chinese
   texts["thanks_text"] = "감사합니다. ありがとう。";  // Korean, Japanese kana
   texts["get_ready"] = "Готовы? Łódź";                // Cyrillic, Latin Extended-A
-  texts["block_done"] = "ሀ {block}/{blocks}";         // Ethiopic: in no font here
+  texts["block_done"] = "ሀ 👍 {block}/{blocks}";       // Ethiopic: in no font; beyond U+FFFF
   texts["stopped_text"] = "שלום {recording}";         // Hebrew: right to left
   texts["practice_title"] = "تمرين";                  // Arabic: joined, from DejaVu Sans
   std::ofstream(dir / "texts.json") << texts.dump();
@@ -51,11 +51,11 @@ TEST(TextsCli, ATranslationsCharactersAreCheckedAgainstTheFonts) {
   const nlohmann::json report = nlohmann::json::parse(r.out);
   EXPECT_EQ(report["english"], false);
   EXPECT_EQ(report["fallback_font"], wqy);
-  EXPECT_EQ(report["missing"], nlohmann::json({{"block_done", "U+1200"}}));
+  EXPECT_EQ(report["missing"], nlohmann::json({{"block_done", "U+1200 U+1F44D"}}));
   EXPECT_EQ(report["right_to_left"], nlohmann::json({"practice_title", "stopped_text"}));
   EXPECT_EQ(report["shown_as_written"], false);  // for the Ethiopic alone
   EXPECT_NE(r.err.find("participant text 'block_done' has characters the font cannot show "
-                       "(U+1200): they show as '?'"),
+                       "(U+1200 U+1F44D): they show as '?'"),
             std::string::npos)
       << r.err;
   EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;

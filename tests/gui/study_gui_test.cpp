@@ -1903,6 +1903,18 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
   EXPECT_EQ(testing::count_lines(r.err), 1) << r.err;
 }
 
+// The report counts the frames drawn, not the intervals between them (it said 6 for 7).
+TEST(StudyGui, TheReportCountsEveryFrameDrawn) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  const auto dir = scratch_dir("gui_frame_count");
+  const auto r = run_mimi("study --data-dir " + (dir / "data").string() + " --screenshot " +
+                              (dir / "setup.png").string() + " --after-frames 7 --json",
+                          display.env());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["frames"]["frames"], 7) << r.out;
+}
+
 // Refused before a session is recorded: a screenshot the app could not write (it ran the practice
 // first, then left an aborted recording) and a camera that is not there or a file that is not a
 // video (each recorded a session that the camera then paused).
