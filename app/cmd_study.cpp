@@ -3,6 +3,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/gui/setup_screen.h"
 #include "app/gui/study_app.h"
 #include "engine/study_config.h"
 #include "engine/udp_address.h"
@@ -109,14 +110,34 @@ Subcommand add_study_command(CLI::App& app) {
   sub->add_option("--height", o->height, "Window height (default 800)")
       ->check(CLI::Range(480, 8192));
   sub->add_flag("--json", o->json, "Print a JSON report at exit");
-  return {sub, [o, participant, seed, p, s, task] {
+  // A device's own flags, refused once the session's device is known to be another (--device, or
+  // --start with the task's first device): they were ignored. Without either they fill in the
+  // setup screen, where the experimenter may still pick that device.
+  const auto check_device_flags = [sub, o](const std::string& session_task) {
+    if (o->device.empty() && !o->start) return;
+    const std::string device = o->device.empty() ? devices_for(session_task).front() : o->device;
+    for (const auto& [flag, wants] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"--camera", "webcam"},
+             {"--camera-size", "webcam"},
+             {"--save-camera-video", "webcam"},
+             {"--full-models", "webcam"},
+             {"--udp-host", "udp"},
+             {"--udp-port", "udp"},
+             {"--udp-from", "udp"},
+             {"--user", "sim"},
+             {"--user-intuitive-angle", "sim"}})
+      if (sub->get_option(flag)->count() && device != wants)
+        throw UsageError(std::string(flag) + " is for --device " + wants +
+                         ", and this session's device is " + device);
+  };
+  return {sub, [o, participant, seed, p, s, task, check_device_flags] {
             // As mimi sim: a config without "task" is for the cursor, and says so.
-            if (task->count() && !o->config.empty()) {
-              const std::string config_task = load_study_config(o->config).task;
-              if (config_task != o->task)
-                throw UsageError("--task " + o->task + " disagrees with the task of " + o->config +
-                                 " (" + config_task + ")");
-            }
+            const std::string session_task =
+                o->config.empty() ? o->task : load_study_config(o->config).task;
+            if (task->count() && session_task != o->task)
+              throw UsageError("--task " + o->task + " disagrees with the task of " + o->config +
+                               " (" + session_task + ")");
+            check_device_flags(session_task);
             if (p->count()) o->participant = *participant;
             if (s->count()) o->seed = *seed;
             try {

@@ -66,7 +66,11 @@ StudyFolder scan_study_folder(const std::string& dir, const StudyFolder* previou
   StudyFolder folder;
   folder.dir = dir;
   const PathKind kind = path_kind(dir);
-  folder.not_a_folder = kind != PathKind::nothing && kind != PathKind::folder;
+  const fs::path parent = fs::path(dir).parent_path();
+  if (kind != PathKind::nothing && kind != PathKind::folder)
+    folder.unusable = "names a file, not a folder";
+  else if (kind == PathKind::nothing && !parent.empty() && path_kind(parent) != PathKind::folder)
+    folder.unusable = "cannot be made: there is no folder " + parent.string();
   if (dir.empty() || kind != PathKind::folder) return folder;
   std::error_code ec;
   std::vector<fs::path> files;

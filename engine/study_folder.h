@@ -32,7 +32,9 @@ struct UnreadableRecording {
 
 struct StudyFolder {
   std::string dir;
-  bool not_a_folder = false;            // dir names a file (or a device): no recording can go there
+  // Why no recording can go in dir, else empty: it names a file (or a device), or it is missing and
+  // so is the folder it would be made in (only the last part of the path is made).
+  std::string unusable;
   std::vector<FolderSession> sessions;  // newest first
   std::vector<UnreadableRecording> unreadable;
   // What each file looked like when read ("size:mtime" of the file and its WAL), so that a rescan

@@ -312,8 +312,8 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   if (problem.empty() && text_of(form.data_dir).empty())
     problem = "Choose a data folder for the recording.";
   if (problem.empty() && !form.folder_ready) problem = "Reading the data folder's recordings...";
-  if (problem.empty() && form.folder.not_a_folder)
-    problem = "The data folder names a file, not a folder: choose another (a new one is created).";
+  if (problem.empty() && !form.folder.unusable.empty())
+    problem = "The data folder " + form.folder.unusable + ".";
   if (problem.empty() && !may_start_participant)
     problem = "Participant " + std::to_string(form.participant) +
               " has been recorded on this task before: tick the box under the ID, or change it.";

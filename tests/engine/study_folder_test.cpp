@@ -185,16 +185,19 @@ TEST(StudyFolder, ARescanReadsOnlyTheRecordingsThatChanged) {
 TEST(StudyFolder, AFolderThatIsNotThereIsEmpty) {
   EXPECT_TRUE(scan_study_folder("/nonexistent/mimi/folder").sessions.empty());
   EXPECT_TRUE(scan_study_folder("").sessions.empty());
-  EXPECT_FALSE(scan_study_folder("/nonexistent/mimi/folder").not_a_folder);  // made when needed
 }
 
 // The setup screen must not say Ready for a data folder that no recording can go into.
-TEST(StudyFolder, AFileOrADeviceIsNotAFolder) {
-  const fs::path dir = testing::scratch_dir("study_folder_not_a_folder");
+TEST(StudyFolder, AFileOrAFolderWithoutAParentCannotHoldRecordings) {
+  const fs::path dir = testing::scratch_dir("study_folder_unusable");
   std::ofstream(dir / "notes.txt") << "a file";
-  EXPECT_TRUE(scan_study_folder((dir / "notes.txt").string()).not_a_folder);
-  EXPECT_TRUE(scan_study_folder("/dev/null").not_a_folder);
-  EXPECT_FALSE(scan_study_folder(dir.string()).not_a_folder);
+  EXPECT_EQ(scan_study_folder((dir / "notes.txt").string()).unusable, "names a file, not a folder");
+  EXPECT_EQ(scan_study_folder("/dev/null").unusable, "names a file, not a folder");
+  EXPECT_EQ(scan_study_folder((dir / "typo" / "data").string()).unusable,
+            "cannot be made: there is no folder " + (dir / "typo").string());
+  EXPECT_EQ(scan_study_folder(dir.string()).unusable, "");
+  EXPECT_EQ(scan_study_folder((dir / "new").string()).unusable, "");  // made for the first one
+  EXPECT_EQ(scan_study_folder("data").unusable, "");                  // in the working folder
 }
 
 }  // namespace

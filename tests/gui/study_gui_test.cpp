@@ -1891,6 +1891,11 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
         std::string("study --config ") + (dir / "cursor.json").string() + " --task lander",
         std::string("study --start --screenshot ") + dir.string(),
         std::string("study --start --screenshot ") + (dir / "shot").string(),
+        // Another device's flags were ignored.
+        std::string("study --device mouse --camera 1"),
+        std::string("study --start --udp-port 9000"),
+        std::string("study --device udp --user novice"),
+        std::string("study --drive sim --save-camera-video"),
         std::string("replay ") + (dir / "missing.sqlite").string()}) {
     const auto r = run_mimi(args, "DISPLAY= ");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
@@ -1979,6 +1984,15 @@ TEST(StudyGui, ADataFolderThatIsAFileIsOneLineAndStatusTwo) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("a_file: not a folder"), std::string::npos) << r.err;
   EXPECT_EQ(testing::read_text(dir / "a_file"), "x");
+  // Only the last part is made: a mistyped path must not grow a tree of folders.
+  const auto typo =
+      run_mimi("study --drive sim --data-dir " + (dir / "typo" / "data").string(), display.env());
+  EXPECT_EQ(typo.status, 2) << typo.err;
+  EXPECT_NE(typo.err.find("no folder " + (dir / "typo").string() + " to make it in"),
+            std::string::npos)
+      << typo.err;
+  EXPECT_EQ(testing::count_lines(typo.err), 1) << typo.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "typo"));
 }
 
 }  // namespace
