@@ -122,13 +122,18 @@ void change_text_scale(RunningSession& r, double scale, const std::string& by) {
 
 std::unique_ptr<RunningSession> start_new_session(const SetupForm& form, const StudyAppOptions& o) {
   auto r = std::make_unique<RunningSession>();
+  if (form.participant_id() < 0)  // the setup screen keeps Start disabled; this is for --start
+    throw UsageError("participant " + std::to_string(form.participant) +
+                     ": must be between 0 and 1000000");
+  if (form.seed < -1)
+    throw UsageError("seed " + std::to_string(form.seed) + ": must be -1 or more");
   SessionSetup setup;
   setup.config = form_config(form);
   leave_a_core_for_the_display(setup.config);
-  setup.participant = form.participant;
+  setup.participant = form.participant_id();
   setup.phase_order = form_order(form, setup.config);
   setup.seed = form.seed >= 0 ? static_cast<std::uint64_t>(form.seed)
-                              : static_cast<std::uint64_t>(form.participant);
+                              : static_cast<std::uint64_t>(setup.participant);
   const std::string dir = text_of(form.data_dir);
   // The folder is made, not its parents: a mistyped drive or path must not make a tree there.
   const std::filesystem::path parent = std::filesystem::path(dir).parent_path();
@@ -141,7 +146,7 @@ std::unique_ptr<RunningSession> start_new_session(const SetupForm& form, const S
     throw UsageError("data folder (--data-dir) " + dir + ": " +
                      (std::filesystem::exists(dir) ? std::string("not a folder")
                                                    : "cannot create the folder: " + ec.message()));
-  r->path = new_recording_path(dir, form.participant, form.task, timestamp());
+  r->path = new_recording_path(dir, setup.participant, form.task, timestamp());
   r->device = form.device;
   if (form.device == "sim") {
     const std::string user =

@@ -69,7 +69,8 @@ std::string session_text(const FolderSession& s) {
 // The participant's earlier sessions of the task: a warning, and the box that lets a new one start.
 // Returns whether a new session may start.
 bool earlier_sessions_of_participant(SetupForm& form) {
-  const std::vector<FolderSession> earlier = sessions_of(form.folder, form.task, form.participant);
+  const std::vector<FolderSession> earlier =
+      sessions_of(form.folder, form.task, form.participant_id());
   const std::string key =
       text_of(form.data_dir) + "|" + form.task + "|" + std::to_string(form.participant);
   if (form.run_again_for != key) form.run_again = false, form.run_again_for = key;
@@ -77,7 +78,7 @@ bool earlier_sessions_of_participant(SetupForm& form) {
   ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
   ImGui::PushTextWrapPos(0);
   ImGui::Text(
-      "Participant %d already has %s of this task in the data folder (the newest: %s).%s",
+      "Participant %lld already has %s of this task in the data folder (the newest: %s).%s",
       form.participant,
       earlier.size() == 1 ? "a session" : fmt::format("{} sessions", earlier.size()).c_str(),
       session_text(earlier.front()).c_str(),
@@ -143,7 +144,7 @@ StudyConfig form_config(const SetupForm& form) {
 }
 
 std::string form_order(const SetupForm& form, const StudyConfig& config) {
-  return form.order == "participant" ? phase_order(config, form.participant) : form.order;
+  return form.order == "participant" ? phase_order(config, form.participant_id()) : form.order;
 }
 
 SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
@@ -171,7 +172,7 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   ImGui::PopStyleColor();
   ImGui::Dummy(ImVec2(0, 8));
   const bool choose_display = form.displays.size() > 1;
-  const bool seen_before = !sessions_of(form.folder, form.task, form.participant).empty();
+  const bool seen_before = !sessions_of(form.folder, form.task, form.participant_id()).empty();
   ImGui::BeginChild("##fields",
                     ImVec2(width, (form.device == "webcam" || form.device == "udp" ? 450 : 370) +
                                       (choose_display ? 40 : 0) + (seen_before ? 95 : 0)),
@@ -180,7 +181,8 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   label("Participant ID");
   const int next_free = next_free_participant(form.folder, form.task);
   if (next_free > 0) ImGui::SetNextItemWidth(200);
-  ImGui::InputInt("##participant", &form.participant);
+  constexpr long long kStep = 1, kFastStep = 100;
+  ImGui::InputScalar("##participant", ImGuiDataType_S64, &form.participant, &kStep, &kFastStep);
   if (next_free > 0) {
     ImGui::SameLine();
     if (ImGui::Button(fmt::format("Next unused: {}", next_free).c_str()))
@@ -258,8 +260,9 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     config_error = e.what();
   }
   const std::string from_participant =
-      config_error.empty() ? "From participant number: " + phase_order(config, form.participant)
-                           : "From participant number";
+      config_error.empty() && form.participant_id() >= 0
+          ? "From participant number: " + phase_order(config, form.participant_id())
+          : "From participant number";
   label("A/B order");
   if (ImGui::BeginCombo(
           "##order", form.order == "participant" ? from_participant.c_str() : form.order.c_str())) {
@@ -298,7 +301,7 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   label("Data folder");
   ImGui::InputText("##data", form.data_dir.data(), form.data_dir.size());
   label("Seed");
-  ImGui::InputInt("##seed", &form.seed);
+  ImGui::InputScalar("##seed", ImGuiDataType_S64, &form.seed, &kStep, &kFastStep);
   ImGui::SameLine();
   ImGui::PopItemWidth();
   ImGui::NewLine();
@@ -307,7 +310,7 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
 
   // Validation, in the window.
   std::string problem = config_error;
-  if (problem.empty() && (form.participant < 0 || form.participant > 1000000))
+  if (problem.empty() && form.participant_id() < 0)
     problem = "The participant ID must be between 0 and 1000000.";
   if (problem.empty() && text_of(form.data_dir).empty())
     problem = "Choose a data folder for the recording.";

@@ -17,7 +17,9 @@
 namespace mimi {
 
 struct SetupForm {
-  int participant = 0;
+  // Typed as 64-bit numbers, so that a mistyped 4294967298 stays what it is (and is refused)
+  // rather than wrapping around to participant 2.
+  long long participant = 0;
   std::string task = "cursor";
   std::string device = "mouse";       // mouse | keyboard | webcam | udp | sim
   std::array<char, 512> camera{'0'};  // webcam: a camera index, or a video file
@@ -30,7 +32,7 @@ struct SetupForm {
   std::string order = "participant";    // participant | AB | BA
   std::array<char, 512> config_path{};  // empty: the task's default protocol
   std::array<char, 512> data_dir{};
-  int seed = -1;                      // -1: the participant number
+  long long seed = -1;                // -1: the participant number
   double text_scale = 0;              // the participant screens' text size; 0: the config's
   int display = 0;                    // the participant's window is on this display...
   std::vector<std::string> displays;  // ...one of these (display_names); chosen only from two
@@ -46,6 +48,12 @@ struct SetupForm {
   // that folder, task and participant only (run_again_for), so changing any asks again.
   bool run_again = false;
   std::string run_again_for;
+
+  // The participant number when it is one a session may have (0 to 1000000), else -1.
+  int participant_id() const {
+    return participant >= 0 && participant <= kMostParticipant ? static_cast<int>(participant) : -1;
+  }
+  static constexpr long long kMostParticipant = 1000000;
 };
 
 // A text field's contents: up to its first NUL.

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -116,7 +117,10 @@ int run_study_app(const StudyAppOptions& o) {
   SetupForm form;
   form.task = o.task;
   form.participant = o.participant.value_or(0);
-  form.seed = o.seed ? static_cast<int>(*o.seed) : -1;
+  if (o.seed && *o.seed > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
+    throw UsageError("--seed " + std::to_string(*o.seed) + ": the study app takes seeds up to " +
+                     std::to_string(std::numeric_limits<long long>::max()));
+  form.seed = o.seed ? static_cast<long long>(*o.seed) : -1;
   form.text_scale = o.text_scale;
   std::snprintf(form.config_path.data(), form.config_path.size(), "%s", o.config.c_str());
   std::snprintf(form.data_dir.data(), form.data_dir.size(), "%s", o.data_dir.c_str());

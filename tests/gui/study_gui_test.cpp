@@ -1896,6 +1896,8 @@ TEST(StudyGui, BadOptionsAreOneLineAndStatusTwo) {
         std::string("study --start --udp-port 9000"),
         std::string("study --device udp --user novice"),
         std::string("study --drive sim --save-camera-video"),
+        // The form holds 64-bit seeds; a larger one had wrapped around.
+        std::string("study --seed 18446744073709551615"),
         std::string("replay ") + (dir / "missing.sqlite").string()}) {
     const auto r = run_mimi(args, "DISPLAY= ");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
