@@ -1,6 +1,7 @@
 #include "app/gui/display_watch.h"
 
 #include <SDL2/SDL_syswm.h>
+#include <X11/Xatom.h>
 #include <X11/Xlib.h>
 #include <X11/extensions/Xrandr.h>
 
@@ -27,6 +28,24 @@ std::optional<std::vector<SDL_Rect>> lit_monitors(SDL_Window* window) {
   }
   XRRFreeScreenResources(res);
   return lit;
+}
+
+bool has_window_manager(SDL_Window* window) {
+  SDL_SysWMinfo info;
+  SDL_VERSION(&info.version);
+  if (!SDL_GetWindowWMInfo(window, &info) || info.subsystem != SDL_SYSWM_X11) return true;
+  Display* x = info.info.x11.display;
+  const Atom check = XInternAtom(x, "_NET_SUPPORTING_WM_CHECK", True);
+  if (check == None) return false;
+  Atom type = None;
+  int format = 0;
+  unsigned long items = 0, left = 0;
+  unsigned char* data = nullptr;
+  const bool named = XGetWindowProperty(x, DefaultRootWindow(x), check, 0, 1, False, XA_WINDOW,
+                                        &type, &format, &items, &left, &data) == Success &&
+                     type == XA_WINDOW && items == 1;
+  if (data) XFree(data);
+  return named;
 }
 
 bool display_is_lit(SDL_Window* any, int display) {

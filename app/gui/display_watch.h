@@ -34,6 +34,11 @@ bool shown_on_a_monitor(const SDL_Rect& window, const std::vector<SDL_Rect>& mon
 std::optional<SDL_Rect> monitor_under(const SDL_Rect& window,
                                       const std::vector<SDL_Rect>& monitors);
 
+// Whether a window manager runs on the window's X display (it names itself on the root window,
+// _NET_SUPPORTING_WM_CHECK). Without one X11 never resizes a window asked to go fullscreen, while
+// SDL reports it at the display's size. True under another video driver (Wayland's compositor).
+bool has_window_manager(SDL_Window* window);
+
 // The window's rectangle on the desktop.
 SDL_Rect window_rect(SDL_Window* window);
 

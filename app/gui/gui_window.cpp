@@ -461,6 +461,16 @@ bool GuiWindow::write_screenshot(const std::string& path) const {
 }
 
 void GuiWindow::set_fullscreen(bool on) {
+  if (on && !fullscreen_ && !monitor_ && !has_window_manager(window_)) {
+    // No window manager (a study machine often runs none): SDL's fullscreen would leave the
+    // window as it is while ImGui drew for the whole display, its buttons off their places. A
+    // borderless window over the display looks the same to the participant.
+    const SDL_Rect monitor = display_bounds_now(lit_monitors(window_), display());
+    if (!SDL_RectEmpty(&monitor)) {
+      SDL_GetWindowSize(window_, &windowed_w_, &windowed_h_);
+      monitor_ = monitor;
+    }
+  }
   fullscreen_ = on;
   if (monitor_)
     place_on_monitor();

@@ -113,7 +113,8 @@ class GuiWindow {
   // The same for a monitor given by its desktop rectangle, as RandR lists it now. SDL's displays
   // may not be the monitors as they are (under X11 SDL 2.26 keeps a monitor switched off and
   // misses a mode change), so fullscreen there, now or by F11 later, is a borderless window
-  // over that rectangle, until the window is moved to one of SDL's displays.
+  // over that rectangle, until the window is moved to one of SDL's displays. So is fullscreen
+  // without a window manager, on any display.
   void move_to_monitor(const SDL_Rect& monitor);
   ImVec2 size() const;
   void show(bool on);

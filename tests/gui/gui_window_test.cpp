@@ -74,6 +74,32 @@ TEST(GuiWindow, MirroredArrowKeysReachImGuiSwappedAndAreReleasedAsPressed) {
   EXPECT_TRUE(io.KeysDown[SDL_SCANCODE_RIGHT]);
 }
 
+// Xvfb runs no window manager, as many study machines do: SDL's fullscreen left the window as it
+// was while ImGui drew for the whole display (the dashboard's buttons off the window, clicks
+// landing elsewhere). Fullscreen there is the window over the display, and F11 again undoes it.
+TEST(GuiWindow, FullscreenWithoutAWindowManagerFillsTheDisplay) {
+  testing::VirtualDisplay display(1920, 1200);
+  if (!display.ok()) GTEST_SKIP() << "no virtual display: " << display.problem();
+  const DisplayVariable variable(display.name());
+  GuiWindow window("fullscreen", 1280, 800);
+  ASSERT_FALSE(has_window_manager(window.sdl()));
+  const auto drawn_for = [&] {
+    window.poll_events([](const SDL_Event&) {});
+    window.begin_frame();
+    const ImVec2 size = ImGui::GetIO().DisplaySize;
+    window.end_frame();
+    return std::vector<int>{static_cast<int>(size.x), static_cast<int>(size.y)};
+  };
+  window.set_fullscreen(true);
+  SDL_Rect r = window_rect(window.sdl());
+  EXPECT_EQ(std::vector<int>({r.x, r.y, r.w, r.h}), std::vector<int>({0, 0, 1920, 1200}));
+  EXPECT_EQ(drawn_for(), std::vector<int>({1920, 1200}));
+  window.set_fullscreen(false);
+  r = window_rect(window.sdl());
+  EXPECT_EQ(std::vector<int>({r.w, r.h}), std::vector<int>({1280, 800}));
+  EXPECT_EQ(drawn_for(), std::vector<int>({1280, 800}));
+}
+
 // The setup screen's list of displays names one switched off (SDL still lists it).
 TEST(GuiWindow, TheDisplayListSaysWhichDisplayShowsNoPicture) {
   const auto dir = std::filesystem::temp_directory_path() / "mimi_test_display_names";
