@@ -317,10 +317,11 @@ bool StudySession::finish_phase(std::size_t k, const std::string& phase) {
 void StudySession::set_paused(bool paused, PausedBy by) {
   if (paused_.exchange(paused) == paused) return;
   if (paused) paused_by_ = by;
-  const char* const who = by == PausedBy::kCamera        ? "by the camera"
-                          : by == PausedBy::kWindowClose ? "by closing the window"
-                          : by == PausedBy::kDisplay     ? "by losing the participant's display"
-                                                         : "by the experimenter";
+  const char* const who = by == PausedBy::kCamera          ? "by the camera"
+                          : by == PausedBy::kWindowClose   ? "by the close question"
+                          : by == PausedBy::kAbortQuestion ? "by the abort question"
+                          : by == PausedBy::kDisplay       ? "by losing the participant's display"
+                                                           : "by the experimenter";
   spdlog::info("session {} {}", paused ? "paused" : "resumed", who);
   post_event(paused ? "pause" : "resume", who);
 }

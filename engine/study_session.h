@@ -44,7 +44,9 @@ struct SessionSetup {
 };
 
 // Who paused a session: the experimenter (the dashboard), or the app when the camera failed.
-enum class PausedBy { kExperimenter, kCamera, kWindowClose, kDisplay };
+// kWindowClose and kAbortQuestion: while the question whether to stop shows (the pointer is on it,
+// not on the task).
+enum class PausedBy { kExperimenter, kCamera, kWindowClose, kAbortQuestion, kDisplay };
 
 // The person's side of a session: the app shows the phase instructions and the questionnaire and
 // returns when the participant is done. Both are called on the runner's thread and block it; they

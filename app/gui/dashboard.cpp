@@ -243,7 +243,10 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
       action = paused ? DashboardAction::kResume : DashboardAction::kPause;
     ImGui::EndDisabled();
     ImGui::SameLine();
-    if (ImGui::Button("Abort...", ImVec2(120, 0))) ImGui::OpenPopup("Abort the session?");
+    if (ImGui::Button("Abort...", ImVec2(120, 0))) {
+      ImGui::OpenPopup("Abort the session?");
+      action = DashboardAction::kAbortAsked;
+    }
     draw_text_scale_choice(d);
   }
   if (ImGui::BeginPopupModal("Abort the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
@@ -255,7 +258,11 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Keep running", ImVec2(160, 0))) ImGui::CloseCurrentPopup();
+    if (ImGui::Button("Keep running", ImVec2(160, 0)) ||
+        ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
+      action = DashboardAction::kAbortDeclined;
+      ImGui::CloseCurrentPopup();
+    }
     ImGui::EndPopup();
   }
   draw_note_field(d, notes, view, paused);

@@ -63,10 +63,14 @@ struct Dashboard {
 
 // kStartForParticipant: the experimenter passes the instructions or a rest that may end, as the
 // participant's Start would; kSubmitForParticipant: submits the questionnaire's complete form.
+// kAbortAsked: the Abort question opened (the session waits meanwhile); kAbortDeclined: it was
+// answered Keep running (or Escape).
 enum class DashboardAction {
   kNone,
   kPause,
   kResume,
+  kAbortAsked,
+  kAbortDeclined,
   kAbort,
   kStartForParticipant,
   kSubmitForParticipant

@@ -48,7 +48,9 @@ CloseAnswer draw_close_question() {
   CloseAnswer answer = CloseAnswer::kNone;
   if (ImGui::Button("Stop the session and close", ImVec2(260, 0))) answer = CloseAnswer::kStop;
   ImGui::SameLine();
-  if (ImGui::Button("Keep running", ImVec2(160, 0))) answer = CloseAnswer::kKeep;
+  if (ImGui::Button("Keep running", ImVec2(160, 0)) ||
+      ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
+    answer = CloseAnswer::kKeep;
   if (answer != CloseAnswer::kNone) ImGui::CloseCurrentPopup();
   ImGui::EndPopup();
   return answer;
@@ -250,6 +252,14 @@ int run_study_app(const StudyAppOptions& o) {
       case DashboardAction::kPause:
       case DashboardAction::kResume:
         running->session->set_paused(!running->session->paused());
+        break;
+      case DashboardAction::kAbortAsked:  // the session waits while the question shows
+        if (!running->session->paused())
+          running->session->set_paused(true, PausedBy::kAbortQuestion);
+        break;
+      case DashboardAction::kAbortDeclined:
+        if (running->session->paused() && running->session->paused_by() == PausedBy::kAbortQuestion)
+          running->session->set_paused(false, PausedBy::kAbortQuestion);
         break;
       case DashboardAction::kAbort:
         running->session->request_abort();

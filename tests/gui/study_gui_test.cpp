@@ -1419,6 +1419,13 @@ TEST(StudyGui, TheDashboardsWindowTakesClicksAndThePointerStaysThePointer) {
   EXPECT_NE(app.xdotool("search --name '" + dash_name + "'"), 0) << "its window is still open";
   ASSERT_EQ(app.xdotool("key F3"), 0);
   EXPECT_EQ(app.xdotool(find_dash, 10), 0) << "its window did not open again";
+  // Abort... (right of Pause) asks first, and the session waits while it asks: a block had run to
+  // its end behind the question, steered by the experimenter's pointer. Escape keeps it running.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(press_on_dashboard(198, 30, "0.15"), 0);
+  EXPECT_TRUE(app.logs("session paused by the abort question", 10)) << app.output();
+  ASSERT_EQ(app.xdotool("keydown Escape sleep 0.15 keyup Escape"), 0);
+  EXPECT_TRUE(app.logs("session resumed by the abort question", 10)) << app.output();
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
   std::vector<std::pair<std::string, std::string>> events = Recorder::open(recording).events();
   const auto pause = std::find(events.begin(), events.end(),
@@ -1825,8 +1832,8 @@ TEST(StudyGui, ClosingTheParticipantsWindowDuringASessionAsksFirst) {
   for (const auto& [kind, detail] : r.events())
     if (kind == "pause" || kind == "resume") pauses.push_back(kind + " " + detail);
   EXPECT_EQ(pauses,
-            (std::vector<std::string>{"pause by closing the window", "resume by closing the window",
-                                      "pause by closing the window"}));
+            (std::vector<std::string>{"pause by the close question", "resume by the close question",
+                                      "pause by the close question"}));
 
   // With no session running (the setup screen) there is nothing to ask.
   BackgroundStudy setup(display, dir, "--data-dir " + data.string());
