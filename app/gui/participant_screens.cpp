@@ -310,50 +310,78 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   const bool mirrored = has_right_to_left(t("likert_1"));
   const float width = ImGui::GetContentRegionAvail().x;
   ImGui::PushFont(fonts.large);
-  const float button = ImGui::GetFontSize() * 1.6f, gap = 8.0f * fonts.scale;
-  const float choices = 7 * button + 6 * gap;
+  const float gap = 8.0f * fonts.scale;
+  float button = ImGui::GetFontSize() * 1.6f;
   ImGui::PopFont();
+  // Large type in a small window leaves the statements no room beside the choices (a letter a
+  // line at 300%): then each statement has the width to itself, its choices under it, and the
+  // buttons shrink to fit a row.
+  const bool stacked = width - (7 * button + 6 * gap) < 0.45f * width;
+  if (stacked) button = std::min(button, (width - 6 * gap) / 7);
+  const float choices = 7 * button + 6 * gap;
+  const auto draw_anchors = [&] {
+    ImGui::PushFont(fonts.small);
+    const float x = ImGui::GetCursorPosX();
+    const std::string left = visual_text(t(mirrored ? "strongly_agree" : "strongly_disagree")),
+                      right = visual_text(t(mirrored ? "strongly_disagree" : "strongly_agree"));
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", left.c_str());
+    ImGui::SameLine();
+    ImGui::SetCursorPosX(x + choices - ImGui::CalcTextSize(right.c_str()).x);
+    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", right.c_str());
+    ImGui::PopFont();
+  };
+  const auto draw_choices = [&](int item) {
+    ImGui::PushFont(fonts.large);
+    for (int i = 1; i <= 7; ++i) {
+      const int v = mirrored ? 8 - i : i;
+      if (i > 1) ImGui::SameLine(0, gap);
+      const bool chosen = form.likert[item] == v;
+      ImGui::PushStyleColor(ImGuiCol_Button,
+                            chosen ? IM_COL32(40, 110, 200, 255) : IM_COL32(50, 52, 60, 255));
+      ImGui::PushStyleColor(ImGuiCol_ButtonHovered,
+                            chosen ? IM_COL32(60, 135, 230, 255) : IM_COL32(75, 78, 90, 255));
+      ImGui::PushID(v);
+      if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button)) && !simulated)
+        form.likert[item] = v;
+      ImGui::PopID();
+      ImGui::PopStyleColor(2);
+    }
+    ImGui::PopFont();
+  };
+  const auto statement = [&](int item) { return t("likert_" + std::to_string(item + 1)); };
+  if (stacked) {
+    const float indent = (width - choices) / 2;  // the choices centred under their statement
+    for (int item = 0; item < 4; ++item) {
+      ImGui::PushID(item);
+      wrapped_text(fonts.large, gui_colors::kText, statement(item));
+      const float x = ImGui::GetCursorPosX();
+      ImGui::SetCursorPosX(x + indent);
+      draw_anchors();
+      ImGui::SetCursorPosX(x + indent);
+      draw_choices(item);
+      space(fonts, 8);
+      ImGui::PopID();
+    }
+  }
   const auto statement_column = [&] { ImGui::TableSetColumnIndex(mirrored ? 1 : 0); };
   const auto choices_column = [&] { ImGui::TableSetColumnIndex(mirrored ? 0 : 1); };
   ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(8 * fonts.scale, 7 * fonts.scale));
-  if (ImGui::BeginTable("##likert", 2, ImGuiTableFlags_None)) {
+  if (!stacked && ImGui::BeginTable("##likert", 2, ImGuiTableFlags_None)) {
     if (mirrored) ImGui::TableSetupColumn("choices", ImGuiTableColumnFlags_WidthFixed, choices);
     ImGui::TableSetupColumn("statement", ImGuiTableColumnFlags_WidthStretch);
     if (!mirrored) ImGui::TableSetupColumn("choices", ImGuiTableColumnFlags_WidthFixed, choices);
     ImGui::TableNextRow();
     choices_column();
-    ImGui::PushFont(fonts.small);
-    const std::string left = visual_text(t(mirrored ? "strongly_agree" : "strongly_disagree")),
-                      right = visual_text(t(mirrored ? "strongly_disagree" : "strongly_agree"));
-    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", left.c_str());
-    ImGui::SameLine(choices - ImGui::CalcTextSize(right.c_str()).x);
-    ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", right.c_str());
-    ImGui::PopFont();
+    draw_anchors();
     for (int item = 0; item < 4; ++item) {
       ImGui::PushID(item);
       ImGui::TableNextRow(ImGuiTableRowFlags_None, button + 8 * fonts.scale);
       statement_column();
-      const std::string statement = t("likert_" + std::to_string(item + 1));
-      const float text_h = wrapped_text_height(fonts.large, statement);
+      const float text_h = wrapped_text_height(fonts.large, statement(item));
       ImGui::SetCursorPosY(ImGui::GetCursorPosY() + std::max(0.0f, (button - text_h) / 2));
-      wrapped_text(fonts.large, gui_colors::kText, statement);
+      wrapped_text(fonts.large, gui_colors::kText, statement(item));
       choices_column();
-      ImGui::PushFont(fonts.large);
-      for (int i = 1; i <= 7; ++i) {
-        const int v = mirrored ? 8 - i : i;
-        if (i > 1) ImGui::SameLine(0, gap);
-        const bool chosen = form.likert[item] == v;
-        ImGui::PushStyleColor(ImGuiCol_Button,
-                              chosen ? IM_COL32(40, 110, 200, 255) : IM_COL32(50, 52, 60, 255));
-        ImGui::PushStyleColor(ImGuiCol_ButtonHovered,
-                              chosen ? IM_COL32(60, 135, 230, 255) : IM_COL32(75, 78, 90, 255));
-        ImGui::PushID(v);
-        if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button)) && !simulated)
-          form.likert[item] = v;
-        ImGui::PopID();
-        ImGui::PopStyleColor(2);
-      }
-      ImGui::PopFont();
+      draw_choices(item);
       ImGui::PopID();
     }
     ImGui::EndTable();
