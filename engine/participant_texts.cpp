@@ -34,7 +34,7 @@ const std::map<std::string, std::string, std::less<>>& english() {
        "block, and the system learns from how you play."},
       {"practice_intro", "Let's practise first. {instructions}"},
       {"phase_intro",
-       "{instructions} Each block has {episodes} rounds; there is a short break between blocks."},
+       "{instructions} Rounds in each block: {episodes}. There is a short break between blocks."},
       {"goal_cursor", "Reach the target as quickly as you can."},
       {"goal_lander", "Land softly between the two flags."},
       {"practice_title", "Practice"},

@@ -116,7 +116,8 @@ bool draw_questionnaire_form(QuestionnaireForm& form, bool& typing_right_to_left
 void draw_text_scale_choice(Dashboard& d) {
   ImGui::SameLine();
   ImGui::SetNextItemWidth(190);
-  if (!ImGui::BeginCombo("##text_scale", ("Text size " + percent_text(d.text_scale)).c_str()))
+  if (!ImGui::BeginCombo("##text_scale", ("Text size " + percent_text(d.text_scale)).c_str(),
+                         ImGuiComboFlags_HeightLarge))  // every size shows: no scrolling
     return;
   for (const double scale : kTextScales)
     if (ImGui::Selectable(percent_text(scale).c_str(), scale == d.text_scale) &&

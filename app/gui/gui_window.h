@@ -20,7 +20,7 @@ namespace mimi {
 
 // The participant's text sizes offered to the experimenter (on the setup screen and the dashboard),
 // up to the largest a config allows; 50%, its smallest, is left to the config and --text-scale.
-inline constexpr double kTextScales[] = {0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0};
+inline constexpr double kTextScales[] = {0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0};
 // "125%"
 inline std::string percent_text(double scale) {
   return std::to_string(std::lround(100 * scale)) + "%";

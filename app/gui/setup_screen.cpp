@@ -284,9 +284,10 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
   label("Participant's text size");
   {
     const std::string from_config = "From the study config: " + percent_text(config.text_scale);
-    if (ImGui::BeginCombo("##text_scale", form.text_scale > 0
-                                              ? percent_text(form.text_scale).c_str()
-                                              : from_config.c_str())) {
+    if (ImGui::BeginCombo(
+            "##text_scale",
+            form.text_scale > 0 ? percent_text(form.text_scale).c_str() : from_config.c_str(),
+            ImGuiComboFlags_HeightLarge)) {  // every size shows: no scrolling
       if (ImGui::Selectable(from_config.c_str(), form.text_scale <= 0)) form.text_scale = 0;
       for (const double scale : kTextScales)
         if (ImGui::Selectable(percent_text(scale).c_str(), form.text_scale == scale))

@@ -410,12 +410,12 @@ TEST(StudyGui, TheDashboardChangesTheParticipantsTextSizeAndAResumedSessionKeeps
         display, dir,
         "--start --device mouse --dashboard --config " + config + " --data-dir " + data.string());
     // The dashboard's "Text size" list, right of Abort (1280x800 window), opened once the app
-    // draws at its pace; then its sixth entry, 200%.
+    // draws at its pace; then its seventh entry, 200% (after 50% to 175%).
     ASSERT_TRUE(app.wait_for_window("mousemove --window %1 1070 81")) << app.output();
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     ASSERT_EQ(app.xdotool("click 1"), 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
-    ASSERT_EQ(app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 1010 261 click 1"),
+    ASSERT_EQ(app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 1010 289 click 1"),
               0);
     std::this_thread::sleep_for(std::chrono::milliseconds(600));
     EXPECT_TRUE(app.close());
