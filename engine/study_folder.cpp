@@ -62,16 +62,22 @@ FolderSession read_session(const std::string& path) {
 }
 }  // namespace
 
+std::string data_folder_problem(const std::string& dir) {
+  const PathKind kind = path_kind(dir);
+  if (kind == PathKind::folder) return "";
+  if (kind != PathKind::nothing) return "not a folder (a file has that name)";
+  const fs::path parent = fs::path(dir).parent_path();
+  const PathKind parent_kind = parent.empty() ? PathKind::folder : path_kind(parent);
+  if (parent_kind == PathKind::nothing) return "no folder " + parent.string() + " to make it in";
+  if (parent_kind != PathKind::folder) return parent.string() + " is a file, not a folder";
+  return "";
+}
+
 StudyFolder scan_study_folder(const std::string& dir, const StudyFolder* previous) {
   StudyFolder folder;
   folder.dir = dir;
-  const PathKind kind = path_kind(dir);
-  const fs::path parent = fs::path(dir).parent_path();
-  if (kind != PathKind::nothing && kind != PathKind::folder)
-    folder.unusable = "names a file, not a folder";
-  else if (kind == PathKind::nothing && !parent.empty() && path_kind(parent) != PathKind::folder)
-    folder.unusable = "cannot be made: there is no folder " + parent.string();
-  if (dir.empty() || kind != PathKind::folder) return folder;
+  folder.unusable = data_folder_problem(dir);
+  if (dir.empty() || path_kind(dir) != PathKind::folder) return folder;
   std::error_code ec;
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir, ec))

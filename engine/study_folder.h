@@ -32,15 +32,18 @@ struct UnreadableRecording {
 
 struct StudyFolder {
   std::string dir;
-  // Why no recording can go in dir, else empty: it names a file (or a device), or it is missing and
-  // so is the folder it would be made in (only the last part of the path is made).
-  std::string unusable;
+  std::string unusable;                 // data_folder_problem(dir)
   std::vector<FolderSession> sessions;  // newest first
   std::vector<UnreadableRecording> unreadable;
   // What each file looked like when read ("size:mtime" of the file and its WAL), so that a rescan
   // opens only the recordings that changed.
   std::map<std::string, std::string> stamps;
 };
+
+// Why no recording can go in dir, else "": it names a file (or a device), or it is missing and so
+// is the folder it would be made in (only the last part of a data folder's path is made, so that a
+// mistyped path does not grow a tree). Said after the path: "DIR: not a folder (...)".
+std::string data_folder_problem(const std::string& dir);
 
 // Reads every *.sqlite of dir (not its subfolders). A folder that does not exist is empty (it is
 // created for the first recording).

@@ -135,17 +135,12 @@ std::unique_ptr<RunningSession> start_new_session(const SetupForm& form, const S
   setup.seed = form.seed >= 0 ? static_cast<std::uint64_t>(form.seed)
                               : static_cast<std::uint64_t>(setup.participant);
   const std::string dir = text_of(form.data_dir);
-  // The folder is made, not its parents: a mistyped drive or path must not make a tree there.
-  const std::filesystem::path parent = std::filesystem::path(dir).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent))
-    throw UsageError("data folder (--data-dir) " + dir + ": no folder " + parent.string() +
-                     " to make it in");
+  if (const std::string why = data_folder_problem(dir); !why.empty())
+    throw UsageError("data folder (--data-dir) " + dir + ": " + why);
   std::error_code ec;
-  std::filesystem::create_directory(dir, ec);
-  if (!std::filesystem::is_directory(dir))
-    throw UsageError("data folder (--data-dir) " + dir + ": " +
-                     (std::filesystem::exists(dir) ? std::string("not a folder")
-                                                   : "cannot create the folder: " + ec.message()));
+  if (!std::filesystem::create_directory(dir, ec) && ec)  // false without ec: it is there
+    throw UsageError("data folder (--data-dir) " + dir +
+                     ": cannot make the folder: " + ec.message());
   r->path = new_recording_path(dir, setup.participant, form.task, timestamp());
   r->device = form.device;
   if (form.device == "sim") {

@@ -317,7 +317,7 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     problem = "Choose a data folder for the recording.";
   if (problem.empty() && !form.folder_ready) problem = "Reading the data folder's recordings...";
   if (problem.empty() && !form.folder.unusable.empty())
-    problem = "The data folder " + form.folder.unusable + ".";
+    problem = "Data folder: " + form.folder.unusable + ".";
   if (problem.empty() && !may_start_participant)
     problem = "Participant " + std::to_string(form.participant) +
               " has been recorded on this task before: tick the box under the ID, or change it.";

@@ -191,13 +191,16 @@ TEST(StudyFolder, AFolderThatIsNotThereIsEmpty) {
 TEST(StudyFolder, AFileOrAFolderWithoutAParentCannotHoldRecordings) {
   const fs::path dir = testing::scratch_dir("study_folder_unusable");
   std::ofstream(dir / "notes.txt") << "a file";
-  EXPECT_EQ(scan_study_folder((dir / "notes.txt").string()).unusable, "names a file, not a folder");
-  EXPECT_EQ(scan_study_folder("/dev/null").unusable, "names a file, not a folder");
-  EXPECT_EQ(scan_study_folder((dir / "typo" / "data").string()).unusable,
-            "cannot be made: there is no folder " + (dir / "typo").string());
-  EXPECT_EQ(scan_study_folder(dir.string()).unusable, "");
-  EXPECT_EQ(scan_study_folder((dir / "new").string()).unusable, "");  // made for the first one
-  EXPECT_EQ(scan_study_folder("data").unusable, "");                  // in the working folder
+  const std::string file = (dir / "notes.txt").string();
+  EXPECT_EQ(data_folder_problem(file), "not a folder (a file has that name)");
+  EXPECT_EQ(scan_study_folder(file).unusable, "not a folder (a file has that name)");
+  EXPECT_EQ(data_folder_problem("/dev/null"), "not a folder (a file has that name)");
+  EXPECT_EQ(data_folder_problem((dir / "typo" / "data").string()),
+            "no folder " + (dir / "typo").string() + " to make it in");
+  EXPECT_EQ(data_folder_problem(file + "/data"), file + " is a file, not a folder");
+  EXPECT_EQ(data_folder_problem(dir.string()), "");
+  EXPECT_EQ(data_folder_problem((dir / "new").string()), "");  // made for the first recording
+  EXPECT_EQ(data_folder_problem("data"), "");                  // in the working folder
 }
 
 }  // namespace

@@ -2002,6 +2002,13 @@ TEST(StudyGui, ADataFolderThatIsAFileIsOneLineAndStatusTwo) {
       << typo.err;
   EXPECT_EQ(testing::count_lines(typo.err), 1) << typo.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "typo"));
+  // A name longer than the file system takes: its reason, in the one line.
+  const auto too_long = run_mimi(
+      "study --drive sim --data-dir " + (dir / std::string(300, 'x')).string(), display.env());
+  EXPECT_EQ(too_long.status, 2) << too_long.err;
+  EXPECT_NE(too_long.err.find("cannot make the folder: File name too long"), std::string::npos)
+      << too_long.err;
+  EXPECT_EQ(testing::count_lines(too_long.err), 1) << too_long.err;
 }
 
 }  // namespace
