@@ -332,6 +332,7 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   };
   const auto draw_choices = [&](int item) {
     ImGui::PushFont(fonts.large);
+    ImVec2 first{}, last{};
     for (int i = 1; i <= 7; ++i) {
       const int v = mirrored ? 8 - i : i;
       if (i > 1) ImGui::SameLine(0, gap);
@@ -343,12 +344,37 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
       ImGui::PushID(v);
       if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button)) && !simulated)
         form.likert[item] = v;
+      if (i == 1) first = ImGui::GetItemRectMin();
+      if (i == 7) last = ImGui::GetItemRectMax();
       ImGui::PopID();
       ImGui::PopStyleColor(2);
+    }
+    if (form.keyboard_used && item == form.keyboard_item) {
+      const float pad = 4 * fonts.scale;
+      ImGui::GetWindowDrawList()->AddRect(ImVec2(std::min(first.x, last.x) - pad, first.y - pad),
+                                          ImVec2(std::max(first.x, last.x) + pad, last.y + pad),
+                                          ImGui::GetColorU32(gui_colors::kGood), 4 * fonts.scale, 0,
+                                          3 * fonts.scale);
     }
     ImGui::PopFont();
   };
   const auto statement = [&](int item) { return t("likert_" + std::to_string(item + 1)); };
+  // The keys, while no text field has them (digits typed in the answer are the answer's).
+  const ImGuiIO& io = ImGui::GetIO();
+  bool enter_pressed = false;
+  if (!simulated && !io.WantTextInput) {
+    const auto pressed = [](ImGuiKey key) { return ImGui::IsKeyPressed(ImGui::GetKeyIndex(key)); };
+    if (pressed(ImGuiKey_DownArrow)) form.keyboard_item = std::min(3, form.keyboard_item + 1);
+    if (pressed(ImGuiKey_UpArrow)) form.keyboard_item = std::max(0, form.keyboard_item - 1);
+    if (pressed(ImGuiKey_DownArrow) || pressed(ImGuiKey_UpArrow)) form.keyboard_used = true;
+    for (const ImWchar c : io.InputQueueCharacters)
+      if (c >= '1' && c <= '7') {
+        form.likert[form.keyboard_item] = c - '0';
+        form.keyboard_item = std::min(3, form.keyboard_item + 1);
+        form.keyboard_used = true;
+      }
+    enter_pressed = pressed(ImGuiKey_Enter) || pressed(ImGuiKey_KeyPadEnter);
+  }
   if (stacked) {
     const float indent = (width - choices) / 2;  // the choices centred under their statement
     for (int item = 0; item < 4; ++item) {
@@ -392,7 +418,8 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   form.typing_right_to_left = draw_answer_field(fonts.large, form.strategy.data(),
                                                 form.strategy.size(), width, 2.6f, simulated);
   space(fonts, 10);
-  const bool submit = big_button(fonts, t("submit_button"), form.complete() && !simulated);
+  const bool submit = big_button(fonts, t("submit_button"), form.complete() && !simulated) ||
+                      (enter_pressed && form.complete());
   space(fonts, 2);
   if (!form.complete())
     centered_text(fonts.small, gui_colors::kMuted, t("answer_all"));

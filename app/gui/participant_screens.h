@@ -53,6 +53,10 @@ struct QuestionnaireForm {
   std::array<int, 4> likert{0, 0, 0, 0};  // 0: not answered yet, else 1..7
   std::array<char, 2048> strategy{};
   bool typing_right_to_left = false;  // this frame: the answer has the keyboard, written RTL
+  // Answering from the keyboard (a participant without a mouse): Up and Down pick a statement,
+  // outlined once a key was used, and 1 to 7 answer it and move on; Enter submits a complete form.
+  int keyboard_item = 0;
+  bool keyboard_used = false;
   bool complete() const;
 };
 // A strategy answer's field, `lines` lines of font high. ImGui draws what is typed left to right,

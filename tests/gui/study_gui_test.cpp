@@ -666,6 +666,39 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
   EXPECT_EQ(q.text, "straight at it");
 }
 
+// A participant without a mouse answers from the keyboard: 1 to 7 answer the statement and move
+// to the next, Up and Down move between them, Enter submits once every statement is answered.
+TEST(StudyGui, AParticipantAnswersTheQuestionnaireFromTheKeyboardAlone) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_questionnaire_keys");
+  const auto data = dir / "data";
+  BackgroundStudy app(
+      display, dir,
+      phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 1, "order": "AB")"));
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(app.xdotool("key space"), 0);
+  const std::string recording = wait_for_recording(data, [](const Recorder& r) {
+    const auto blocks = r.blocks();
+    return !blocks.empty() && blocks[0].mi.has_value();
+  });
+  ASSERT_FALSE(recording.empty()) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the form shows
+  // Each key held over a frame: ImGui misses one pressed and released between two.
+  for (const char* k : {"Return", "4", "6", "Up", "5", "1", "Return", "7", "Return"})
+    ASSERT_EQ(app.xdotool(std::string("keydown ") + k + " sleep 0.12 keyup " + k + " sleep 0.1"),
+              0);
+  const std::string answered =
+      wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
+  EXPECT_TRUE(app.close());
+  ASSERT_FALSE(answered.empty()) << "no questionnaire recorded: " << app.output();
+  const std::vector<QuestionnaireRecord> q = Recorder::open(answered).questionnaires();
+  ASSERT_EQ(q.size(), 1u);  // the early Enters, with answers missing, submitted nothing
+  EXPECT_EQ(q[0].likert, (std::vector<int>{4, 5, 1, 7}));
+}
+
 // The experimenter passes the instructions and the rest from the dashboard's own window, for a
 // participant who cannot reach the Start button; each time is recorded.
 TEST(StudyGui, TheExperimenterStartsThePhaseAndEndsTheRestFromTheDashboard) {
