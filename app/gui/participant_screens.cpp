@@ -351,10 +351,12 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
     }
     if (form.keyboard_used && item == form.keyboard_item) {
       const float pad = 4 * fonts.scale;
-      ImGui::GetWindowDrawList()->AddRect(ImVec2(std::min(first.x, last.x) - pad, first.y - pad),
-                                          ImVec2(std::max(first.x, last.x) + pad, last.y + pad),
-                                          ImGui::GetColorU32(gui_colors::kGood), 4 * fonts.scale, 0,
-                                          3 * fonts.scale);
+      ImDrawList* draw = ImGui::GetWindowDrawList();
+      draw->PushClipRectFullScreen();  // the outline goes round the cell's edge
+      draw->AddRect(ImVec2(std::min(first.x, last.x) - pad, first.y - pad),
+                    ImVec2(std::max(first.x, last.x) + pad, last.y + pad),
+                    ImGui::GetColorU32(gui_colors::kGood), 4 * fonts.scale, 0, 3 * fonts.scale);
+      draw->PopClipRect();
     }
     ImGui::PopFont();
   };
