@@ -628,26 +628,47 @@ std::string answer_questionnaire(const BackgroundStudy& app, const std::filesyst
   return wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
 }
 
+// Starts the phase of phase_a_with_a_person with Space and waits for its first block's score,
+// which the questionnaire follows: that recording, "" if none came.
+std::string start_the_phase_until_its_questionnaire(const BackgroundStudy& app,
+                                                    const std::filesystem::path& data) {
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  if (app.xdotool("key space") != 0) return "";
+  return wait_for_recording(data, [](const Recorder& r) {
+    const auto blocks = r.blocks();
+    return !blocks.empty() && blocks[0].mi.has_value();
+  });
+}
+
 // A person answers the questionnaire with the real pointer and keyboard: a form missing an answer
-// is not submitted, a whole one is recorded as given.
-TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
+// is not submitted, a whole one is recorded as given. A participant without a mouse answers from
+// the keyboard alone: 1 to 7 answer the statement and move to the next, Up and Down move between
+// them, Enter submits once every statement is answered.
+TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerOrTheKeyboardAlone) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
   REQUIRE_XDOTOOL();
   const auto dir = scratch_dir("gui_questionnaire_person");
-  const auto data = dir / "data";
-  BackgroundStudy app(
-      display, dir,
-      phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 1, "order": "AB")"));
-  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_EQ(app.xdotool("key space"), 0);
-  // The questionnaire follows the block's score.
-  const std::string recording = wait_for_recording(data, [](const Recorder& r) {
-    const auto blocks = r.blocks();
-    return !blocks.empty() && blocks[0].mi.has_value();
-  });
-  ASSERT_FALSE(recording.empty()) << app.output();
+  // A session of one phase-A block, its questionnaire answered by `answer` (which returns the
+  // recording once it holds the answers, else ""): the answers recorded.
+  using Answer = std::function<std::string(const BackgroundStudy&, const std::filesystem::path&,
+                                           const std::string&)>;
+  const auto recorded = [&](const std::string& name, const Answer& answer) {
+    const auto data = dir / name;
+    BackgroundStudy app(
+        display, dir,
+        phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 1, "order": "AB")"));
+    std::vector<QuestionnaireRecord> answers;
+    EXPECT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
+    const std::string recording = start_the_phase_until_its_questionnaire(app, data);
+    EXPECT_FALSE(recording.empty()) << app.output();
+    const std::string answered = recording.empty() ? "" : answer(app, data, recording);
+    EXPECT_TRUE(app.close());
+    EXPECT_FALSE(answered.empty()) << "no questionnaire recorded: " << app.output();
+    if (!answered.empty()) answers = Recorder::open(answered).questionnaires();
+    return answers;
+  };
+
   // Where the 1280x800 window draws the form: the Likert rows, the strategy box, Submit.
   const FormPlaces form{"^MIMI Studio$",
                         [](int row, int value) {
@@ -656,47 +677,27 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerAndTheKeyboard) {
                         },
                         {640, 520},
                         {640, 620}};
-  const std::string answered =
-      answer_questionnaire(app, data, recording, form, {7, 5, 2, 6}, "straight at it");
-  EXPECT_TRUE(app.close());
-  ASSERT_FALSE(answered.empty()) << "no questionnaire recorded: " << app.output();
-  const QuestionnaireRecord q = Recorder::open(answered).questionnaires().at(0);
-  EXPECT_EQ(q.phase, "A");
-  EXPECT_EQ(q.likert, (std::vector<int>{7, 5, 2, 6}));
-  EXPECT_EQ(q.text, "straight at it");
-}
+  const auto by_pointer =
+      recorded("pointer", [&](const BackgroundStudy& app, const std::filesystem::path& data,
+                              const std::string& recording) {
+        return answer_questionnaire(app, data, recording, form, {7, 5, 2, 6}, "straight at it");
+      });
+  ASSERT_EQ(by_pointer.size(), 1u);
+  EXPECT_EQ(by_pointer[0].phase, "A");
+  EXPECT_EQ(by_pointer[0].likert, (std::vector<int>{7, 5, 2, 6}));
+  EXPECT_EQ(by_pointer[0].text, "straight at it");
 
-// A participant without a mouse answers from the keyboard: 1 to 7 answer the statement and move
-// to the next, Up and Down move between them, Enter submits once every statement is answered.
-TEST(StudyGui, AParticipantAnswersTheQuestionnaireFromTheKeyboardAlone) {
-  VirtualDisplay display;
-  REQUIRE_DISPLAY(display);
-  REQUIRE_XDOTOOL();
-  const auto dir = scratch_dir("gui_questionnaire_keys");
-  const auto data = dir / "data";
-  BackgroundStudy app(
-      display, dir,
-      phase_a_with_a_person(dir, data, R"(, "phase_a_interfaces": 1, "order": "AB")"));
-  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 840 400")) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_EQ(app.xdotool("key space"), 0);
-  const std::string recording = wait_for_recording(data, [](const Recorder& r) {
-    const auto blocks = r.blocks();
-    return !blocks.empty() && blocks[0].mi.has_value();
+  const auto by_keys = recorded("keys", [](const BackgroundStudy& app,
+                                           const std::filesystem::path& data, const std::string&) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the form shows
+    // Each key held over a frame: ImGui misses one pressed and released between two.
+    for (const char* k : {"Return", "4", "6", "Up", "5", "1", "Return", "7", "Return"})
+      if (app.xdotool(std::string("keydown ") + k + " sleep 0.12 keyup " + k + " sleep 0.1") != 0)
+        return std::string();
+    return wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
   });
-  ASSERT_FALSE(recording.empty()) << app.output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the form shows
-  // Each key held over a frame: ImGui misses one pressed and released between two.
-  for (const char* k : {"Return", "4", "6", "Up", "5", "1", "Return", "7", "Return"})
-    ASSERT_EQ(app.xdotool(std::string("keydown ") + k + " sleep 0.12 keyup " + k + " sleep 0.1"),
-              0);
-  const std::string answered =
-      wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
-  EXPECT_TRUE(app.close());
-  ASSERT_FALSE(answered.empty()) << "no questionnaire recorded: " << app.output();
-  const std::vector<QuestionnaireRecord> q = Recorder::open(answered).questionnaires();
-  ASSERT_EQ(q.size(), 1u);  // the early Enters, with answers missing, submitted nothing
-  EXPECT_EQ(q[0].likert, (std::vector<int>{4, 5, 1, 7}));
+  ASSERT_EQ(by_keys.size(), 1u);  // the early Enters, with answers missing, submitted nothing
+  EXPECT_EQ(by_keys[0].likert, (std::vector<int>{4, 5, 1, 7}));
 }
 
 // The experimenter passes the instructions and the rest from the dashboard's own window, for a
