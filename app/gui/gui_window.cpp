@@ -377,17 +377,16 @@ void GuiWindow::process_event(const SDL_Event& event) {
 
 void GuiWindow::begin_frame() {
   const auto now = Clock::now();
-  if (frame_count_ > 0)
+  if (frames_.frames > 0)
     frames_.intervals_ms.push_back(
         std::chrono::duration<double, std::milli>(now - frame_start_).count());
   frame_start_ = now;
-  ++frames_.frames;
   SDL_GL_MakeCurrent(window_, gl_);
   ImGui::SetCurrentContext(imgui_);
   if (fonts_stale_) {
     ImGui::GetIO().Fonts->Clear();
     load_fonts();
-    if (frame_count_ > 0) {  // else the first NewFrame makes the texture
+    if (frames_.frames > 0) {  // else the first NewFrame makes the texture
       ImGui_ImplOpenGL3_DestroyFontsTexture();
       ImGui_ImplOpenGL3_CreateFontsTexture();
       ImGui::GetIO().Fonts->ClearTexData();
@@ -396,7 +395,7 @@ void GuiWindow::begin_frame() {
   }
   ImGui_ImplOpenGL3_NewFrame();
   // The fonts' texture is on the GPU from the first frame on: free the atlas's pixels here.
-  if (frame_count_ == 0) ImGui::GetIO().Fonts->ClearTexData();
+  if (frames_.frames == 0) ImGui::GetIO().Fonts->ClearTexData();
   ImGui_ImplSDL2_NewFrame();
   // Over this window, take the pointer from SDL's motion events: the backend reads X11's global
   // pointer, which lags a pointer that is warped (xdotool, some remote desktops).
@@ -423,7 +422,7 @@ void GuiWindow::present() {
     screenshot_path_.clear();
   }
   SDL_GL_SwapWindow(window_);
-  ++frame_count_;
+  ++frames_.frames;
   // Take the keyboard once the window is mapped (a study machine often runs no window manager to
   // give it): asked for until it is granted, for 10 s at most, and never again. Asked for after,
   // it would take the keys from where the experimenter put them (the dashboard's window).

@@ -38,7 +38,7 @@ struct GuiFonts {
 
 // Frame intervals (start to start) in milliseconds, for the "never freezes" figures.
 struct FrameStats {
-  long frames = 0;                   // begun so far
+  long frames = 0;                   // shown so far
   std::vector<double> intervals_ms;  // from each frame's start to the next's: frames - 1 of them
   double fps() const;                // over the last second of frames
   double percentile_ms(double q) const;  // over every frame so far
@@ -124,7 +124,7 @@ class GuiWindow {
   Uint32 id() const { return SDL_GetWindowID(window_); }
   const GuiFonts& fonts() const { return fonts_; }
   const FrameStats& frames() const { return frames_; }
-  long frame_count() const { return frame_count_; }
+  long frame_count() const { return frames_.frames; }
   // "window 1280x800 on SDL's x11 driver, OpenGL 4.5 (...)": the app logs it once it has started
   // (an error in starting is then the one line on stderr), so a session's log names its renderer.
   const std::string& description() const { return description_; }
@@ -155,7 +155,6 @@ class GuiWindow {
   std::string screenshot_path_;
   bool screenshot_failed_ = false;
   FrameStats frames_;
-  long frame_count_ = 0;
   std::chrono::steady_clock::time_point frame_start_, next_frame_;
 };
 

@@ -37,6 +37,16 @@ enum class CloseAnswer { kNone, kStop, kKeep };
 
 // Asked when the participant's window is closed by hand during a session. kStop: close (the
 // session stops as an abort does; it can be resumed).
+// The session waits while a question whether to stop it shows (the close question, the
+// dashboard's Abort): the pointer is on the question, not on the task. Answered Keep running, it
+// goes on, unless something else has paused it meanwhile.
+void pause_while_asking(StudySession& session, PausedBy question) {
+  if (!session.paused()) session.set_paused(true, question);
+}
+void resume_after_asking(StudySession& session, PausedBy question) {
+  if (session.paused() && session.paused_by() == question) session.set_paused(false, question);
+}
+
 CloseAnswer draw_close_question() {
   ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing,
                           ImVec2(0.5f, 0.5f));
@@ -253,13 +263,11 @@ int run_study_app(const StudyAppOptions& o) {
       case DashboardAction::kResume:
         running->session->set_paused(!running->session->paused());
         break;
-      case DashboardAction::kAbortAsked:  // the session waits while the question shows
-        if (!running->session->paused())
-          running->session->set_paused(true, PausedBy::kAbortQuestion);
+      case DashboardAction::kAbortAsked:
+        pause_while_asking(*running->session, PausedBy::kAbortQuestion);
         break;
       case DashboardAction::kAbortDeclined:
-        if (running->session->paused() && running->session->paused_by() == PausedBy::kAbortQuestion)
-          running->session->set_paused(false, PausedBy::kAbortQuestion);
+        resume_after_asking(*running->session, PausedBy::kAbortQuestion);
         break;
       case DashboardAction::kAbort:
         running->session->request_abort();
@@ -344,8 +352,7 @@ int run_study_app(const StudyAppOptions& o) {
     if (!open && closed_by_hand && !quit && running && ended_at < 0) {
       open = true;
       ask_to_close = true;
-      // The session waits meanwhile: the pointer is on the question, not on the task.
-      if (!running->session->paused()) running->session->set_paused(true, PausedBy::kWindowClose);
+      pause_while_asking(*running->session, PausedBy::kWindowClose);
     }
     if (move_dashboard) own_dashboard_window(!dash_window);
     if (move_participant_to && running) move_participant_screen(*move_participant_to);
@@ -512,9 +519,8 @@ int run_study_app(const StudyAppOptions& o) {
     }
     const CloseAnswer close_answer = draw_close_question();
     if (close_answer == CloseAnswer::kStop) open = false;
-    if (close_answer == CloseAnswer::kKeep && running && running->session->paused() &&
-        running->session->paused_by() == PausedBy::kWindowClose)
-      running->session->set_paused(false, PausedBy::kWindowClose);
+    if (close_answer == CloseAnswer::kKeep && running)
+      resume_after_asking(*running->session, PausedBy::kWindowClose);
     // The strategy answer, written right to left, is being typed in, on the participant's screen
     // or on the dashboard (in the window that has it).
     const bool dashboard_rtl = dash.visible && dash.typing_right_to_left;

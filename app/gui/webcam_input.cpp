@@ -8,6 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "engine/path_kind.h"
+
 namespace mimi {
 
 namespace {
@@ -74,7 +76,7 @@ vision::CaptureSource capture_source(const WebcamSettings& settings) {
                                   " (is the camera plugged in?)");
     source = vision::CaptureSource::camera(index);
   } else {
-    if (!std::filesystem::is_regular_file(settings.camera))
+    if (path_kind(settings.camera) != PathKind::regular_file)
       throw std::invalid_argument("camera '" + settings.camera +
                                   "' is neither a camera index nor a video file");
     if (!vision::video_file_has_a_frame(settings.camera))
