@@ -1,11 +1,14 @@
 #include "app/gui/participant_screens.h"
 
+#include <imgui_internal.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 
 #include "app/gui/bidi_text.h"
 #include "app/gui/scene_draw.h"
+#include "app/gui/soft_wrap.h"
 
 namespace mimi {
 
@@ -60,8 +63,34 @@ const char* after_code_points(const char* text, int n) {
   return text;
 }
 
-int read_cursor(ImGuiInputTextCallbackData* data) {
-  *static_cast<int*>(data->UserData) = data->CursorPos;
+// The keyboard's place in the questionnaire: a statement's choices, or the answer field.
+void outline(const GuiFonts& fonts, ImVec2 min, ImVec2 max) {
+  const float pad = 4 * fonts.scale;
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->PushClipRectFullScreen();  // the outline goes round a table cell's edge
+  draw->AddRect(ImVec2(min.x - pad, min.y - pad), ImVec2(max.x + pad, max.y + pad),
+                ImGui::GetColorU32(gui_colors::kGood), 4 * fonts.scale, 0, 3 * fonts.scale);
+  draw->PopClipRect();
+}
+
+// What the answer field's callback reads and writes: the caret, and how the field wraps.
+struct AnswerEditing {
+  const ImFont* font;
+  float size, wrap_width;
+  int cursor = -1;  // set while the field is being typed in (ImGui calls back only then)
+};
+
+int on_answer_edit(ImGuiInputTextCallbackData* data) {
+  AnswerEditing& editing = *static_cast<AnswerEditing*>(data->UserData);
+  if (data->EventFlag == ImGuiInputTextFlags_CallbackCharFilter) {
+    if (data->EventChar == '\n') data->EventChar = ' ';  // pasted, or Ctrl+Enter: one paragraph
+    return 0;
+  }
+  editing.cursor = data->CursorPos;
+  // Every frame while typed in: an edit, or a new width (a text size, a resized window).
+  if (!(data->Flags & ImGuiInputTextFlags_ReadOnly) &&
+      soft_wrap(data->Buf, editing.font, editing.size, editing.wrap_width))
+    data->BufDirty = true;
   return 0;
 }
 
@@ -77,11 +106,25 @@ bool draw_answer_field(ImFont* font, char* answer, std::size_t capacity, float w
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(0, 0, 0, 0));
     ImGui::PushStyleColor(ImGuiCol_TextSelectedBg, IM_COL32(0, 0, 0, 0));
   }
-  int cursor = -1;  // set while the field is being typed in (ImGui calls back only then)
+  const ImGuiStyle& style = ImGui::GetStyle();
+  // Room for the scroll bar always, so that a line does not re-wrap when the bar comes.
+  AnswerEditing editing{font, size, width - 2 * style.FramePadding.x - style.ScrollbarSize - 1};
+  // Wrapped here unless ImGui holds the text being typed (the callback wraps that): the same
+  // answer can show in the dashboard's field at another width.
+  if (read_only || ImGui::GetActiveID() != ImGui::GetID("##strategy"))
+    soft_wrap(answer, font, size, editing.wrap_width);
+  // Escape would put back the text the field had when it was clicked (ImGui 1.86 has no flag
+  // against it): what was typed stays. Enter ends the answer (the keyboard then submits).
+  const std::string typed_so_far = answer;
   ImGui::InputTextMultiline(
       "##strategy", answer, capacity, ImVec2(width, size * lines),
-      (read_only ? ImGuiInputTextFlags_ReadOnly : 0) | ImGuiInputTextFlags_CallbackAlways,
-      read_cursor, &cursor);
+      (read_only ? ImGuiInputTextFlags_ReadOnly : 0) | ImGuiInputTextFlags_CallbackAlways |
+          ImGuiInputTextFlags_CallbackEdit | ImGuiInputTextFlags_CallbackCharFilter |
+          ImGuiInputTextFlags_CtrlEnterForNewLine,
+      on_answer_edit, &editing);
+  if (ImGui::IsItemDeactivated() && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
+    std::snprintf(answer, capacity, "%s", typed_so_far.c_str());
+  const int cursor = editing.cursor;
   bool caret_in_right_to_left = false;
   if (right_to_left) {
     ImGui::PopStyleColor(2);
@@ -319,6 +362,7 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   const bool stacked = width - (7 * button + 6 * gap) < 0.45f * width;
   if (stacked) button = std::min(button, (width - 6 * gap) / 7);
   const float choices = 7 * button + 6 * gap;
+  bool keyboard_moved = false;  // this frame: the keyboard's place shows, scrolled to if need be
   const auto draw_anchors = [&] {
     ImGui::PushFont(fonts.small);
     const float x = ImGui::GetCursorPosX();
@@ -349,34 +393,35 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
       ImGui::PopID();
       ImGui::PopStyleColor(2);
     }
-    if (form.keyboard_used && item == form.keyboard_item) {
-      const float pad = 4 * fonts.scale;
-      ImDrawList* draw = ImGui::GetWindowDrawList();
-      draw->PushClipRectFullScreen();  // the outline goes round the cell's edge
-      draw->AddRect(ImVec2(std::min(first.x, last.x) - pad, first.y - pad),
-                    ImVec2(std::max(first.x, last.x) + pad, last.y + pad),
-                    ImGui::GetColorU32(gui_colors::kGood), 4 * fonts.scale, 0, 3 * fonts.scale);
-      draw->PopClipRect();
-    }
+    if (form.keyboard_used && item == form.keyboard_item)
+      outline(fonts, ImVec2(std::min(first.x, last.x), first.y),
+              ImVec2(std::max(first.x, last.x), last.y));
+    if (keyboard_moved && item == form.keyboard_item) ImGui::SetScrollHereY(0.5f);  // large text
     ImGui::PopFont();
   };
   const auto statement = [&](int item) { return t("likert_" + std::to_string(item + 1)); };
   // The keys, while no text field has them (digits typed in the answer are the answer's).
   const ImGuiIO& io = ImGui::GetIO();
   bool enter_pressed = false;
+  bool type_answer = false;  // Down went from the last statement to the answer: it takes the keys
+  const int keyboard_was = form.keyboard_item;
   if (!simulated && !io.WantTextInput) {
     const auto pressed = [](ImGuiKey key) { return ImGui::IsKeyPressed(ImGui::GetKeyIndex(key)); };
-    if (pressed(ImGuiKey_DownArrow)) form.keyboard_item = std::min(3, form.keyboard_item + 1);
+    if (pressed(ImGuiKey_DownArrow)) {
+      form.keyboard_item = std::min(kAnswerField, form.keyboard_item + 1);
+      type_answer = form.keyboard_item == kAnswerField;
+    }
     if (pressed(ImGuiKey_UpArrow)) form.keyboard_item = std::max(0, form.keyboard_item - 1);
     if (pressed(ImGuiKey_DownArrow) || pressed(ImGuiKey_UpArrow)) form.keyboard_used = true;
     for (const ImWchar c : io.InputQueueCharacters)
-      if (c >= '1' && c <= '7') {
+      if (c >= '1' && c <= '7' && form.keyboard_item < kAnswerField) {
         form.likert[form.keyboard_item] = c - '0';
         form.keyboard_item = std::min(3, form.keyboard_item + 1);
         form.keyboard_used = true;
       }
     enter_pressed = pressed(ImGuiKey_Enter) || pressed(ImGuiKey_KeyPadEnter);
   }
+  keyboard_moved = form.keyboard_item != keyboard_was;
   if (stacked) {
     const float indent = (width - choices) / 2;  // the choices centred under their statement
     for (int item = 0; item < 4; ++item) {
@@ -417,8 +462,12 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
   ImGui::PopStyleVar();
   space(fonts, 6);
   wrapped_text(fonts.large, gui_colors::kText, t("strategy_question"));
+  if (type_answer) ImGui::SetKeyboardFocusHere();
   form.typing_right_to_left = draw_answer_field(fonts.large, form.strategy.data(),
-                                                form.strategy.size(), width, 2.6f, simulated);
+                                                form.strategy.size(), width, 3.6f, simulated);
+  if (form.keyboard_used && form.keyboard_item == kAnswerField && !ImGui::IsItemActive())
+    outline(fonts, ImGui::GetItemRectMin(), ImGui::GetItemRectMax());
+  if (keyboard_moved && form.keyboard_item == kAnswerField) ImGui::SetScrollHereY(0.5f);
   space(fonts, 10);
   const bool submit = big_button(fonts, t("submit_button"), form.complete() && !simulated) ||
                       (enter_pressed && form.complete());

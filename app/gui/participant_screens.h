@@ -48,18 +48,22 @@ void draw_between_blocks(const GuiFonts& fonts, const ParticipantTexts& texts, c
 bool draw_rest(const GuiFonts& fonts, const ParticipantTexts& texts, const LiveView& view,
                bool simulated, bool space_pressed);
 
+inline constexpr int kAnswerField = 4;  // QuestionnaireForm::keyboard_item past the statements
 struct QuestionnaireForm {
   std::string phase;  // the form belongs to this phase; a new phase starts a fresh form
   std::array<int, 4> likert{0, 0, 0, 0};  // 0: not answered yet, else 1..7
+  // As the field shows it, wrapped: the answer is without_soft_wraps(strategy).
   std::array<char, 2048> strategy{};
   bool typing_right_to_left = false;  // this frame: the answer has the keyboard, written RTL
   // Answering from the keyboard (a participant without a mouse): Up and Down pick a statement,
-  // outlined once a key was used, and 1 to 7 answer it and move on; Enter submits a complete form.
+  // outlined once a key was used, and 1 to 7 answer it and move on; Down from the last statement
+  // goes into the answer field (kAnswerField), which Enter leaves; Enter submits a complete form.
   int keyboard_item = 0;
   bool keyboard_used = false;
   bool complete() const;
 };
-// A strategy answer's field, `lines` lines of font high. ImGui draws what is typed left to right,
+// A strategy answer's field, `lines` lines of font high, its text kept wrapped at its width
+// (soft_wrap.h); Enter ends the answer. ImGui draws what is typed left to right,
 // letters unjoined: an answer with a right-to-left letter is drawn over the field in reading order
 // instead (the field's own text, caret and selection made invisible), with a caret of its own
 // while typing. Returns whether it is being typed in, its caret in a paragraph written right to

@@ -22,6 +22,7 @@
 #include "app/gui/session_link.h"
 #include "app/gui/session_watch.h"
 #include "app/gui/setup_screen.h"
+#include "app/gui/soft_wrap.h"
 #include "app/gui/text_check.h"
 #include "app/gui/webcam_input.h"
 #include "engine/session_notes.h"
@@ -218,7 +219,7 @@ int run_study_app(const StudyAppOptions& o) {
   const auto submit_questionnaire = [&] {
     QuestionnaireAnswers answers;
     answers.likert = questionnaire.likert;
-    answers.strategy = questionnaire.strategy.data();
+    answers.strategy = without_soft_wraps(questionnaire.strategy.data());
     running->link->submit(answers);
   };
   std::optional<SDL_Rect> move_participant_to;  // picked on the dashboard, done between frames

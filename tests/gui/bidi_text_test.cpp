@@ -3,21 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include "support/default_font.h"
+
 namespace mimi {
 namespace {
 
-// ImGui's own font, built without a window: 7 pixels a character at size 13, the missing
-// Hebrew ones included (they take the fallback's width).
-struct DefaultFont {
-  ImFontAtlas atlas;
-  ImFont* font = nullptr;
-  DefaultFont() {
-    font = atlas.AddFontDefault();
-    unsigned char* pixels = nullptr;
-    int w = 0, h = 0;
-    atlas.GetTexDataAsAlpha8(&pixels, &w, &h);
-  }
-};
+using testing::DefaultFont;
 
 TEST(BidiText, TextWithoutRightToLeftIsLeftAsItIs) {
   for (const std::string text : {"", "Block 3 of 5", "Vielen Dank, Łukasz!", "谢谢 (1/2)"}) {

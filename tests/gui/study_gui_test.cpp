@@ -643,7 +643,8 @@ std::string start_the_phase_until_its_questionnaire(const BackgroundStudy& app,
 // A person answers the questionnaire with the real pointer and keyboard: a form missing an answer
 // is not submitted, a whole one is recorded as given. A participant without a mouse answers from
 // the keyboard alone: 1 to 7 answer the statement and move to the next, Up and Down move between
-// them, Enter submits once every statement is answered.
+// them, Down from the last goes into the answer and Enter leaves it, Enter submits once every
+// statement is answered.
 TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerOrTheKeyboardAlone) {
   VirtualDisplay display;
   REQUIRE_DISPLAY(display);
@@ -676,28 +677,42 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerOrTheKeyboardAlone) {
                           return std::pair{808 + (value - 1) * 59, kRowY[row]};
                         },
                         {640, 520},
-                        {640, 620}};
+                        {640, 650}};
+  // Longer than the box is wide: the box wraps it, the answer is as typed.
+  const std::string strategy =
+      "first straight at the target, then a little to the right of it, and after a few rounds "
+      "that felt natural";
   const auto by_pointer =
       recorded("pointer", [&](const BackgroundStudy& app, const std::filesystem::path& data,
                               const std::string& recording) {
-        return answer_questionnaire(app, data, recording, form, {7, 5, 2, 6}, "straight at it");
+        return answer_questionnaire(app, data, recording, form, {7, 5, 2, 6}, strategy);
       });
   ASSERT_EQ(by_pointer.size(), 1u);
   EXPECT_EQ(by_pointer[0].phase, "A");
   EXPECT_EQ(by_pointer[0].likert, (std::vector<int>{7, 5, 2, 6}));
-  EXPECT_EQ(by_pointer[0].text, "straight at it");
+  EXPECT_EQ(by_pointer[0].text, strategy);
 
   const auto by_keys = recorded("keys", [](const BackgroundStudy& app,
                                            const std::filesystem::path& data, const std::string&) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the form shows
     // Each key held over a frame: ImGui misses one pressed and released between two.
-    for (const char* k : {"Return", "4", "6", "Up", "5", "1", "Return", "7", "Return"})
-      if (app.xdotool(std::string("keydown ") + k + " sleep 0.12 keyup " + k + " sleep 0.1") != 0)
-        return std::string();
+    const auto keys = [&](std::initializer_list<const char*> names) {
+      for (const char* k : names)
+        if (app.xdotool(std::string("keydown ") + k + " sleep 0.12 keyup " + k + " sleep 0.1") != 0)
+          return false;
+      return true;
+    };
+    // Down from the last statement goes into the answer; Escape leaves it and keeps the text;
+    // Enter leaves it (and does not submit: the last statement is answered again after it).
+    if (!keys({"Return", "4", "6", "Up", "5", "1", "Return", "7", "Down"}) ||
+        app.xdotool("type --delay 40 'aimed 2 the'") != 0 || !keys({"Escape", "Down"}) ||
+        app.xdotool("type --delay 40 ' right'") != 0 || !keys({"Return", "Up", "3", "Return"}))
+      return std::string();
     return wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
   });
   ASSERT_EQ(by_keys.size(), 1u);  // the early Enters, with answers missing, submitted nothing
-  EXPECT_EQ(by_keys[0].likert, (std::vector<int>{4, 5, 1, 7}));
+  EXPECT_EQ(by_keys[0].likert, (std::vector<int>{4, 5, 1, 3}));
+  EXPECT_EQ(by_keys[0].text, "aimed 2 the right");
 }
 
 // The experimenter passes the instructions and the rest from the dashboard's own window, for a
