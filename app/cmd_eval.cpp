@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -93,9 +94,17 @@ void check_mode(const EvalOptions& o) {
     if (o.seed_given)
       throw UsageError(
           "--seed applies to --csv only (a recording's seeds derive from its session seed)");
-    std::set<std::string> seen;
-    for (const std::string& f : o.recordings)
-      if (!seen.insert(f).second) throw UsageError(f + " is named twice");
+    // The same file under two names (./a.sqlite, a link) would be counted twice, and its blocks
+    // would predict themselves in interface_rho.
+    std::map<std::string, std::string> seen;  // the file itself -> the name it was given as
+    for (const std::string& f : o.recordings) {
+      std::error_code ec;
+      const std::filesystem::path file = std::filesystem::weakly_canonical(f, ec);
+      const auto [at, added] = seen.emplace(ec ? f : file.string(), f);
+      if (!added)
+        throw UsageError(at->second == f ? f + " is named twice"
+                                         : f + " and " + at->second + " are the same recording");
+    }
     return;
   }
   if (!o.recordings.empty())
@@ -130,7 +139,7 @@ std::vector<EvalBlock> load_blocks(const EvalOptions& o) {
     for (const std::string& path : o.recordings) {
       // The cursor's distance and the lander's success do not rank on one scale. Asked of the
       // session, not of the blocks: a recording with no complete block still names its task.
-      const std::string task = Recorder::open(path).session().task;
+      const std::string task = Recorder::open_to_read(path).session().task;
       if (first_task.empty()) first_task = task;
       if (task != first_task)
         throw UsageError(path + " is a " + task + " recording, " + o.recordings[0] + " a " +
@@ -439,7 +448,8 @@ Subcommand add_eval_command(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   sub->add_option("--steps", o->steps, "Adam steps per fit (default 1000)")
       ->check(CLI::Range(1, 100000000));
-  sub->add_option("--threads", o->threads, "Threads (default 0: all cores)")
+  sub->add_option("--threads", o->threads,
+                  "Threads (default 0: all cores; never more than the cores)")
       ->check(CLI::Range(0, 1024));
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   return {sub, [o] { return run_eval(*o); }};

@@ -9,6 +9,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "engine/path_kind.h"
 #include "engine/recorder.h"
 #include "engine/recording_export.h"
 
@@ -31,16 +32,22 @@ void check_destination(const std::filesystem::path& dir, bool force) {
   std::error_code ec;
   if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
     throw UsageError("--out " + dir.string() + " exists and is not a folder");
-  if (force) return;
-  for (const char* file : kTableFiles)
-    if (std::filesystem::exists(dir / file, ec))
+  // Checked for every table before any is written: a refusal leaves no half-written set.
+  for (const char* file : kTableFiles) {
+    const PathKind kind = path_kind((dir / file).string());
+    if (kind == PathKind::nothing) continue;
+    if (kind != PathKind::regular_file)
+      throw UsageError("--out " + dir.string() + ": " + (dir / file).string() +
+                       " is not a file (a folder or a device has that name)");
+    if (!force)
       throw UsageError("--out " + dir.string() + " already holds " + file +
                        "; pass --force to replace the tables");
+  }
 }
 
 int run_export(const ExportOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  const Recorder recorder = Recorder::open(o.recording);
+  const Recorder recorder = Recorder::open_to_read(o.recording);
   std::filesystem::path dir(o.out);
   if (!dir.has_filename()) dir = dir.parent_path();  // "out/" names the folder out
   require_folder_of("--out", dir.string());          // a typo must not make a tree of folders

@@ -83,7 +83,8 @@ Subcommand add_score_command(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   sub->add_option("--seed", opts->seed, "First estimator seed (then seed+1, ...)")
       ->check(kUnsigned64);
-  sub->add_option("--threads", opts->threads, "Threads (default 0: all cores)")
+  sub->add_option("--threads", opts->threads,
+                  "Threads (default 0: all cores; never more than the cores)")
       ->check(CLI::Range(0, 1024));
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");
   return {sub, [opts] { return run_score(*opts); }};

@@ -56,7 +56,7 @@ int run_send(const SendOptions& o) {
 
   spdlog::info("sending the commands of {} episode(s) of {} to UDP {}, one every {} ms",
                numbers.size(), o.recording, where, period_ms);
-  Recorder recorder = Recorder::open(o.recording);
+  Recorder recorder = Recorder::open_to_read(o.recording);
   const auto period = std::chrono::duration<double, std::milli>(period_ms);
   const auto start = std::chrono::steady_clock::now();
   long sent = 0;

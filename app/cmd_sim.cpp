@@ -108,13 +108,14 @@ int run_sim(const SimOptions& o) {
   require_file_or_nothing_at("--out", o.out);
   const bool exists = std::filesystem::exists(o.out);
   if (o.resume && exists) {
-    const SessionRecord recorded = Recorder::open(o.out).session();
+    const SessionRecord recorded = Recorder::open_to_read(o.out).session();
     check_flags_agree_with(o, recorded);
     if (recorded.status == "finished")  // said before its log is opened, which would make one
       throw UsageError("recording " + o.out + " is already finished");
     const std::unique_ptr<CommandSource> source = source_from(recorded.source);
     SessionLog log(o.out);
     const std::unique_ptr<StudySession> session = StudySession::resume(o.out, *source);
+    session->set_between_block_pauses(o.pauses);
     warn_if_disk_is_nearly_full(o.out, session->setup().config.task, false);
     spdlog::info("resuming {} with the settings it was started with", o.out);
     return finish_sim(o, *session, start);
@@ -183,7 +184,8 @@ Subcommand add_sim_command(CLI::App& app) {
   sub->add_option("--config", o->config, "Study config (JSON); default: the task's paper protocol");
   sub->add_option("--seed", o->seed, "Session seed")->check(kUnsigned64);
   sub->add_option("--threads", o->threads,
-                  "Scoring threads for a new session, overriding the config's (0: all cores)")
+                  "Scoring threads for a new session, overriding the config's (0: all cores; never "
+                  "more than the cores)")
       ->check(CLI::Range(0, 256));
   sub->add_option("--out", o->out, "Recording to write (.sqlite)")->required();
   sub->add_flag("--resume", o->resume, "Continue the recording from its last committed episode");

@@ -10,7 +10,7 @@
 namespace mimi {
 
 ReplayIndex load_replay_index(const std::string& path) {
-  Recorder recorder = Recorder::open(path);
+  Recorder recorder = Recorder::open_to_read(path);
   ReplayIndex index;
   index.session = recorder.session();
   index.step_period_ms =

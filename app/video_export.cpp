@@ -115,7 +115,7 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
                          report.fps, cv::Size(width, height));
   if (!writer.isOpened())
     throw UsageError("--export-video " + out + ": cannot write a video there");
-  Recorder recorder = Recorder::open(recording);
+  Recorder recorder = Recorder::open_to_read(recording);
   // A webcam session's kept camera frames go right of the task, on 40 % of the width.
   std::optional<CameraFrames> camera;
   const nlohmann::json& source = index.session.source;

@@ -52,7 +52,7 @@ std::uint64_t eval_first_seed(std::uint64_t base, const std::string& label) {
 }
 
 std::vector<EvalBlock> recording_blocks(const std::string& path) {
-  const Recorder recorder = Recorder::open(path);
+  const Recorder recorder = Recorder::open_to_read(path);
   const SessionRecord session = recorder.session();
   const StudyConfig config = parse_study_config(session.config, path + " (session config)");
   const std::unique_ptr<Task> task = make_task(session.task);

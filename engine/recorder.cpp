@@ -330,6 +330,21 @@ Recorder Recorder::open(const std::string& path) {
         throw std::invalid_argument("recording " + path + " is damaged (sqlite quick_check: " +
                                     first_problem(check.text(0)) + ")");
     }
+    for (const char* table :
+         {"session", "blocks", "episodes", "steps", "questionnaire", "events"}) {
+      Statement has(r.db_, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?");
+      has.bind(1, std::string(table));
+      if (!has.step())
+        throw std::invalid_argument("recording " + path + " is damaged: it has no " + table +
+                                    " table");
+    }
+    {  // a row edited by hand to point at no block or episode: nothing could place it
+      Statement orphan(r.db_, "PRAGMA foreign_key_check");
+      if (orphan.step())
+        throw std::invalid_argument("recording " + path + " is damaged: a row of its " +
+                                    orphan.text(0) + " table refers to a row of " + orphan.text(2) +
+                                    " that is not there");
+    }
     if (v == 1)  // version 2 added the device reading of each step
       r.exec("BEGIN; ALTER TABLE steps ADD COLUMN device TEXT; PRAGMA user_version=2; COMMIT;");
     r.exec("PRAGMA foreign_keys=ON; PRAGMA synchronous=FULL;");
@@ -345,6 +360,13 @@ Recorder Recorder::open(const std::string& path) {
     throw std::invalid_argument("recording " + path + " is damaged or not a MIMI recording (" +
                                 e.what() + ")");
   }
+  return r;
+}
+
+Recorder Recorder::open_to_read(const std::string& path) {
+  const bool wal_left = std::filesystem::exists(path + "-wal");
+  Recorder r = open(path);
+  if (wal_left) sqlite3_db_config(r.db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
   return r;
 }
 
@@ -603,6 +625,18 @@ std::vector<EpisodeRecord> Recorder::read_episodes(const char* where, long long 
                                ? nlohmann::json()
                                : parse_json_or_null(steps.text(5), path_, "steps.device")});
       steps.reset();
+      // A finished episode is committed with all its steps: a step missing, or one too many, is
+      // damage (a transition across the gap would be scored as if the cursor had jumped).
+      const auto damaged_episode = [&](const std::string& what) {
+        return std::invalid_argument("recording " + path_ + " is damaged: episode " +
+                                     std::to_string(e.id) + " of length " +
+                                     std::to_string(e.length) + " has " + what);
+      };
+      if (static_cast<int>(e.steps.size()) != e.length)
+        throw damaged_episode(std::to_string(e.steps.size()) + " step rows");
+      for (std::size_t t = 0; t < e.steps.size(); ++t)
+        if (e.steps[t].t != static_cast<int>(t))
+          throw damaged_episode("no step " + std::to_string(t));
     }
     out.push_back(std::move(e));
   }

@@ -110,6 +110,10 @@ class Recorder {
   static Recorder create(const std::string& path, const SessionRecord& session);
   // Opens an existing one; throws std::invalid_argument for a missing, damaged or newer file.
   static Recorder open(const std::string& path);
+  // The same, to read: the WAL a killed session left beside its file is left as it was found
+  // (closing would otherwise fold it into the file and delete it), so reading a recording never
+  // changes its files.
+  static Recorder open_to_read(const std::string& path);
   ~Recorder();
   Recorder(Recorder&& other) noexcept;
   Recorder& operator=(Recorder&&) = delete;

@@ -40,7 +40,7 @@ int planned_episodes(const SessionRecord& s) {
 }
 
 FolderSession read_session(const std::string& path) {
-  const Recorder r = Recorder::open(path);
+  const Recorder r = Recorder::open_to_read(path);
   const SessionRecord s = r.session();
   FolderSession out;
   out.path = path;

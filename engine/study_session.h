@@ -114,6 +114,9 @@ class StudySession {
   void request_abort() { abort_ = true; }
   // Paces a simulated source like a person (see SessionSetup::paced); set before run().
   void set_paced(bool paced) { setup_.paced = paced; }
+  // Shows simulated users the between-block screen (SessionSetup::between_block_pauses); set
+  // before run(). Not recorded: a resume sets it again, as it changes no score.
+  void set_between_block_pauses(bool pauses) { setup_.between_block_pauses = pauses; }
   // Holds the runner before its next step (recorded as a pause or resume event, "by" whom).
   void set_paused(bool paused, PausedBy by = PausedBy::kExperimenter);
   bool paused() const { return paused_; }

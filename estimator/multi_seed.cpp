@@ -11,8 +11,10 @@
 namespace mimi {
 
 int resolve_threads(int requested) {
-  return requested > 0 ? requested
-                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  // More threads than cores only add the cost of starting and joining them (1024 threads made a
+  // 0.4 s evaluation take 28 s); the scores are the same for any count.
+  return requested > 0 ? std::min(requested, cores) : cores;
 }
 
 MultiSeedResult score_seeds(const TransitionSet& data, const EstimatorConfig& config, int seeds,

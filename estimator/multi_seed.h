@@ -22,7 +22,8 @@ struct MultiSeedResult {
   double seconds = 0.0;
 };
 
-// The thread count to use for a request: requested if positive, else every core (at least 1).
+// The thread count to use for a request: requested if positive, else every core (at least 1),
+// and never more than the cores.
 int resolve_threads(int requested);
 
 // Fits seeds first_seed .. first_seed + seeds - 1. With threads > 1 the seeds run concurrently

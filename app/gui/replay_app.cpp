@@ -167,7 +167,7 @@ int run_replay_app(const ReplayAppOptions& o) {
   if (std::find(std::begin(kSpeeds), std::end(kSpeeds), o.speed) == std::end(kSpeeds))
     throw UsageError("--speed must be one of 0.25, 0.5, 1, 2, 4, 8");
   if (!o.screenshot.empty()) require_screenshot_path("--screenshot", o.screenshot);
-  Recorder recorder = Recorder::open(o.recording);
+  Recorder recorder = Recorder::open_to_read(o.recording);
   load_episode(s, recorder, o.episode - 1);
   s.frame = std::clamp(o.frame, 0, std::max(0, static_cast<int>(s.frames.scenes.size()) - 1));
   s.playing = o.play;

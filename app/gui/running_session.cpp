@@ -191,7 +191,7 @@ std::unique_ptr<RunningSession> start_new_session(const SetupForm& form, const S
 std::unique_ptr<RunningSession> resume_session(const std::string& path, const StudyAppOptions& o) {
   auto r = std::make_unique<RunningSession>();
   r->path = path;
-  const SessionRecord s = Recorder::open(path).session();
+  const SessionRecord s = Recorder::open_to_read(path).session();
   r->source = source_from(s.source);
   r->feed = dynamic_cast<LatestCommandSource*>(r->source.get());
   r->device = r->feed ? r->feed->name() : "sim";

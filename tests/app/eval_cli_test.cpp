@@ -239,6 +239,10 @@ TEST(EvalCli, BadInputIsOneLineAndExit2) {
             0);
   const std::string cols =
       " --x ux,uy --s px,py --episode trial --condition interface --true-reward score";
+  // The same recording under other names.
+  const std::string link = (dir / "link.sqlite").string();
+  std::filesystem::create_symlink(rec, link);
+  const std::string dotted = (dir / "." / std::filesystem::path(rec).filename()).string();
   struct Case {
     std::string args, mentions;
   };
@@ -249,6 +253,8 @@ TEST(EvalCli, BadInputIsOneLineAndExit2) {
                         Case{"eval " + rec + " --delta-sweep 1,,end", "--delta-sweep"},
                         Case{"eval " + rec + " --delta-sweep 1,x", "'x'"},
                         Case{"eval " + rec + " " + rec, "twice"},
+                        Case{"eval " + rec + " " + link, "are the same recording"},
+                        Case{"eval " + rec + " " + dotted, "are the same recording"},
                         Case{"eval " + rec + " " + lander, "evaluate one task at a time"},
                         Case{"eval " + rec + " --seed 3", "--seed"},
                         Case{"eval " + rec + " --x ux", "--x"},

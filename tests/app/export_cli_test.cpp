@@ -201,6 +201,18 @@ TEST(ExportCli, RefusesToOverwriteTablesUnlessForced) {
   EXPECT_FALSE(std::filesystem::exists(other / "steps.csv"));
   EXPECT_EQ(testing::read_text(other / "questionnaire.csv"), "mine\n");
 
+  // Nor with --force, when a table's name is a folder: the tables before it stay as they were.
+  std::filesystem::create_directory(out / "steps.csv.d");
+  std::filesystem::rename(out / "steps.csv", out / "steps.csv.d" / "steps.csv");
+  std::filesystem::rename(out / "steps.csv.d", out / "steps.csv");
+  r = run_mimi("export " + rec + " --out " + out.string() + " --force");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("steps.csv is not a file"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::read_text(out / "blocks.csv"), "edited by hand\n");
+  std::filesystem::rename(out / "steps.csv" / "steps.csv", out / "steps.csv.d");
+  std::filesystem::remove(out / "steps.csv");
+  std::filesystem::rename(out / "steps.csv.d", out / "steps.csv");
+
   r = run_mimi("export " + rec + " --out " + out.string() + " --force");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(testing::read_text(out / "blocks.csv"), "edited by hand\n");

@@ -171,6 +171,31 @@ TEST(SimCli, AResumeRefusesFlagsThatDisagreeWithTheRecording) {
       "none.json: cannot read");
 }
 
+// --with-pauses is not a recorded setting (it changes no score): a resume given it pauses too.
+TEST(SimCli, AResumeWithPausesShowsTheBetweenBlockScreen) {
+  const auto dir = testing::scratch_dir("sim_resume_pauses");
+  const auto config = dir / "paused.json";
+  std::ofstream(config) << R"({"task": "cursor", "practice_episodes": 0, "episodes_per_block": 1,
+    "phase_a_interfaces": 2, "phase_b_interfaces": 2, "n_initial": 1, "estimator_steps": 20,
+    "estimator_seeds": 1, "threads": 1, "between_block_seconds": 0.5})";
+  const std::string out = (dir / "s.sqlite").string();
+  {  // a session that recorded nothing yet, as one killed at once leaves it
+    CursorSimSource user("adaptive", 0.0, 1);
+    SessionSetup setup;
+    setup.config = load_study_config(config.string());
+    setup.source = {{"kind", "sim"},
+                    {"task", "cursor"},
+                    {"profile", "adaptive"},
+                    {"intuitive_angle", 0.0},
+                    {"seed", 1}};
+    StudySession::create(out, setup, user);
+  }
+  const auto r = run_mimi("sim --out " + out + " --resume --with-pauses --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Four blocks, each followed by its half-second screen but the last.
+  EXPECT_GE(nlohmann::json::parse(r.out)["seconds"].get<double>(), 1.5) << r.out;
+}
+
 // A participant typed with a leading zero is that number in decimal (CLI11 alone read 010 as
 // octal 8 and recorded participant 8).
 TEST(SimCli, AParticipantNumberWithALeadingZeroIsDecimal) {

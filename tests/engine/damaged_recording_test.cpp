@@ -86,6 +86,35 @@ TEST(DamagedRecording, EveryReaderReadsItOrRefusesItInOneLine) {
   EXPECT_GT(refused, 5);
 }
 
+// Rows deleted or re-pointed by hand, or a table dropped: every reader refuses the file in one
+// line that says what is missing (a step deleted inside an episode was scored across the gap).
+TEST(DamagedRecording, ARowOrTableTakenAwayIsRefusedBeforeAnythingIsRead) {
+  const auto dir = testing::scratch_dir("damaged_structure");
+  const std::string finished = record(dir / "finished.sqlite", 0);
+  const std::string copy = (dir / "copy.sqlite").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"DELETE FROM steps WHERE episode_id = 3 AND t = 2", "episode 3 of length"},
+      {"DELETE FROM steps WHERE episode_id = 3", "has 0 step rows"},
+      {"UPDATE steps SET t = 1000 WHERE episode_id = 3 AND t = 1", "has no step 1"},
+      {"UPDATE episodes SET block_id = 999 WHERE id = 3",
+       "a row of its episodes table refers to a row of blocks that is not there"},
+      {"UPDATE steps SET episode_id = 999 WHERE episode_id = 3 AND t = 0",
+       "a row of its steps table refers to a row of episodes that is not there"},
+      {"DROP TABLE questionnaire", "it has no questionnaire table"}};
+  for (const auto& [sql, why] : cases) {
+    for (const char* leftover : {"", "-wal", "-shm"}) std::filesystem::remove(copy + leftover);
+    std::filesystem::copy_file(finished, copy);
+    ASSERT_GE(testing::exec_sql(copy, sql), sql.starts_with("DROP") ? 0 : 1) << sql;
+    try {
+      read_everything(copy);
+      ADD_FAILURE() << "read: " << sql;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << sql << ": " << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+  }
+}
+
 // Damage a resume cannot go on from is refused in one line before anything is recorded: the
 // user's state after the last episode, an episode missing inside a block (the next would take a
 // number in use), a session config of another task.
@@ -102,7 +131,10 @@ TEST(DamagedRecording, AResumeRefusesWhatItCannotGoOnFrom) {
     for (const char* leftover : {"", "-wal", "-shm"}) std::filesystem::remove(copy + leftover);
     std::filesystem::copy_file(killed, copy);
     ASSERT_EQ(testing::exec_sql(copy, sql), 1) << sql;
-    const int before = Recorder::open(copy).episode_count();
+    const auto episodes = [&] {
+      return testing::query_column(copy, "SELECT count(*) FROM episodes");
+    };
+    const auto before = episodes();
     try {
       CursorSimSource user("adaptive", 0.0, 3);
       StudySession::resume(copy, user)->run();
@@ -110,7 +142,7 @@ TEST(DamagedRecording, AResumeRefusesWhatItCannotGoOnFrom) {
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("is damaged"), std::string::npos) << e.what();
     }
-    EXPECT_EQ(Recorder::open(copy).episode_count(), before) << sql;  // nothing added
+    EXPECT_EQ(episodes(), before) << sql;  // nothing added
   }
 }
 

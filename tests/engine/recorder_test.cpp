@@ -233,6 +233,33 @@ TEST(Recorder, AWalLeftByADeletedRecordingIsRefusedAndKept) {
   EXPECT_EQ(Recorder::open(path).episode_count(), 0);
 }
 
+// Reading the recording of a killed session leaves its files as they were: its last episodes
+// stay in the WAL beside it (closing a connection would fold them into the file and delete it).
+TEST(Recorder, ReadingARecordingLeftByAKilledSessionChangesNoFile) {
+  const auto dir = testing::scratch_dir("recorder_read_killed");
+  const std::string live = (dir / "live.sqlite").string(), path = (dir / "r.sqlite").string();
+  const auto bytes = [](const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  Recorder writer = Recorder::create(live, session_record());
+  EpisodeRecord e = episode(0, 0);
+  e.block_id = writer.add_block(cursor_block());
+  writer.add_episode(e);
+  // The files as a SIGKILL leaves them: the episode committed in the WAL only.
+  for (const char* suffix : {"", "-wal"}) std::filesystem::copy_file(live + suffix, path + suffix);
+  const std::string file = bytes(path), wal = bytes(path + "-wal");
+  ASSERT_FALSE(wal.empty());
+  EXPECT_EQ(Recorder::open_to_read(path).episode_count(), 1);
+  EXPECT_EQ(bytes(path), file);
+  EXPECT_EQ(bytes(path + "-wal"), wal);
+  // Opened to write (a resume), the episode is folded into the file on closing, as before.
+  EXPECT_EQ(Recorder::open(path).episode_count(), 1);
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
+  EXPECT_EQ(Recorder::open_to_read(path).episode_count(), 1);
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal")) << "a reader leaves no WAL of its own";
+}
+
 TEST(Recorder, RefusesToOverwrite) {
   const auto dir = testing::scratch_dir("recorder_exists");
   const std::string path = (dir / "r.sqlite").string();
