@@ -26,6 +26,11 @@ nlohmann::json note_json(const SessionNote& n) {
 // "block 4, after 31 episodes" or "after the session"; for the plain listing.
 std::string where_text(const nlohmann::json& where) {
   if (where.value("stage", "") == "after") return "after the session";
+  if (where.value("stage", "") == "interrupted")
+    return "while the session was interrupted" +
+           (where.contains("episodes_done") && where["episodes_done"].is_number()
+                ? ", " + where["episodes_done"].dump() + " episodes recorded"
+                : std::string());
   std::string out = where.value("stage", "");
   if (where.contains("block") && where["block"].is_number())
     out += (out.empty() ? "" : ", ") + std::string("block ") + where["block"].dump();

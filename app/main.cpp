@@ -10,30 +10,15 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "engine/recorder.h"
+#include "engine/utf8.h"
 
 namespace {
-// The length of the UTF-8 sequence that starts text[i], or 0 when it is not one (a Latin-1 file
-// name, say, which a terminal would show as garbage).
-std::size_t utf8_length(const std::string& text, std::size_t i) {
-  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
-  const unsigned char lead = byte(i);
-  const std::size_t n = lead < 0x80                   ? 1
-                        : lead >= 0xc2 && lead < 0xe0 ? 2
-                        : lead >= 0xe0 && lead < 0xf0 ? 3
-                        : lead >= 0xf0 && lead < 0xf5 ? 4
-                                                      : 0;
-  if (n == 0 || i + n > text.size()) return 0;
-  for (std::size_t k = 1; k < n; ++k)
-    if ((byte(i + k) & 0xc0) != 0x80) return 0;
-  return n;
-}
-
 // An error as the one line it must be: a newline or an escape sequence in a file name or a value
 // the user gave would break the line, or reach the terminal; bytes that are not UTF-8 become '?'.
 std::string one_line(const std::string& text) {
   std::string line;
   for (std::size_t i = 0; i < text.size();) {
-    const std::size_t n = utf8_length(text, i);
+    const std::size_t n = mimi::utf8_sequence_length(text, i);
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (n == 0 || (n == 1 && (c < 0x20 || c == 0x7f))) {
       line += '?';

@@ -21,7 +21,8 @@ add_library(engine STATIC
   udp_address.cpp
   udp_command_stream.cpp
   udp_sender.cpp
-  udp_state_stream.cpp)
+  udp_state_stream.cpp
+  utf8.cpp)
 target_include_directories(engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(engine PUBLIC envs estimator optimizer Eigen3::Eigen SQLite::SQLite3
   nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)

@@ -115,6 +115,15 @@ ParticipantTexts ParticipantTexts::parse(const nlohmann::json& json) {
     if (!value.is_string())
       throw std::invalid_argument(key + ": expected a string, got " + value.dump());
     const std::string text = value.get<std::string>();
+    // A participant would be shown nothing, or a control character ImGui draws as a box.
+    if (text.find_first_not_of(" \t\n") == std::string::npos)
+      throw std::invalid_argument(key + ": the text is empty (the English text is \"" + it->second +
+                                  "\")");
+    for (const char c : text)
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\n') || c == 0x7f)
+        throw std::invalid_argument(key +
+                                    ": the text holds a control character (only line "
+                                    "breaks may)");
     if (placeholders(text) != placeholders(it->second))
       throw std::invalid_argument(key + ": placeholders " + joined(placeholders(text)) +
                                   ", the English text has " + joined(placeholders(it->second)));

@@ -269,7 +269,8 @@ CsvTable events_table(const std::vector<EventRecord>& events) {
   return t.done();
 }
 // The experimenter's notes, one a row, where the session was spelled out in columns: stage (or
-// "after" the session), block (from 1) and episodes_done (recorded before the note), paused 0/1.
+// "after" the session, or "interrupted" between a kill and its resume), block (from 1) and
+// episodes_done (recorded before the note), paused 0/1.
 CsvTable notes_table(const std::vector<SessionNote>& notes) {
   Table t("notes.csv");
   t.header({"time", "text", "stage", "block", "episodes_done", "paused"});

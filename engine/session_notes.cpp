@@ -2,29 +2,47 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
 
+#include "engine/utf8.h"
+
 namespace mimi {
+
+namespace {
+// A character that shows nothing where a note is listed: spaces of every width, zero-width ones,
+// direction marks and isolates, the byte order mark.
+bool shows_nothing(char32_t c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == 0xa0 || c == 0x61c || c == 0x180e ||
+         (c >= 0x2000 && c <= 0x200f) || c == 0x2028 || c == 0x2029 || c == 0x202f ||
+         (c >= 0x205f && c <= 0x2064) || (c >= 0x2066 && c <= 0x2069) || c == 0x3000 || c == 0xfeff;
+}
+}  // namespace
 
 std::string checked_note_text(const std::string& text) {
   const char* space = " \t\r\n\f\v";
   const std::size_t first = text.find_first_not_of(space);
   if (first == std::string::npos) throw std::invalid_argument("the note is empty");
   std::string trimmed = text.substr(first, text.find_last_not_of(space) - first + 1);
-  // Lines and tabs are kept; a pasted CRLF becomes a newline. Any other control character (an
-  // escape sequence, say) would act on the terminal that lists the notes: refused.
+  // Lines and tabs are kept; a pasted CRLF becomes a newline.
   for (std::size_t at; (at = trimmed.find("\r\n")) != std::string::npos;) trimmed.erase(at, 1);
-  for (const char c : trimmed)
-    if ((static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') || c == 0x7f)
+  const std::optional<std::u32string> chars = decode_utf8(trimmed);
+  if (!chars) throw std::invalid_argument("the note is not UTF-8 text");
+  for (const char32_t c : *chars) {
+    // Any other control character (an escape sequence, say) would act on the terminal that
+    // lists the notes; a direction override would turn the listing's text around it.
+    if ((c < 0x20 && c != '\n' && c != '\t') || (c >= 0x7f && c < 0xa0))
       throw std::invalid_argument("the note holds a control character (only lines and tabs may)");
-  try {
-    (void)nlohmann::json(trimmed).dump();  // nlohmann refuses to write what is not UTF-8
-  } catch (const nlohmann::json::type_error&) {
-    throw std::invalid_argument("the note is not UTF-8 text");
+    if (c >= 0x202a && c <= 0x202e)
+      throw std::invalid_argument(
+          "the note holds a direction override (U+202A to U+202E), which would reorder the text "
+          "around it where notes are listed");
   }
+  if (std::all_of(chars->begin(), chars->end(), shows_nothing))
+    throw std::invalid_argument("the note is empty (its characters show nothing)");
   return trimmed;
 }
 
@@ -36,8 +54,10 @@ nlohmann::json note_where(const SessionProgress& p, bool paused) {
 }
 
 nlohmann::json note_where_after(const Recorder& recorder) {
-  return {{"stage", "after"},
-          {"status", recorder.session().status},
+  // A session killed and not resumed yet is still "running" in its recording: not over.
+  const std::string status = recorder.session().status;
+  return {{"stage", status == "running" ? "interrupted" : "after"},
+          {"status", status},
           {"episodes_done", recorder.episode_count()}};
 }
 

@@ -26,7 +26,8 @@ struct SessionNote {
   // Where the session was (note_where): {"stage", "block", "episodes_done", "paused" if so} while
   // it runs (block numbered from 1 as the recording numbers them, episodes_done the episodes
   // recorded before the note), or {"stage": "after", "status", "episodes_done"} for a note added
-  // once it had ended (note_where_after).
+  // once it had ended, "interrupted" instead of "after" while it was stopped before its end and
+  // not resumed yet (note_where_after).
   nlohmann::json where = nlohmann::json::object();
 };
 

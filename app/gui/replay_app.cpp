@@ -79,9 +79,11 @@ void draw_note_list(ReplayState& s, const Recorder& recorder) {
   for (std::size_t i = 0; i < s.index.notes.size(); ++i) {
     const SessionNote& note = s.index.notes[i];
     const int episode = episode_of_note(note, episodes);
-    const bool after = note.where.value("stage", "") == "after";
-    const std::string label =
-        fmt::format("{}  {}###note{}", after ? "after" : fmt::format("#{}", episode), note.text, i);
+    const std::string stage = note.where.value("stage", "");
+    const std::string label = fmt::format(
+        "{}  {}###note{}",
+        stage == "after" || stage == "interrupted" ? stage : fmt::format("#{}", episode), note.text,
+        i);
     if (ImGui::Selectable(label.c_str(), false)) load_episode(s, recorder, episode - 1);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s  %s", note.time.c_str(), note.text.c_str());
   }

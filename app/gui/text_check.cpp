@@ -7,20 +7,16 @@
 
 #include "app/gui/bidi_text.h"
 #include "app/gui/gui_window.h"
+#include "engine/utf8.h"
 
 namespace mimi {
 
 namespace {
-// The distinct characters of a UTF-8 text beyond U+FFFF (four-byte sequences), in order.
+// The distinct characters of a UTF-8 text beyond U+FFFF, in order.
 std::vector<char32_t> beyond_ucs2(const std::string& text) {
   std::vector<char32_t> found;
-  for (std::size_t i = 0; i + 3 < text.size(); ++i) {
-    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[i + k]); };
-    if ((byte(0) & 0xf8) != 0xf0) continue;
-    const char32_t c = (char32_t(byte(0) & 0x07) << 18) | (char32_t(byte(1) & 0x3f) << 12) |
-                       (char32_t(byte(2) & 0x3f) << 6) | char32_t(byte(3) & 0x3f);
+  for (const char32_t c : decode_utf8(text).value_or(U""))
     if (c > 0xffff && std::find(found.begin(), found.end(), c) == found.end()) found.push_back(c);
-  }
   std::sort(found.begin(), found.end());
   return found;
 }

@@ -66,6 +66,20 @@ TEST(NoteCli, AddsNotesAfterTheSessionAndListsThemAll) {
   ASSERT_EQ(exported.status, 0) << exported.err;
   const std::string events = testing::read_text(dir / "csv" / "events.csv");
   EXPECT_NE(events.find(",note,"), std::string::npos) << events;
+
+  // A session killed and not resumed yet is not over: its note says so.
+  const std::string killed = (dir / "killed.sqlite").string();
+  std::filesystem::copy_file(rec, killed);
+  ASSERT_EQ(testing::exec_sql(killed, "UPDATE session SET status = 'running', ended_at = NULL"), 1);
+  const CommandResult between = run_mimi("note " + killed + " 'restarted the PC' --json");
+  ASSERT_EQ(between.status, 0) << between.err;
+  EXPECT_EQ(nlohmann::json::parse(between.out)["added"]["where"]["stage"], "interrupted");
+  const CommandResult listed_killed = run_mimi("note " + killed);
+  EXPECT_NE(listed_killed.out.find("(while the session was interrupted, " +
+                                   std::to_string(Recorder::open(killed).episode_count()) +
+                                   " episodes recorded)  restarted the PC"),
+            std::string::npos)
+      << listed_killed.out;
 }
 
 TEST(NoteCli, BadNotesAndRecordingsAreOneLineAndStatusTwo) {
@@ -77,6 +91,14 @@ TEST(NoteCli, BadNotesAndRecordingsAreOneLineAndStatusTwo) {
   // Latin-1, not UTF-8 (the shell is sh: printf writes the byte).
   expect_refused(run_mimi("note " + rec + " \"$(printf 'caf\\351')\""), "not UTF-8");
   expect_refused(run_mimi("note " + rec + " \"$(printf 'x\\033[2J')\""), "control character");
+  // A C1 control (CSI, U+009B), characters that show nothing, a direction override.
+  expect_refused(run_mimi("note " + rec + " \"$(printf 'x\\302\\2332J')\""), "control character");
+  expect_refused(run_mimi("note " + rec + " \"$(printf '\\357\\273\\277')\""),
+                 "the note is empty (its characters show nothing)");
+  expect_refused(run_mimi("note " + rec + " \"$(printf '\\342\\200\\213 \\342\\200\\217')\""),
+                 "show nothing");
+  expect_refused(run_mimi("note " + rec + " \"$(printf 'a\\342\\200\\256b')\""),
+                 "direction override");
   EXPECT_EQ(Recorder::open(rec).event_records().size(), events_before);
 
   const std::string missing = (dir / "missing.sqlite").string();

@@ -56,6 +56,12 @@ TEST(ParticipantTexts, ATranslationThatDoesNotFitIsOneErrorNamingTheKey) {
   j["likert_2"] = 2;
   EXPECT_EQ(parse_error(j), "likert_2: expected a string, got 2");
   j = german();
+  j["get_ready"] = " ";
+  EXPECT_EQ(parse_error(j), "get_ready: the text is empty (the English text is \"Get ready\")");
+  j = german();
+  j["get_ready"] = "Achtung\a";
+  EXPECT_EQ(parse_error(j), "get_ready: the text holds a control character (only line breaks may)");
+  j = german();
   j.erase("get_ready");
   EXPECT_EQ(parse_error(j), "no text for 'get_ready' (English: \"Get ready\")");
   EXPECT_NE(parse_error("texts.json").find("expected an object"), std::string::npos);
