@@ -65,7 +65,9 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 // HISTORY.csv: a header naming every dimension and `reward` (other columns are ignored), then one
 // row per evaluation. Blank lines are skipped. Errors name the line and the column.
 std::vector<Observation> read_history(const std::string& path, const ParamSpace& space) {
-  std::istringstream in(read_regular_file(path, "a history"));
+  std::string text = read_regular_file(path, "a history");
+  if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // the byte order mark Excel writes
+  std::istringstream in(text);
   std::string line;
   int line_no = 0;
   std::vector<std::string> header;

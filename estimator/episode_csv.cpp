@@ -106,7 +106,9 @@ CsvEpisodes read_csv(const std::string& path, const std::vector<std::string>& x_
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot be opened");
   std::string line;
-  if (!std::getline(in, line) || trim(line).empty())
+  if (std::getline(in, line) && line.starts_with("\xEF\xBB\xBF"))
+    line.erase(0, 3);  // the byte order mark Excel writes
+  if (!in || trim(line).empty())
     throw std::invalid_argument(path + ": empty file (a header line is needed)");
   const std::vector<std::string> header = split_cells(line);
   const std::vector<Column> xs = find_columns(header, x_columns, path);

@@ -119,6 +119,11 @@ TEST(EpisodeCsv, ReadsEpisodesWithTheirFinalStates) {
   EXPECT_FLOAT_EQ(c.episodes[0].states(2, 1), 0.52f);
   EXPECT_FLOAT_EQ(c.episodes[1].commands(0, 0), -1.0f);
   EXPECT_EQ(build_transitions(c.episodes, Delta{}).size(), 3);
+  // The byte order mark Excel writes before the header is not part of its first name.
+  const std::string bom = write_temp("bom.csv",
+                                     "\xEF\xBB\xBF"
+                                     "episode,px,py,cx,cy\na,0.5,0.5,1,0\na,0.52,0.5,,\n");
+  EXPECT_EQ(read_episode_csv(bom, {"cx", "cy"}, {"px", "py"}, "episode").episodes.size(), 1u);
 }
 
 TEST(EpisodeCsv, ErrorsNameTheLineAndColumn) {

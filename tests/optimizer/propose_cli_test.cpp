@@ -200,5 +200,15 @@ TEST_F(ProposeCli, PeriodicHistoryValuesAreWrapped) {
   EXPECT_TRUE(theta >= 0 && theta < 2 * M_PI);
 }
 
+// Excel writes a byte order mark before the header: it is not part of the first column's name.
+TEST_F(ProposeCli, AByteOrderMarkBeforeTheHeaderIsSkipped) {
+  write("plain.csv", "theta,w,reward\n1.0,0.5,0.3\n2.0,0.1,0.2\n");
+  write("bom.csv", "\xEF\xBB\xBFtheta,w,reward\n1.0,0.5,0.3\n2.0,0.1,0.2\n");
+  const testing::CommandResult plain = run(standard_args("plain.csv") + " --json");
+  const testing::CommandResult bom = run(standard_args("bom.csv") + " --json");
+  ASSERT_EQ(bom.status, 0) << bom.err;
+  EXPECT_EQ(nlohmann::json::parse(bom.out)["params"], nlohmann::json::parse(plain.out)["params"]);
+}
+
 }  // namespace
 }  // namespace mimi
