@@ -12,6 +12,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "engine/study_folder.h"
+#include "engine/utf8.h"
 
 namespace mimi {
 
@@ -22,7 +23,7 @@ struct SessionsOptions {
 };
 
 std::string file_name(const std::string& path) {
-  return std::filesystem::path(path).filename().string();
+  return printable_line(std::filesystem::path(path).filename().string());
 }
 
 nlohmann::json session_json(const FolderSession& s) {
@@ -63,7 +64,7 @@ nlohmann::json task_json(const StudyFolder& folder, const std::string& task) {
 void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) {
   constexpr const char* kRow =
       "{:>11}  {:6}  {:5}  {:11}  {:>9}  {:>8}  {:>8}  {:>5}  {:>5}  {:12}  {:24}  {}\n";
-  if (folder.sessions.empty()) std::cout << folder.dir << ": no recordings\n";
+  if (folder.sessions.empty()) std::cout << printable_line(folder.dir) << ": no recordings\n";
   if (!folder.sessions.empty())
     std::cout << fmt::format(kRow, "participant", "task", "order", "state", "episodes", "A reward",
                              "B last50", "rho", "notes", "device", "started", "file");
@@ -74,8 +75,8 @@ void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) 
     const SessionSummary& r = s.summary;
     std::cout << fmt::format(kRow, s.participant, s.task, s.order, s.state, episodes,
                              fixed(r.a_true_reward, 4), fixed(r.b_last50_true_reward, 4),
-                             fixed(r.spearman_mi_true, 2), s.notes, s.device, s.started_at,
-                             file_name(s.path));
+                             fixed(r.spearman_mi_true, 2), s.notes, printable_line(s.device),
+                             printable_line(s.started_at), file_name(s.path));
   }
   for (const std::string& task : tasks) {
     const nlohmann::json t = task_json(folder, task);
@@ -100,11 +101,13 @@ void print_plain(const StudyFolder& folder, const std::set<std::string>& tasks) 
     std::cout << line << "\n";
   }
   for (const UnreadableRecording& u : folder.unreadable)
-    std::cout << "not a readable recording: " << file_name(u.path) << ": " << u.error << "\n";
+    std::cout << "not a readable recording: " << file_name(u.path) << ": "
+              << printable_line(u.error) << "\n";
 }
 
 int run_sessions(const SessionsOptions& o) {
   std::error_code ec;
+  if (o.folder.empty()) throw UsageError("the data folder: an empty path");
   if (!std::filesystem::exists(o.folder, ec))
     throw UsageError("folder " + o.folder + " does not exist");
   if (!std::filesystem::is_directory(o.folder, ec))

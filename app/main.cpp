@@ -12,26 +12,6 @@
 #include "engine/recorder.h"
 #include "engine/utf8.h"
 
-namespace {
-// An error as the one line it must be: a newline or an escape sequence in a file name or a value
-// the user gave would break the line, or reach the terminal; bytes that are not UTF-8 become '?'.
-std::string one_line(const std::string& text) {
-  std::string line;
-  for (std::size_t i = 0; i < text.size();) {
-    const std::size_t n = mimi::utf8_sequence_length(text, i);
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (n == 0 || (n == 1 && (c < 0x20 || c == 0x7f))) {
-      line += '?';
-      ++i;
-    } else {
-      line.append(text, i, n);
-      i += n;
-    }
-  }
-  return line;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("mimi");
   spdlog::set_default_logger(logger);
@@ -62,7 +42,7 @@ int main(int argc, char** argv) {
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !is_subcommand(argv[1])) {
-    std::cerr << "mimi: error: unknown subcommand '" << one_line(argv[1])
+    std::cerr << "mimi: error: unknown subcommand '" << mimi::printable_line(argv[1])
               << "' (see mimi --help)\n";
     return 2;
   }
@@ -73,7 +53,7 @@ int main(int argc, char** argv) {
     if (arg == "--") break;  // what follows is positional
     if (arg.starts_with("--") && arg.size() > 3 && arg.back() == '=' &&
         arg.find('=') == arg.size() - 1) {
-      std::cerr << "mimi: error: " << one_line(arg.substr(0, arg.size() - 1))
+      std::cerr << "mimi: error: " << mimi::printable_line(arg.substr(0, arg.size() - 1))
                 << ": an empty value (see mimi --help)\n";
       return 2;
     }
@@ -87,7 +67,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "mimi: error: " << one_line(e.what()) << " (see mimi --help)\n";
+    std::cerr << "mimi: error: " << mimi::printable_line(e.what()) << " (see mimi --help)\n";
     return 2;
   }
 
@@ -96,17 +76,20 @@ int main(int argc, char** argv) {
     try {
       return sub.run();
     } catch (const mimi::UsageError& e) {
-      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << one_line(e.what()) << "\n";
+      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << mimi::printable_line(e.what())
+                << "\n";
       return 2;
     } catch (const std::invalid_argument& e) {
-      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << one_line(e.what()) << "\n";
+      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << mimi::printable_line(e.what())
+                << "\n";
       return 2;
     } catch (const mimi::RecordingWriteError& e) {  // a full disk, say: not a bug
-      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << one_line(e.what()) << "\n";
+      std::cerr << "mimi " << sub.cli->get_name() << ": error: " << mimi::printable_line(e.what())
+                << "\n";
       return 1;
     } catch (const std::exception& e) {
-      std::cerr << "mimi " << sub.cli->get_name() << ": internal error: " << one_line(e.what())
-                << "\n";
+      std::cerr << "mimi " << sub.cli->get_name()
+                << ": internal error: " << mimi::printable_line(e.what()) << "\n";
       return 1;
     }
   }

@@ -1,5 +1,7 @@
 #include "engine/utf8.h"
 
+#include <algorithm>
+
 namespace mimi {
 
 std::size_t utf8_sequence_length(const std::string& text, std::size_t i) {
@@ -33,6 +35,23 @@ std::optional<std::u32string> decode_utf8(const std::string& text) {
     i += n;
   }
   return out;
+}
+
+std::string printable_line(const std::string& text) {
+  std::string line;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8_sequence_length(text, i);
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (n == 0 || (n == 1 && (c < 0x20 || c == 0x7f)) ||
+        (n == 2 && c == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0)) {  // C1 controls
+      line += '?';
+      i += std::max<std::size_t>(n, 1);
+    } else {
+      line.append(text, i, n);
+      i += n;
+    }
+  }
+  return line;
 }
 
 }  // namespace mimi

@@ -14,4 +14,8 @@ std::size_t utf8_sequence_length(const std::string& text, std::size_t i);
 // The code points of a UTF-8 text; nullopt when it is not UTF-8.
 std::optional<std::u32string> decode_utf8(const std::string& text);
 
+// The text as a terminal should show it on one line: a control character (a newline, an escape
+// sequence from a file name or a value) or a byte that is not UTF-8 becomes '?'.
+std::string printable_line(const std::string& text);
+
 }  // namespace mimi

@@ -103,6 +103,19 @@ TEST(SessionsCli, AnEmptyFolderSaysSoAndAMissingOneIsRefused) {
   std::ofstream(dir / "file.txt") << "x";
   expect_refused(run_mimi("sessions " + (dir / "file.txt").string()), "is not a folder");
   expect_refused(run_mimi("sessions"), "folder is required");
+  expect_refused(run_mimi("sessions ''"), "an empty path");
+}
+
+// A file name with a line break or an escape sequence would break the table's row, or act on
+// the terminal: it shows as '?' there.
+TEST(SessionsCli, AFileNameIsShownWithoutWhatWouldActOnTheTerminal) {
+  const auto dir = scratch_dir("sessions_cli_names");
+  const std::string rec = testing::simulate_short_session(dir, "s", 2);
+  std::filesystem::rename(rec, dir / "a\nb\x1b[31mred.sqlite");
+  const CommandResult listed = run_mimi("sessions " + dir.string());
+  ASSERT_EQ(listed.status, 0) << listed.err;
+  EXPECT_NE(listed.out.find("a?b?[31mred.sqlite"), std::string::npos) << listed.out;
+  EXPECT_EQ(listed.out.find('\x1b'), std::string::npos);
 }
 
 }  // namespace
