@@ -64,7 +64,11 @@ Deltas parse_deltas(const EvalOptions& o) {
     item.erase(0, item.find_first_not_of(' '));
     item.erase(item.find_last_not_of(' ') + 1);
     if (item.empty()) throw UsageError("--delta-sweep: empty item in '" + o.delta_sweep + "'");
-    d.sweep.push_back(parse_delta_flag(item, "--delta-sweep"));
+    const Delta delta = parse_delta_flag(item, "--delta-sweep");
+    for (const Delta& earlier : d.sweep)
+      if (to_string(earlier) == to_string(delta))
+        throw UsageError("--delta-sweep: " + item + " is named twice");
+    d.sweep.push_back(delta);
     if (comma == std::string::npos) return d;
     begin = comma + 1;
   }

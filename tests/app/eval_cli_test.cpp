@@ -252,6 +252,7 @@ TEST(EvalCli, BadInputIsOneLineAndExit2) {
                         Case{"eval " + rec + " --delta soon", "soon"},
                         Case{"eval " + rec + " --delta-sweep 1,,end", "--delta-sweep"},
                         Case{"eval " + rec + " --delta-sweep 1,x", "'x'"},
+                        Case{"eval " + rec + " --delta-sweep 1,end,1", "1 is named twice"},
                         Case{"eval " + rec + " " + rec, "twice"},
                         Case{"eval " + rec + " " + link, "are the same recording"},
                         Case{"eval " + rec + " " + dotted, "are the same recording"},
