@@ -2,7 +2,9 @@
 
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <stdexcept>
+#include <vector>
 
 #include "engine/path_kind.h"
 
@@ -40,8 +42,25 @@ std::string read_regular_file(const std::string& path, const std::string& what) 
 
 nlohmann::json read_json_file(const std::string& path, const std::string& what) {
   const std::string bytes = read_regular_file(path, what);
+  // A key written twice in one object would silently take its last value (a "task" pasted in
+  // twice, say): each object's keys so far, innermost last.
+  std::vector<std::set<std::string>> keys;
+  std::string twice;
+  const auto check_keys = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) keys.emplace_back();
+    if (event == Event::object_end) keys.pop_back();
+    if (event == Event::key && !keys.back().insert(parsed.get<std::string>()).second &&
+        twice.empty())
+      twice = parsed.get<std::string>();
+    return true;
+  };
   try {
-    return nlohmann::json::parse(bytes);
+    nlohmann::json document = nlohmann::json::parse(bytes, check_keys);
+    if (!twice.empty())
+      throw std::invalid_argument(path + ": the key \"" + twice +
+                                  "\" is written twice in one object: which value is meant?");
+    return document;
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
     const std::string why = json_error_text(e);
     throw std::invalid_argument(path + ": not valid JSON" + (why.rfind("at ", 0) ? ": " : " ") +
