@@ -1,6 +1,8 @@
 // mimi render: one frame of a task, drawn headless to a PNG.
 #include <spdlog/spdlog.h>
 
+#include <cctype>
+#include <filesystem>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 
@@ -57,7 +59,9 @@ Subcommand add_render_command(CLI::App& app) {
   sub->add_option("--width", opts->width, "Image width in pixels")->check(CLI::Range(16, 8192));
   sub->add_option("--height", opts->height, "Image height in pixels")->check(CLI::Range(16, 8192));
   return {sub, [opts] {
-            if (opts->out.size() < 5 || opts->out.substr(opts->out.size() - 4) != ".png")
+            std::string extension = std::filesystem::path(opts->out).extension().string();
+            for (char& c : extension) c = static_cast<char>(std::tolower(c));
+            if (opts->out.size() < 5 || extension != ".png")
               throw UsageError("--out must name a .png file, got '" + opts->out + "'");
             int steps_taken = 0;
             const Scene scene = opts->task == "cursor" ? cursor_frame(*opts, &steps_taken)

@@ -126,6 +126,10 @@ ParticipantTexts parse_participant_texts(const nlohmann::json& value, const std:
     }
   }
   std::filesystem::path path = value.get<std::string>();
+  if (path.empty())
+    throw std::invalid_argument(source +
+                                ": participant_texts: an empty file name (leave the key out for "
+                                "English)");
   if (path.is_relative() && std::filesystem::is_regular_file(source))
     path = std::filesystem::path(source).parent_path() / path;
   if (!std::filesystem::is_regular_file(path))

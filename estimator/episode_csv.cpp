@@ -113,6 +113,10 @@ CsvEpisodes read_csv(const std::string& path, const std::vector<std::string>& x_
   const std::vector<std::string> header = split_cells(line);
   const std::vector<Column> xs = find_columns(header, x_columns, path);
   const std::vector<Column> ss = find_columns(header, s_columns, path);
+  for (const std::string& x : x_columns)
+    if (std::find(s_columns.begin(), s_columns.end(), x) != s_columns.end())
+      throw std::invalid_argument(path + ": column '" + x +
+                                  "' is named as both a command and a state (--x and --s)");
   const Column ep_col = find_columns(header, {episode_column}, path)[0];
   const std::vector<Column> label_cols = find_columns(header, label_columns, path);
 

@@ -189,6 +189,10 @@ TEST(Cli, RenderRefusesBadOutputs) {
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(count_lines(r.err), 1) << r.err;
   EXPECT_TRUE(std::filesystem::is_empty(dir));
+  // The extension in capitals is a PNG all the same.
+  r = run_mimi("render --task cursor --out " + (dir / "frame.PNG").string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "frame.PNG"));
 }
 
 }  // namespace

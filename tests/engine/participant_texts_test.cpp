@@ -113,6 +113,9 @@ TEST(ParticipantTexts, AStudyConfigNamesItsFileOrHoldsTheTexts) {
   EXPECT_EQ(error(R"({"participant_texts": "missing.json"})"),
             (dir / "bad.json").string() + ": participant_texts: cannot read " +
                 (dir / "missing.json").string());
+  EXPECT_EQ(error(R"({"participant_texts": ""})"),
+            (dir / "bad.json").string() +
+                ": participant_texts: an empty file name (leave the key out for English)");
   std::filesystem::create_directories(dir / "texts");  // a folder: once an internal error
   EXPECT_EQ(
       error(R"({"participant_texts": "texts"})"),

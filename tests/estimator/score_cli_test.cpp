@@ -78,6 +78,8 @@ TEST(ScoreCli, BadInputExitsTwoWithOneLine) {
   expect_usage_error("score --input /nonexistent/data.csv" + base, "no such file");
   expect_usage_error("score --input /tmp" + base, "/tmp: not a regular file");
   expect_usage_error("score --input " + good + " --x cx,cz --s px,py", "column 'cz' not found");
+  expect_usage_error("score --input " + good + " --x cx,cy --s px,cx",
+                     "column 'cx' is named as both a command and a state");
   expect_usage_error("score --input " + good + " --x cx,cy --s px,py --episode run",
                      "column 'run' not found");
   expect_usage_error("score --input " + good + base + " --delta 0", "delta");
