@@ -44,13 +44,16 @@ using testing::VirtualDisplay;
   GTEST_SKIP() << "xdotool is not installed"
 
 // A short cursor protocol: 2 practice episodes, phases of 2 and 3 blocks of 3 episodes, quick
-// steps.
+// steps. extra (", \"key\": value, ...") adds keys or replaces these (a config may not write
+// one twice).
 std::string write_short_config(const std::filesystem::path& dir, const std::string& extra = "") {
   const auto path = dir / "short.json";
-  std::ofstream(path) << R"({"task": "cursor", "practice_episodes": 2, "episodes_per_block": 3,
+  nlohmann::json config = nlohmann::json::parse(
+      R"({"task": "cursor", "practice_episodes": 2, "episodes_per_block": 3,
     "phase_a_interfaces": 2, "phase_b_interfaces": 3, "n_initial": 2, "estimator_steps": 200,
-    "estimator_seeds": 1, "step_period_ms": 5, "between_block_seconds": 0.5)"
-                      << extra << "}";
+    "estimator_seeds": 1, "step_period_ms": 5, "between_block_seconds": 0.5})");
+  if (!extra.empty()) config.update(nlohmann::json::parse("{" + extra.substr(1) + "}"));
+  std::ofstream(path) << config.dump();
   return path.string();
 }
 
