@@ -9,12 +9,13 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/printable_sink.h"
 #include "engine/recorder.h"
 #include "engine/utf8.h"
 
 int main(int argc, char** argv) {
-  auto logger = spdlog::stderr_color_mt("mimi");
-  spdlog::set_default_logger(logger);
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>(
+      "mimi", mimi::printable(std::make_shared<spdlog::sinks::stderr_color_sink_mt>())));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   // FFmpeg writes its own lines on stderr when OpenCV cannot read a video ("moov atom not
   // found"); mimi says what failed in its one line. Setting the variable oneself shows them.

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "app/cli_util.h"
+#include "app/printable_sink.h"
 #include "engine/recorder.h"
 
 namespace mimi {
@@ -28,8 +29,9 @@ std::string new_recording_path(const std::string& dir, int participant, const st
 }
 
 SessionLog::SessionLog(const std::string& recording) : previous_(spdlog::default_logger()) {
-  auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_path_for(recording));
-  auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  auto file =
+      printable(std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_path_for(recording)));
+  auto console = printable(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
   auto logger = std::make_shared<spdlog::logger>("session", spdlog::sinks_init_list{console, file});
   logger->set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%l] %v");
   logger->flush_on(spdlog::level::info);

@@ -98,6 +98,20 @@ TEST(Cli, AnErrorIsOneLineWhateverTheNameHolds) {
                           "caf\u00e9.json");
 }
 
+// A log line names files too: the same bytes are folded there, on the console and in the log
+// file beside a session's recording.
+TEST(Cli, ALogLineIsOneLineWhateverTheNameHolds) {
+  const auto dir = testing::scratch_dir("cli_log_names");
+  const std::string odd = (dir / "a\nb\x1b[2J\xe9.sqlite").string();
+  std::filesystem::rename(testing::simulate_short_session(dir, "s", 1), odd);
+  const auto r = run_mimi("export '" + odd + "' --out " + (dir / "csv").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("a?b?[2J?.sqlite to "), std::string::npos) << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  const auto sim = run_mimi("sim --config \"$(printf 'x\\ny\\033[2J.json')\" --out unused.sqlite");
+  EXPECT_EQ(sim.err.find('\x1b'), std::string::npos);
+}
+
 TEST(Cli, PilotPrintsOneJsonObject) {
   const auto r = run_mimi("pilot --task lander --pad center --episodes 5 --seed 3 --json");
   ASSERT_EQ(r.status, 0) << r.err;
