@@ -346,7 +346,9 @@ int run_study_app(const StudyAppOptions& o) {
       }
       if (e.key.windowID != window.id()) return;  // the rest are the participant's screen's
       if (e.key.keysym.sym == SDLK_F11) window.set_fullscreen(!window.fullscreen());
-      if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen()) window.set_fullscreen(false);
+      // Escape in the strategy box leaves the box, not the fullscreen the participant sits in.
+      if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen() && !window.wants_text())
+        window.set_fullscreen(false);
     });
     // The participant's window closed by hand (its close button, Alt+F4) while a session runs:
     // ask first, since closing stops the session. A signal (SDL_QUIT) closes at once.
