@@ -310,6 +310,8 @@ bool StudySession::finish_phase(std::size_t k, const std::string& phase) {
          {answers->likert.begin(), answers->likert.end()},
          answers->strategy,
          {t("likert_1"), t("likert_2"), t("likert_3"), t("likert_4"), t("strategy_question")}});
+    spdlog::info("the questionnaire of phase {} is answered: {} {} {} {}", phase,
+                 answers->likert[0], answers->likert[1], answers->likert[2], answers->likert[3]);
   }
   return true;
 }
@@ -442,6 +444,8 @@ bool StudySession::run() {
   flush_events();
   recorder_.add_event("finish", std::to_string(episodes_done_) + " episodes");
   recorder_.set_status("finished");
+  spdlog::info("the session is finished: {} episodes recorded in {}", episodes_done_,
+               recorder_.path());
   report(plan_.size() - 1, SessionStage::kFinished);
   return true;
 }

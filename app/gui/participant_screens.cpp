@@ -83,7 +83,9 @@ struct AnswerEditing {
 int on_answer_edit(ImGuiInputTextCallbackData* data) {
   AnswerEditing& editing = *static_cast<AnswerEditing*>(data->UserData);
   if (data->EventFlag == ImGuiInputTextFlags_CallbackCharFilter) {
-    if (data->EventChar == '\n') data->EventChar = ' ';  // pasted, or Ctrl+Enter: one paragraph
+    // A line break (pasted, or Ctrl+Enter) or a tab (pasted, or the Tab key) is a space: the
+    // answer is one paragraph.
+    if (data->EventChar == '\n' || data->EventChar == '\t') data->EventChar = ' ';
     return 0;
   }
   editing.cursor = data->CursorPos;
@@ -111,8 +113,9 @@ bool draw_answer_field(ImFont* font, char* answer, std::size_t capacity, float w
   AnswerEditing editing{font, size, width - 2 * style.FramePadding.x - style.ScrollbarSize - 1};
   // Wrapped here unless ImGui holds the text being typed (the callback wraps that): the same
   // answer can show in the dashboard's field at another width.
-  if (read_only || ImGui::GetActiveID() != ImGui::GetID("##strategy"))
-    soft_wrap(answer, font, size, editing.wrap_width);
+  const ImGuiID id = ImGui::GetID("##strategy");
+  const bool typing = ImGui::GetActiveID() == id;
+  if (read_only || !typing) soft_wrap(answer, font, size, editing.wrap_width);
   // Escape would put back the text the field had when it was clicked (ImGui 1.86 has no flag
   // against it): what was typed stays. Enter ends the answer (the keyboard then submits).
   const std::string typed_so_far = answer;
@@ -120,10 +123,16 @@ bool draw_answer_field(ImFont* font, char* answer, std::size_t capacity, float w
       "##strategy", answer, capacity, ImVec2(width, size * lines),
       (read_only ? ImGuiInputTextFlags_ReadOnly : 0) | ImGuiInputTextFlags_CallbackAlways |
           ImGuiInputTextFlags_CallbackEdit | ImGuiInputTextFlags_CallbackCharFilter |
-          ImGuiInputTextFlags_CtrlEnterForNewLine,
+          ImGuiInputTextFlags_CtrlEnterForNewLine | ImGuiInputTextFlags_AllowTabInput,
       on_answer_edit, &editing);
   if (ImGui::IsItemDeactivated() && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
     std::snprintf(answer, capacity, "%s", typed_so_far.c_str());
+  // A field scrolled out of sight (the window made smaller, the text larger) takes no keys, and
+  // ImGui would let it go: it keeps the keyboard, and its window scrolls back to it.
+  if (typing && !ImGui::IsItemVisible()) {
+    ImGui::KeepAliveID(id);
+    ImGui::SetScrollHereY(0.5f);
+  }
   const int cursor = editing.cursor;
   bool caret_in_right_to_left = false;
   if (right_to_left) {
@@ -369,13 +378,19 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
     const std::string left = visual_text(t(mirrored ? "strongly_agree" : "strongly_disagree")),
                       right = visual_text(t(mirrored ? "strongly_disagree" : "strongly_agree"));
     ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", left.c_str());
-    ImGui::SameLine();
-    ImGui::SetCursorPosX(x + choices - ImGui::CalcTextSize(right.c_str()).x);
+    // Over the scale's two ends, or one under the other where the row is too narrow for both.
+    const float right_width = ImGui::CalcTextSize(right.c_str()).x;
+    if (ImGui::GetItemRectSize().x + gap + right_width <= choices) ImGui::SameLine();
+    ImGui::SetCursorPosX(x + std::max(0.0f, choices - right_width));
     ImGui::TextColored(ImColor(gui_colors::kMuted), "%s", right.c_str());
     ImGui::PopFont();
   };
+  // The digits in the large type, or the small one when the buttons shrank below it.
+  ImGui::PushFont(fonts.large);
+  ImFont* const digits = ImGui::GetFontSize() * 1.15f <= button ? fonts.large : fonts.small;
+  ImGui::PopFont();
   const auto draw_choices = [&](int item) {
-    ImGui::PushFont(fonts.large);
+    ImGui::PushFont(digits);
     ImVec2 first{}, last{};
     for (int i = 1; i <= 7; ++i) {
       const int v = mirrored ? 8 - i : i;

@@ -352,6 +352,12 @@ int run_study_app(const StudyAppOptions& o) {
     });
     // The participant's window closed by hand (its close button, Alt+F4) while a session runs:
     // ask first, since closing stops the session. A signal (SDL_QUIT) closes at once.
+    if (quit && running && ended_at < 0) {  // said, since nobody at the screen asked for it
+      spdlog::warn(
+          "asked to quit (a signal such as SIGTERM, or the desktop logging out): the session "
+          "stops here, with every finished episode recorded");
+      running->session->post_event("quit", "a signal or the desktop asked the app to quit");
+    }
     if (!open && closed_by_hand && !quit && running && ended_at < 0) {
       open = true;
       ask_to_close = true;

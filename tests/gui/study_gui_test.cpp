@@ -706,16 +706,19 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerOrTheKeyboardAlone) {
       return true;
     };
     // Down from the last statement goes into the answer; Escape leaves it and keeps the text;
-    // Enter leaves it (and does not submit: the last statement is answered again after it).
+    // a smaller window (the form stacked, the answer scrolled away) leaves it the keys; Tab is a
+    // space; Enter leaves it (and does not submit: the last statement is answered after it).
     if (!keys({"Return", "4", "6", "Up", "5", "1", "Return", "7", "Down"}) ||
         app.xdotool("type --delay 40 'aimed 2 the'") != 0 || !keys({"Escape", "Down"}) ||
-        app.xdotool("type --delay 40 ' right'") != 0 || !keys({"Return", "Up", "3", "Return"}))
+        app.xdotool("search --name '^MIMI Studio$' windowsize %1 700 500 sleep 0.5") != 0 ||
+        app.xdotool("type --delay 40 ' right'") != 0 || !keys({"Tab"}) ||
+        app.xdotool("type --delay 40 'x'") != 0 || !keys({"Return", "Up", "3", "Return"}))
       return std::string();
     return wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
   });
   ASSERT_EQ(by_keys.size(), 1u);  // the early Enters, with answers missing, submitted nothing
   EXPECT_EQ(by_keys[0].likert, (std::vector<int>{4, 5, 1, 3}));
-  EXPECT_EQ(by_keys[0].text, "aimed 2 the right");
+  EXPECT_EQ(by_keys[0].text, "aimed 2 the right x");
 }
 
 // The experimenter passes the instructions and the rest from the dashboard's own window, for a
