@@ -16,9 +16,10 @@ std::size_t utf8_sequence_length(const std::string& text, std::size_t i) {
   for (std::size_t k = 1; k < n; ++k)
     if ((byte(i + k) & 0xc0) != 0x80) return 0;
   // The shortest form only, and no surrogate or code point past U+10FFFF.
-  const unsigned char second = byte(i + 1);
-  if (n == 3 && ((lead == 0xe0 && second < 0xa0) || (lead == 0xed && second >= 0xa0))) return 0;
-  if (n == 4 && ((lead == 0xf0 && second < 0x90) || (lead == 0xf4 && second >= 0x90))) return 0;
+  if (n == 3 && ((lead == 0xe0 && byte(i + 1) < 0xa0) || (lead == 0xed && byte(i + 1) >= 0xa0)))
+    return 0;
+  if (n == 4 && ((lead == 0xf0 && byte(i + 1) < 0x90) || (lead == 0xf4 && byte(i + 1) >= 0x90)))
+    return 0;
   return n;
 }
 

@@ -350,14 +350,15 @@ int run_study_app(const StudyAppOptions& o) {
       if (e.key.keysym.sym == SDLK_ESCAPE && window.fullscreen() && !window.wants_text())
         window.set_fullscreen(false);
     });
-    // The participant's window closed by hand (its close button, Alt+F4) while a session runs:
-    // ask first, since closing stops the session. A signal (SDL_QUIT) closes at once.
-    if (quit && running && ended_at < 0) {  // said, since nobody at the screen asked for it
+    // A signal (SDL_QUIT) closes at once; it is said, since nobody at the screen asked for it.
+    if (quit && running && ended_at < 0) {
       spdlog::warn(
           "asked to quit (a signal such as SIGTERM, or the desktop logging out): the session "
           "stops here, with every finished episode recorded");
       running->session->post_event("quit", "a signal or the desktop asked the app to quit");
     }
+    // The participant's window closed by hand (its close button, Alt+F4) while a session runs:
+    // ask first, since closing stops the session.
     if (!open && closed_by_hand && !quit && running && ended_at < 0) {
       open = true;
       ask_to_close = true;
