@@ -150,7 +150,8 @@ bool begin_overlay(const char* title, bool* visible) {
   ImGui::SetNextWindowSize(ImVec2(std::min(560.0f, display.x - 40), display.y - 40),
                            ImGuiCond_Appearing);
   ImGui::SetNextWindowBgAlpha(0.96f);
-  return ImGui::Begin(title, visible);
+  // Shown (F2) without taking the keyboard: a participant typing the strategy answer goes on.
+  return ImGui::Begin(title, visible, ImGuiWindowFlags_NoFocusOnAppearing);
 }
 
 // The dashboard filling a window of its own.
