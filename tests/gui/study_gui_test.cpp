@@ -706,12 +706,13 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerOrTheKeyboardAlone) {
       return true;
     };
     // Down from the last statement goes into the answer; Escape leaves it and keeps the text;
-    // a smaller window (the form stacked, the answer scrolled away) leaves it the keys; Tab is a
-    // space; Enter leaves it (and does not submit: the last statement is answered after it).
+    // a smaller window (the form stacked, the answer scrolled away) leaves it the keys, and so
+    // does the experimenter's F2 (the dashboard shown over it); Tab is a space; Enter leaves it
+    // (and does not submit: the last statement is answered after it).
     if (!keys({"Return", "4", "6", "Up", "5", "1", "Return", "7", "Down"}) ||
         app.xdotool("type --delay 40 'aimed 2 the'") != 0 || !keys({"Escape", "Down"}) ||
         app.xdotool("search --name '^MIMI Studio$' windowsize %1 700 500 sleep 0.5") != 0 ||
-        app.xdotool("type --delay 40 ' right'") != 0 || !keys({"Tab"}) ||
+        app.xdotool("type --delay 40 ' right'") != 0 || !keys({"F2", "Tab"}) ||
         app.xdotool("type --delay 40 'x'") != 0 || !keys({"Return", "Up", "3", "Return"}))
       return std::string();
     return wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
