@@ -29,14 +29,14 @@ constexpr const char* kTableFiles[] = {"session.csv", "blocks.csv",        "epis
 
 // Refuses before anything is written, so a refusal leaves DIR as it was.
 void check_destination(const std::filesystem::path& dir, bool force) {
-  std::error_code ec;
-  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+  const PathKind kind = path_kind(dir.string());
+  if (kind != PathKind::nothing && kind != PathKind::folder)
     throw UsageError("--out " + dir.string() + " exists and is not a folder");
   // Checked for every table before any is written: a refusal leaves no half-written set.
   for (const char* file : kTableFiles) {
-    const PathKind kind = path_kind((dir / file).string());
-    if (kind == PathKind::nothing) continue;
-    if (kind != PathKind::regular_file)
+    const PathKind table = path_kind((dir / file).string());
+    if (table == PathKind::nothing) continue;
+    if (table != PathKind::regular_file)
       throw UsageError("--out " + dir.string() + ": " + (dir / file).string() +
                        " is not a file (a folder or a device has that name)");
     if (!force)
@@ -54,7 +54,7 @@ int run_export(const ExportOptions& o) {
   check_destination(dir, o.force);
   const std::vector<CsvTable> tables = export_tables(recorder);
   std::error_code ec;
-  if (!std::filesystem::is_directory(dir)) std::filesystem::create_directory(dir, ec);
+  if (path_kind(dir.string()) == PathKind::nothing) std::filesystem::create_directory(dir, ec);
   if (ec) throw UsageError("--out " + dir.string() + ": cannot create the folder: " + ec.message());
   // Each file appears whole or not at all (written beside its name, then renamed).
   nlohmann::json rows = nlohmann::json::object();

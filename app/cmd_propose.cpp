@@ -16,6 +16,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "engine/json_file.h"
+#include "estimator/csv_line.h"
 #include "optimizer/bayes_optimizer.h"
 
 namespace mimi {
@@ -46,34 +47,18 @@ ParamSpace read_space(const std::string& path) {
   return space;
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\"");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\"");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.push_back("");
-  return cells;
-}
-
 // HISTORY.csv: a header naming every dimension and `reward` (other columns are ignored), then one
 // row per evaluation. Blank lines are skipped. Errors name the line and the column.
 std::vector<Observation> read_history(const std::string& path, const ParamSpace& space) {
   std::string text = read_regular_file(path, "a history");
-  if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // the byte order mark Excel writes
+  strip_byte_order_mark(text);
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
   std::vector<std::string> header;
   while (header.empty() && std::getline(in, line)) {
     ++line_no;
-    if (!trim(line).empty()) header = split_csv_line(line);
+    if (!blank_csv_line(line)) header = split_csv_line(line);
   }
   if (header.empty()) return {};  // an empty history: the first proposal is random
 
@@ -94,7 +79,7 @@ std::vector<Observation> read_history(const std::string& path, const ParamSpace&
   std::vector<Observation> history;
   while (std::getline(in, line)) {
     ++line_no;
-    if (trim(line).empty()) continue;
+    if (blank_csv_line(line)) continue;
     const std::vector<std::string> cells = split_csv_line(line);
     const std::string at = path + ": line " + std::to_string(line_no);
     if (cells.size() != header.size())

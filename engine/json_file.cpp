@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/path_kind.h"
+#include "engine/utf8.h"
 
 namespace mimi {
 
@@ -18,9 +19,7 @@ std::string json_error_text(const nlohmann::json::exception& error) {
   if (const auto quote = text.find("; last read:"); quote != text.npos) text.resize(quote);
   constexpr std::size_t kMost = 160;
   if (text.size() > kMost) text = text.substr(0, kMost) + "...";
-  for (char& c : text)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-  return text;
+  return printable_line(text);
 }
 
 std::string read_regular_file(const std::string& path, const std::string& what) {

@@ -2,6 +2,7 @@
 add_library(estimator STATIC
   adam.cpp
   critic.cpp
+  csv_line.cpp
   dense.cpp
   dense_generic.cpp
   episode_csv.cpp

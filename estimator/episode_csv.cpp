@@ -9,42 +9,11 @@
 #include <set>
 #include <stdexcept>
 
+#include "estimator/csv_line.h"
+
 namespace mimi {
 
 namespace {
-std::string trim(const std::string& s) {
-  const size_t b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
-// Splits one CSV line into cells; double quotes protect commas, "" is a quote.
-std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char ch = line[i];
-    if (quoted) {
-      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cells.back() += '"';
-        ++i;
-      } else if (ch == '"') {
-        quoted = false;
-      } else {
-        cells.back() += ch;
-      }
-    } else if (ch == '"') {
-      quoted = true;
-    } else if (ch == ',') {
-      cells.emplace_back();
-    } else {
-      cells.back() += ch;
-    }
-  }
-  for (auto& c : cells) c = trim(c);
-  return cells;
-}
-
 // The number in a cell, or why it is not one.
 std::optional<float> parse_number(const std::string& cell, std::string& why) {
   if (cell.empty()) {
@@ -106,11 +75,10 @@ CsvEpisodes read_csv(const std::string& path, const std::vector<std::string>& x_
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot be opened");
   std::string line;
-  if (std::getline(in, line) && line.starts_with("\xEF\xBB\xBF"))
-    line.erase(0, 3);  // the byte order mark Excel writes
-  if (!in || trim(line).empty())
+  if (std::getline(in, line)) strip_byte_order_mark(line);
+  if (!in || blank_csv_line(line))
     throw std::invalid_argument(path + ": empty file (a header line is needed)");
-  const std::vector<std::string> header = split_cells(line);
+  const std::vector<std::string> header = split_csv_line(line);
   const std::vector<Column> xs = find_columns(header, x_columns, path);
   const std::vector<Column> ss = find_columns(header, s_columns, path);
   for (const std::string& x : x_columns)
@@ -152,8 +120,8 @@ CsvEpisodes read_csv(const std::string& path, const std::vector<std::string>& x_
   };
 
   for (long line_no = 2; std::getline(in, line); ++line_no) {
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> cells = split_cells(line);
+    if (blank_csv_line(line)) continue;
+    const std::vector<std::string> cells = split_csv_line(line);
     const std::string where = path + " line " + std::to_string(line_no);
     if (cells.size() != header.size())
       throw std::invalid_argument(where + ": " + std::to_string(cells.size()) +
@@ -221,7 +189,7 @@ CsvEpisodes read_episode_csv(const std::string& path, const std::vector<std::str
 }
 
 std::vector<std::string> split_column_list(const std::string& list, const std::string& what) {
-  std::vector<std::string> names = split_cells(list);
+  std::vector<std::string> names = split_csv_line(list);
   for (const auto& n : names)
     if (n.empty()) throw std::invalid_argument(what + ": empty column name in '" + list + "'");
   return names;

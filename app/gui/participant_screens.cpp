@@ -118,14 +118,14 @@ bool draw_answer_field(ImFont* font, char* answer, std::size_t capacity, float w
   if (read_only || !typing) soft_wrap(answer, font, size, editing.wrap_width);
   // Escape would put back the text the field had when it was clicked (ImGui 1.86 has no flag
   // against it): what was typed stays. Enter ends the answer (the keyboard then submits).
-  const std::string typed_so_far = answer;
+  const std::string typed_so_far = typing ? answer : "";
   ImGui::InputTextMultiline(
       "##strategy", answer, capacity, ImVec2(width, size * lines),
       (read_only ? ImGuiInputTextFlags_ReadOnly : 0) | ImGuiInputTextFlags_CallbackAlways |
           ImGuiInputTextFlags_CallbackEdit | ImGuiInputTextFlags_CallbackCharFilter |
           ImGuiInputTextFlags_CtrlEnterForNewLine | ImGuiInputTextFlags_AllowTabInput,
       on_answer_edit, &editing);
-  if (ImGui::IsItemDeactivated() && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
+  if (typing && ImGui::IsItemDeactivated() && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
     std::snprintf(answer, capacity, "%s", typed_so_far.c_str());
   // A field scrolled out of sight (the window made smaller, the text larger) takes no keys, and
   // ImGui would let it go: it keeps the keyboard, and its window scrolls back to it.

@@ -210,5 +210,18 @@ TEST_F(ProposeCli, AByteOrderMarkBeforeTheHeaderIsSkipped) {
   EXPECT_EQ(nlohmann::json::parse(bom.out)["params"], nlohmann::json::parse(plain.out)["params"]);
 }
 
+// A spreadsheet quotes its cells, and a column of notes may hold commas inside its quotes.
+TEST_F(ProposeCli, QuotedCellsAndCommasInsideQuotesAreRead) {
+  write("plain.csv", "theta,w,reward\n1.0,0.5,0.3\n2.0,0.1,0.2\n");
+  write("quoted.csv",
+        "\"theta\",\"w\",\"note\",\"reward\"\n\"1.0\",\"0.5\",\"tired, slow\",\"0.3\"\n"
+        "2.0,0.1,\"said \"\"ok\"\"\",0.2\n");
+  const testing::CommandResult plain = run(standard_args("plain.csv") + " --json");
+  const testing::CommandResult quoted = run(standard_args("quoted.csv") + " --json");
+  ASSERT_EQ(quoted.status, 0) << quoted.err;
+  EXPECT_EQ(nlohmann::json::parse(quoted.out)["params"],
+            nlohmann::json::parse(plain.out)["params"]);
+}
+
 }  // namespace
 }  // namespace mimi
