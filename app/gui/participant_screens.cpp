@@ -125,7 +125,8 @@ bool draw_answer_field(ImFont* font, char* answer, std::size_t capacity, float w
           ImGuiInputTextFlags_CallbackEdit | ImGuiInputTextFlags_CallbackCharFilter |
           ImGuiInputTextFlags_CtrlEnterForNewLine | ImGuiInputTextFlags_AllowTabInput,
       on_answer_edit, &editing);
-  if (typing && ImGui::IsItemDeactivated() && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
+  if (typing && ImGui::IsItemDeactivated() &&
+      ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
     std::snprintf(answer, capacity, "%s", typed_so_far.c_str());
   // A field scrolled out of sight (the window made smaller, the text larger) takes no keys, and
   // ImGui would let it go: it keeps the keyboard, and its window scrolls back to it.
