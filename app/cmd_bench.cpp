@@ -30,7 +30,7 @@ Subcommand add_bench_command(CLI::App& app) {
       app.add_subcommand("bench", "Measure performance: mimi bench envs|estimator|optimizer|hands");
   std::vector<std::string> names;
   for (const auto& [name, fn] : benchmarks()) names.push_back(name);
-  sub->add_option("what", opts->what, "Which benchmark to run")
+  sub->add_option("benchmark", opts->what, "Which benchmark to run")
       ->required()
       ->check(CLI::IsMember(names));
   sub->add_flag("--json", opts->json, "Print one JSON object on stdout");

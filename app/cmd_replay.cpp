@@ -45,12 +45,19 @@ int run_replay(const ReplayCliOptions& o) {
     spdlog::warn("episode {} cannot be shown: {}", d.number, d.why);
     damaged.push_back({{"episode", d.number}, {"why", d.why}});
   }
+  nlohmann::json departed = nlohmann::json::array();
+  for (const DepartedEpisode& d : r.departed) {
+    spdlog::warn("episode {}: the re-simulation departs from the recorded states at step {}",
+                 d.number, d.step);
+    departed.push_back({{"episode", d.number}, {"step", d.step}});
+  }
   print_report({{"video", o.video},
                 {"episodes", r.episodes},
                 {"frames", r.frames},
                 {"camera_frames", r.camera_frames},
                 {"fps", r.fps},
-                {"damaged_episodes", damaged}},
+                {"damaged_episodes", damaged},
+                {"departed_episodes", departed}},
                o.json);
   return 0;
 }

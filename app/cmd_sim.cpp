@@ -188,8 +188,9 @@ Subcommand add_sim_command(CLI::App& app) {
                   "more than the cores)")
       ->check(CLI::Range(0, 256));
   sub->add_option("--out", o->out, "Recording to write (.sqlite)")->required();
-  sub->add_flag("--resume", o->resume, "Continue the recording from its last committed episode");
-  sub->add_flag("--force", o->force, "Replace an existing recording");
+  CLI::Option* resume = sub->add_flag("--resume", o->resume,
+                                      "Continue the recording from its last committed episode");
+  sub->add_flag("--force", o->force, "Replace an existing recording")->excludes(resume);
   sub->add_flag(
       "--with-pauses", o->pauses,
       "Show the between-block screen to the simulated user too, recording the wait beyond it");

@@ -134,6 +134,9 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
       continue;
     }
     const int count = static_cast<int>(frames.scenes.size());
+    if (frames.diverged_at >= 0) report.departed.push_back({item.number, frames.diverged_at});
+    const std::string departed = "the re-simulation departs from the recorded states at step " +
+                                 std::to_string(frames.diverged_at);
     for (int t = 0; t < count; ++t) {
       cv::Mat frame(height, width, CV_8UC3, cv::Scalar(24, 20, 20));
       rasterize_scene(frames.scenes[t], scene_w, scene_h)
@@ -152,6 +155,9 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
                   "command " + vector_text(frames.commands[t]) + "   action " +
                       vector_text(frames.actions[t]),
                   {10, 70}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {40, 180, 240}, 1, cv::LINE_AA);
+      if (frames.diverged_at >= 0 && t >= frames.diverged_at)
+        cv::putText(frame, departed, {10, header + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                    {40, 180, 240}, 1, cv::LINE_AA);
       writer.write(frame);
       ++report.frames;
     }

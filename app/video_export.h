@@ -15,11 +15,19 @@ struct DamagedEpisode {
   std::string why;
 };
 
+// An episode whose re-simulation left the recorded states (a state edited by hand, a recording of
+// another version of the task): shown, with a warning on its frames from that step on.
+struct DepartedEpisode {
+  int number = 0;  // 1-based, recording order
+  int step = 0;    // the first step whose recorded state the re-simulation does not reach
+};
+
 struct VideoReport {
   int episodes = 0, frames = 0;  // episodes shown, and every frame written
   int camera_frames = 0;         // frames that show a webcam session's kept camera frame
   double fps = 0;
   std::vector<DamagedEpisode> damaged;  // each shown as a second that says why, in its place
+  std::vector<DepartedEpisode> departed;
 };
 
 // Writes the episodes numbered in `numbers` to out (an .mp4), beside it first and renamed once

@@ -54,10 +54,12 @@ nlohmann::json note_where(const SessionProgress& p, bool paused) {
 }
 
 nlohmann::json note_where_after(const Recorder& recorder) {
-  // A session killed and not resumed yet is still "running" in its recording: not over.
-  const std::string status = recorder.session().status;
-  return {{"stage", status == "running" ? "interrupted" : "after"},
-          {"status", status},
+  // A session killed and not resumed yet is still "running" in its recording: not over. Nobody
+  // runs it (a note is refused while a session holds the recording), so it is "interrupted", as
+  // mimi sessions says.
+  const bool interrupted = recorder.session().status == "running";
+  return {{"stage", interrupted ? "interrupted" : "after"},
+          {"status", interrupted ? "interrupted" : recorder.session().status},
           {"episodes_done", recorder.episode_count()}};
 }
 

@@ -41,12 +41,13 @@ SessionSummary summarize(const Recorder& recorder) {
     std::vector<double> block_rewards;
     for (const EpisodeRecord& e : episodes) block_rewards.push_back(e.true_reward);
     rewards.insert(rewards.end(), block_rewards.begin(), block_rewards.end());
+    if (b.phase == "B") out.final_params = to_std(b.params);
+    if (!b.mi) continue;  // a block too short to score: its rewards count, it has no MI
+    // The reward's own split-half rho is over the blocks that spearman_mi_true ranks.
     if (const auto halves = even_odd_means(block_rewards)) {
       even.push_back(halves->first);
       odd.push_back(halves->second);
     }
-    if (b.phase == "B") out.final_params = to_std(b.params);
-    if (!b.mi) continue;  // a block too short to score: its rewards count, it has no MI
     mis.push_back(*b.mi);
     trues.push_back(*b.true_reward);
     (b.phase == "A" ? a_mi : b_mi).push_back(*b.mi);

@@ -319,8 +319,8 @@ def reward_split_half(stats, blocks):
                     [sum(r[1::2]) / len(r[1::2]) for r in rewards])
 
 
-def rho_text(rho):
-    return "undefined" if math.isnan(rho) else f"{rho:.2f}"
+def rho_text(rho, digits=2):
+    return "undefined" if math.isnan(rho) else f"{rho:.{digits}f}"
 
 
 def draw_mi_vs_reward(plt, np, stats, recordings, oracle, interface_rho, out_dir):
@@ -353,8 +353,8 @@ def draw_mi_vs_reward(plt, np, stats, recordings, oracle, interface_rho, out_dir
     ax.legend(loc="best")
     save(fig, out_dir, "mi_vs_reward")
     plt.close(fig)
-    print(f"figures: mi_vs_reward: rho {rho:.4f} over {len(mi)} blocks; the reward's own halves "
-          f"agree at rho {halves:.4f}", file=sys.stderr)
+    print(f"figures: mi_vs_reward: rho {rho_text(rho, 4)} over {len(mi)} blocks; the reward's own "
+          f"halves agree at rho {rho_text(halves, 4)}", file=sys.stderr)
 
 
 def draw_final_theta(plt, np, recordings, out_dir):

@@ -35,6 +35,7 @@ TEST(Cli, UnknownSubcommandOrFlagIsOneLineAndExit2) {
     EXPECT_TRUE(r.out.empty()) << args;
   }
   EXPECT_NE(run_mimi("frobnicate").err.find("frobnicate"), std::string::npos);
+  EXPECT_NE(run_mimi("bench nothing").err.find("benchmark: nothing not in"), std::string::npos);
 }
 
 TEST(Cli, ASeedIsAWholeNumberThatFits) {

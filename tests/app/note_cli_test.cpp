@@ -73,7 +73,9 @@ TEST(NoteCli, AddsNotesAfterTheSessionAndListsThemAll) {
   ASSERT_EQ(testing::exec_sql(killed, "UPDATE session SET status = 'running', ended_at = NULL"), 1);
   const CommandResult between = run_mimi("note " + killed + " 'restarted the PC' --json");
   ASSERT_EQ(between.status, 0) << between.err;
-  EXPECT_EQ(nlohmann::json::parse(between.out)["added"]["where"]["stage"], "interrupted");
+  const nlohmann::json where = nlohmann::json::parse(between.out)["added"]["where"];
+  EXPECT_EQ(where["stage"], "interrupted");
+  EXPECT_EQ(where["status"], "interrupted");  // as mimi sessions says: nobody is running it
   const CommandResult listed_killed = run_mimi("note " + killed);
   EXPECT_NE(listed_killed.out.find("(while the session was interrupted, " +
                                    std::to_string(Recorder::open(killed).episode_count()) +

@@ -96,11 +96,31 @@ TEST(ReplayCli, ExportsTheChosenEpisodesAsAVideo) {
   ASSERT_FALSE(report.is_null());
   EXPECT_EQ(report["episodes"], 2);
   EXPECT_TRUE(report["damaged_episodes"].empty());
+  EXPECT_TRUE(report["departed_episodes"].empty());
   const ReplayIndex index = load_replay_index(recording);
   const int expected = index.items[1].episode.length + 1 + index.items[2].episode.length + 1;
   EXPECT_EQ(report["frames"], expected);
   // The size asked for (the default), the caption inside it (it was 56 pixels taller).
   EXPECT_EQ(video_frames(dir), std::pair(expected, std::string("960x720")));
+}
+
+// A state edited to one the task cannot reach is still valid JSON: the episode is shown as it
+// re-simulates, and said to depart from the recording.
+TEST(ReplayCli, AnEpisodeThatDepartsFromItsRecordedStatesIsShownAndSaidToDepart) {
+  const auto dir = scratch_dir("replay_video_departed");
+  const std::string recording = short_recording(dir);
+  ASSERT_EQ(testing::exec_sql(recording,
+                              "UPDATE steps SET state = '[2.0, 0.5]' WHERE episode_id = 3 "
+                              "AND t = 2"),
+            1);
+  const auto [report, err] = export_video(recording, dir, "2-4");
+  ASSERT_FALSE(report.is_null());
+  EXPECT_EQ(report["episodes"], 3);
+  EXPECT_TRUE(report["damaged_episodes"].empty());
+  EXPECT_EQ(report["departed_episodes"], nlohmann::json::parse(R"([{"episode": 3, "step": 2}])"));
+  EXPECT_NE(err.find("episode 3: the re-simulation departs from the recorded states at step 2"),
+            std::string::npos)
+      << err;
 }
 
 TEST(ReplayCli, ADamagedEpisodeIsASecondSayingWhyAndTheOthersAreExported) {

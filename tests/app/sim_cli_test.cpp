@@ -135,7 +135,9 @@ TEST(SimCli, BadInputIsOneLineAndExit2) {
         Case{"sim --force --out " + (dir / "folder").string(), "a folder has that name"},
         Case{"sim --out " + (dir / "folder").string(), "a folder has that name"},
         Case{"sim --force --out " + (dir / "fifo").string(), "not a regular file"},
-        Case{"sim --task lander --user-intuitive-angle 1" + out, "is for the cursor task"}}) {
+        Case{"sim --task lander --user-intuitive-angle 1" + out, "is for the cursor task"},
+        // Continue it or replace it: not both.
+        Case{"sim --resume --force" + out, "--resume excludes --force"}}) {
     const auto r = run_mimi(c.args);
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_EQ(count_lines(r.err), 1) << c.args << ": " << r.err;

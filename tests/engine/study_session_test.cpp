@@ -134,6 +134,9 @@ TEST(StudySession, ABlockStoppedWhileBeingScoredStillCountsInTheSummary) {
   const SessionSummary summary = summarize(r);
   EXPECT_EQ(summary.blocks, 2);
   EXPECT_DOUBLE_EQ(summary.a_true_reward, sum / n);
+  // Both rhos are over the scored blocks: one block ranks nothing.
+  EXPECT_TRUE(std::isnan(summary.spearman_mi_true));
+  EXPECT_TRUE(std::isnan(summary.reward_split_half));
 }
 
 TEST(StudySession, OddParticipantStartsWithPhaseB) {
