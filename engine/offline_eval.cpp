@@ -144,7 +144,13 @@ BlockScore score_eval_block(const EvalBlock& block, Delta delta, const Estimator
   BlockScore out;
   out.error = too_little_data(block, delta, config);
   if (block.episodes.empty()) return out;
-  const TransitionSet data = build_transitions(block.episodes, delta);
+  TransitionSet data;
+  try {
+    data = build_transitions(block.episodes, delta);
+  } catch (const std::invalid_argument& e) {  // a command too large for the estimator's float
+    out.error = std::string("its data cannot be scored: ") + e.what();
+    return out;
+  }
   out.transitions = data.size();
   if (!out.error.empty()) return out;
   const MultiSeedResult r = score_seeds(data, config, seeds, block.first_seed, threads);

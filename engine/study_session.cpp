@@ -45,14 +45,19 @@ struct BlockOutcome {
   std::string unscored_why;
 };
 
-// A block too short to score (one short episode a block, say) or one on which every estimator
-// seed diverged gets no score, and the session goes on: phase B's GP is not told of it.
+// A block too short to score (one short episode a block, say), one whose data the estimator cannot
+// take (a command too large for its float) or one on which every estimator seed diverged gets no
+// score, and the session goes on: phase B's GP is not told of it.
 BlockOutcome score_block(const Task& task, const StudyConfig& config,
                          const std::vector<EpisodeRecord>& episodes, std::uint64_t seed) {
-  const std::vector<EpisodeData> data = to_episode_data(task, episodes);
+  TransitionSet transitions;
+  try {
+    transitions = build_transitions(to_episode_data(task, episodes), parse_delta(config.delta));
+  } catch (const std::invalid_argument& e) {
+    return {std::nullopt, std::nullopt, std::string("the block's data cannot be scored: ") + e.what()};
+  }
   EstimatorConfig estimator;
   estimator.steps = config.estimator_steps;
-  const TransitionSet transitions = build_transitions(data, parse_delta(config.delta));
   const long n_val = validation_size(transitions.size(), estimator.train_fraction);
   if (n_val < estimator.min_validation_samples || transitions.size() - n_val < 2)
     return {std::nullopt, std::nullopt,

@@ -43,16 +43,23 @@ std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, i
     while (true) {
       while (p < end && std::strchr(" \t\r\n,", *p) && *p) ++p;
       if (p >= end) break;
+      // Decimal numbers only: strtod would also read hex ("0x1"), "inf" and "nan".
+      const char* token_end = p;
+      while (token_end < end && *token_end && std::strchr("0123456789+-.eE", *token_end))
+        ++token_end;
       char* next = nullptr;
       const double v = std::strtod(p, &next);
-      if (next == p || (next < end && !std::strchr(" \t\r\n,", *next))) return std::nullopt;
+      if (next == p || next != token_end ||
+          (next < end && !std::strchr(" \t\r\n,", *next)))
+        return std::nullopt;
       values.push_back(v);
       p = next;
     }
   }
   if (static_cast<int>(values.size()) != dim) return std::nullopt;
   const Eigen::VectorXd command = Eigen::Map<const Eigen::VectorXd>(values.data(), dim);
-  if (!command.allFinite()) return std::nullopt;
+  if (!command.allFinite() || command.cwiseAbs().maxCoeff() > kLargestCommandValue)
+    return std::nullopt;
   return command;
 }
 

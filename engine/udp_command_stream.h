@@ -33,7 +33,12 @@ struct UdpStreamSettings {
   static UdpStreamSettings from_json(const nlohmann::json& source);
 };
 
-// The numbers of one datagram, or nullopt when it is not dim finite numbers.
+// A value larger than this is a decoder's bug or a damaged datagram, not a command: the estimator
+// works in float, where 1e308 is Inf.
+inline constexpr double kLargestCommandValue = 1e6;
+
+// The numbers of one datagram, or nullopt when it is not dim finite decimal numbers of at most
+// kLargestCommandValue in magnitude.
 std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, int dim);
 
 struct UdpStreamStatus {

@@ -29,9 +29,10 @@ TransitionSet build_transitions(const std::vector<EpisodeData>& episodes, Delta 
   long n = 0;
   for (size_t e = 0; e < episodes.size(); ++e) {
     const EpisodeData& ep = episodes[e];
-    const std::string where = "episode " + std::to_string(e);
+    const std::string where =
+        "episode " + std::to_string(e + 1) + " of " + std::to_string(episodes.size());
     if (ep.commands.cols() != dx || ep.states.cols() != ds)
-      throw std::invalid_argument(where + ": feature counts differ from episode 0");
+      throw std::invalid_argument(where + ": feature counts differ from episode 1");
     if (ep.states.rows() != ep.commands.rows() + 1)
       throw std::invalid_argument(where + ": " + std::to_string(ep.commands.rows()) +
                                   " commands need " + std::to_string(ep.commands.rows() + 1) +

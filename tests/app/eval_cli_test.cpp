@@ -9,6 +9,7 @@
 
 #include "engine/recorder.h"
 #include "engine/stats.h"
+#include "support/recording_damage.h"
 #include "support/run_mimi.h"
 #include "support/short_session.h"
 
@@ -88,6 +89,26 @@ TEST(EvalCli, ScoresEveryBlockOfPhasesAAndBBesideItsTrueReward) {
   EXPECT_NE(plain.out.find("spearman"), std::string::npos);
   EXPECT_NE(plain.out.find("even and its odd episodes"), std::string::npos);
   EXPECT_NE(plain.out.find("random"), std::string::npos);
+}
+
+// A command too large for the estimator's float (written by an older version from a network
+// stream) leaves its block unscored, with why; the others are scored.
+TEST(EvalCli, ABlockWhoseDataCannotBeScoredIsSaidAndTheOthersAreScored) {
+  const auto dir = testing::scratch_dir("eval_unscorable");
+  const std::string rec = testing::simulate_short_session(dir, "s", 4);
+  const int block = Recorder::open_to_read(rec).blocks()[1].id;
+  ASSERT_EQ(testing::exec_sql(rec, "UPDATE steps SET command = '[1e39, 0.0]' WHERE t = 1 AND "
+                                   "episode_id = (SELECT MIN(id) FROM episodes WHERE block_id = " +
+                                       std::to_string(block) + ")"),
+            1);
+  const auto j = eval_json(rec + kFast);
+  ASSERT_EQ(j["blocks"].size(), 5u);
+  EXPECT_TRUE(j["blocks"][0]["mi"].is_null());
+  EXPECT_NE(j["blocks"][0]["error"].get<std::string>().find("its data cannot be scored: episode 1 "
+                                                            "of 3, step 1: command is NaN or Inf"),
+            std::string::npos)
+      << j["blocks"][0].dump();
+  for (std::size_t k = 1; k < 5; ++k) EXPECT_TRUE(j["blocks"][k]["mi"].is_number()) << k;
 }
 
 TEST(EvalCli, TwoRecordingsArePooledAndEachNamed) {

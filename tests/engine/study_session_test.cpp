@@ -139,6 +139,51 @@ TEST(StudySession, ABlockStoppedWhileBeingScoredStillCountsInTheSummary) {
   EXPECT_TRUE(std::isnan(summary.reward_split_half));
 }
 
+// The adaptive user, but one command of the chosen step is finite in double and too large for the
+// estimator's float (a decoder's bug on the network stream, say).
+class OneHugeCommandSource final : public CommandSource {
+ public:
+  explicit OneHugeCommandSource(int huge_at) : huge_at_(huge_at) {}
+  std::string name() const override { return user_.name(); }
+  void begin_episode() override { user_.begin_episode(); }
+  Eigen::VectorXd command(const Task& task, const Interface& iface) override {
+    Eigen::VectorXd c = user_.command(task, iface);
+    if (++calls_ == huge_at_) c << 1e39, 0.0;
+    return c;
+  }
+  void observe(const Task& task, const Eigen::VectorXd& before, const Eigen::VectorXd& command,
+               const Eigen::VectorXd& action) override {
+    user_.observe(task, before, command, action);
+  }
+  bool simulated() const override { return true; }
+
+ private:
+  CursorSimSource user_{"adaptive", 0.0, 99};
+  int huge_at_, calls_ = 0;
+};
+
+// A block whose data the estimator cannot take is left unscored, and the session goes on to its
+// end: it used to stop at that block, and again at every resume.
+TEST(StudySession, ABlockTheEstimatorCannotTakeIsUnscoredAndTheSessionGoesOn) {
+  const auto dir = testing::scratch_dir("session_unscorable");
+  const std::string path = (dir / "s.sqlite").string();
+  OneHugeCommandSource user(/*huge_at=*/100);  // after the practice's 2 episodes, in block 2
+  auto session = StudySession::create(path, short_setup(), user);
+  ASSERT_TRUE(session->run());
+  session.reset();
+  const Recorder r = Recorder::open(path);
+  const std::vector<BlockRecord> blocks = r.blocks();
+  ASSERT_EQ(blocks.size(), 7u);
+  EXPECT_FALSE(blocks[1].mi);
+  EXPECT_TRUE(blocks[1].true_reward);
+  for (std::size_t k = 2; k < blocks.size(); ++k) EXPECT_TRUE(blocks[k].mi) << k;
+  std::string why;
+  for (const auto& [kind, detail] : r.events())
+    if (kind == "block_unscored") why = nlohmann::json::parse(detail)["why"];
+  EXPECT_NE(why.find("the block's data cannot be scored: "), std::string::npos) << why;
+  EXPECT_NE(why.find("command is NaN or Inf"), std::string::npos) << why;
+}
+
 TEST(StudySession, OddParticipantStartsWithPhaseB) {
   const auto dir = testing::scratch_dir("session_order");
   const std::string path = (dir / "s.sqlite").string();

@@ -18,8 +18,12 @@ TEST(UdpCommandDatagram, ParsesTextAndJsonCommandsOfTheTasksSize) {
   EXPECT_EQ(*parse_command_datagram(" 1,2 , 3\t4\n", 4), Eigen::Vector4d(1, 2, 3, 4));
   EXPECT_EQ(*parse_command_datagram("[0.5, -2e-1]", 2), Eigen::Vector2d(0.5, -0.2));
   EXPECT_EQ(*parse_command_datagram("1e3 -0", 2), Eigen::Vector2d(1000, 0));
+  EXPECT_EQ(*parse_command_datagram("-1e6 +.5", 2), Eigen::Vector2d(-1e6, 0.5));
   for (const char* bad : {"", "0.5", "0.5 0.5 0.5", "0.5 x", "0.5x 1", "nan 1", "1 inf",
-                          "[1, \"2\"]", "[1, 2", "{\"x\": 1}", "1 2 # comment"})
+                          "[1, \"2\"]", "[1, 2", "{\"x\": 1}", "1 2 # comment",
+                          // Hex and words strtod reads; values no command has (1e308 is Inf in
+                          // the estimator's float).
+                          "0x1 0", "1 infinity", "1e308 0", "[1e308, 0]", "0 -2e6"})
     EXPECT_FALSE(parse_command_datagram(bad, 2).has_value()) << bad;
   EXPECT_FALSE(parse_command_datagram(std::string("1 \0 2", 5), 2).has_value());
 }

@@ -54,7 +54,7 @@ TEST(Transitions, BadEpisodesAreClearErrors) {
     build_transitions({ramp(2, 0.0f), e}, Delta{});
     FAIL();
   } catch (const std::invalid_argument& err) {
-    EXPECT_STREQ(err.what(), "episode 1, step 1: command is NaN or Inf");
+    EXPECT_STREQ(err.what(), "episode 2 of 2, step 1: command is NaN or Inf");
   }
   EpisodeData short_states = ramp(3, 0.0f);
   short_states.states.conservativeResize(3, 1);
