@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "app/cli_util.h"
+#include "engine/recording_lock.h"
 #include "engine/study_config.h"
 #include "engine/task.h"
 
@@ -13,6 +14,7 @@ ReplayIndex load_replay_index(const std::string& path) {
   Recorder recorder = Recorder::open_to_read(path);
   ReplayIndex index;
   index.session = recorder.session();
+  index.state = session_state(index.session.status, path);
   index.step_period_ms =
       parse_study_config(index.session.config, path + " (session config)").step_period_ms;
   int number = 0;

@@ -23,6 +23,7 @@ struct ReplayItem {
 // that is not a readable recording.
 struct ReplayIndex {
   SessionRecord session;
+  std::string state;  // finished, aborted, running (a session holds it) or interrupted
   double step_period_ms = 75;
   std::vector<ReplayItem> items;
   std::vector<SessionNote> notes;  // the experimenter's, in the order written

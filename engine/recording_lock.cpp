@@ -50,4 +50,9 @@ bool recording_in_use(const std::string& recording) {
   return held;
 }
 
+std::string session_state(const std::string& recorded_status, const std::string& recording) {
+  if (recorded_status != "running" && recorded_status != "interrupted") return recorded_status;
+  return recording_in_use(recording) ? "running" : "interrupted";
+}
+
 }  // namespace mimi

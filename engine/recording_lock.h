@@ -30,4 +30,8 @@ class RecordingLock {
 // True when a session holds the recording now (for listing it as in use).
 bool recording_in_use(const std::string& recording);
 
+// What a recording's session status means now: a session stopped before its end (killed, or by
+// an error) is still "running" in its file, and is "interrupted" unless a session holds it.
+std::string session_state(const std::string& recorded_status, const std::string& recording);
+
 }  // namespace mimi

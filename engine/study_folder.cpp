@@ -103,11 +103,7 @@ StudyFolder scan_study_folder(const std::string& dir, const StudyFolder* previou
     }
   }
   // Whether a session holds the file can change without the file changing: asked every time.
-  for (FolderSession& s : folder.sessions) {
-    const bool held = recording_in_use(s.path);
-    if (s.state == "running" || s.state == "interrupted")
-      s.state = held ? "running" : "interrupted";
-  }
+  for (FolderSession& s : folder.sessions) s.state = session_state(s.state, s.path);
   std::stable_sort(
       folder.sessions.begin(), folder.sessions.end(),
       [](const FolderSession& a, const FolderSession& b) { return a.started_at > b.started_at; });

@@ -54,7 +54,8 @@ BlockOutcome score_block(const Task& task, const StudyConfig& config,
   try {
     transitions = build_transitions(to_episode_data(task, episodes), parse_delta(config.delta));
   } catch (const std::invalid_argument& e) {
-    return {std::nullopt, std::nullopt, std::string("the block's data cannot be scored: ") + e.what()};
+    return {std::nullopt, std::nullopt,
+            std::string("the block's data cannot be scored: ") + e.what()};
   }
   EstimatorConfig estimator;
   estimator.steps = config.estimator_steps;
@@ -356,6 +357,19 @@ bool StudySession::abort_session(std::size_t block, const std::string& where) {
 }
 
 bool StudySession::run() {
+  try {
+    return run_protocol();
+  } catch (const std::exception& e) {
+    try {  // a full disk may be why it stopped: then the log alone says so
+      flush_events();
+      recorder_.add_event("error", e.what());
+    } catch (const std::exception&) {
+    }
+    throw;
+  }
+}
+
+bool StudySession::run_protocol() {
   std::vector<BlockRecord> recorded = recorder_.blocks();
   if (recorded.size() > plan_.size())
     throw std::invalid_argument("recording has more blocks than its protocol");
@@ -417,8 +431,9 @@ bool StudySession::run() {
     for (int i = static_cast<int>(episodes.size()); i < plan_[k].episodes; ++i) {
       EpisodeRecord e = run_episode(block, i);
       if (abort_)
-        return abort_session(k, "during block " + std::to_string(block.id) + ", episode " +
-                                    std::to_string(i) + " (not recorded)");
+        return abort_session(k, "during block " + std::to_string(block.id) + ", its episode " +
+                                    std::to_string(i + 1) + " of " +
+                                    std::to_string(plan_[k].episodes) + " (not recorded)");
       source_.before_commit();
       recorder_.add_episode(e);
       flush_events();

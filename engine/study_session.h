@@ -110,6 +110,8 @@ class StudySession {
   static std::unique_ptr<StudySession> resume(const std::string& path, CommandSource& source);
 
   // Runs to the end of the protocol; returns false when aborted (every committed episode stays).
+  // An error that stops it is recorded as an `error` event where the recording can take one, and
+  // rethrown; the recording stays resumable.
   bool run();
   void request_abort() { abort_ = true; }
   // Paces a simulated source like a person (see SessionSetup::paced); set before run().
@@ -148,6 +150,7 @@ class StudySession {
   bool score_finished_block(std::size_t k, BlockRecord& block,
                             const std::vector<EpisodeRecord>& episodes);
   bool abort_session(std::size_t block, const std::string& where);
+  bool run_protocol();
 
   RecordingLock lock_;  // first: held until the recorder has closed
   Recorder recorder_;

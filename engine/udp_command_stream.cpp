@@ -49,8 +49,7 @@ std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, i
         ++token_end;
       char* next = nullptr;
       const double v = std::strtod(p, &next);
-      if (next == p || next != token_end ||
-          (next < end && !std::strchr(" \t\r\n,", *next)))
+      if (next == p || next != token_end || (next < end && !std::strchr(" \t\r\n,", *next)))
         return std::nullopt;
       values.push_back(v);
       p = next;
@@ -119,6 +118,8 @@ UdpStreamStatus UdpCommandStream::status() const {
   UdpStreamStatus s = status_;
   const Clock::time_point now = Clock::now();
   if (s.received > 0) s.seconds_since_last = std::chrono::duration<double>(now - last_at_).count();
+  if (s.interleaved > 0)
+    s.seconds_since_interleaved = std::chrono::duration<double>(now - interleaved_at_).count();
   if (now - window_start_ > std::chrono::seconds(2)) s.per_second = 0;  // the stream went quiet
   return s;
 }
@@ -150,7 +151,8 @@ void UdpCommandStream::receive_loop() {
     if (!command) {
       status_.last_problem =
           too_long ? fmt::format("a datagram over {} bytes is not a command", buffer.size())
-                   : fmt::format("'{}' is not {} numbers", shown(text), dim_);
+                   : fmt::format("'{}' is not {} decimal numbers of at most 1e6", shown(text),
+                                 dim_);  // kLargestCommandValue
       if (++status_.ignored == 1) status_.first_problem = status_.last_problem;
       continue;
     }
@@ -162,6 +164,7 @@ void UdpCommandStream::receive_loop() {
       if (sender == previous_sender_ && now - previous_at_ < std::chrono::seconds(1)) {
         ++status_.interleaved;
         status_.interleaving = previous_sender_ + " and " + status_.sender;
+        interleaved_at_ = now;
       }
       previous_sender_ = status_.sender;
       previous_at_ = last_at_;

@@ -42,17 +42,18 @@ inline constexpr double kLargestCommandValue = 1e6;
 std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, int dim);
 
 struct UdpStreamStatus {
-  long received = 0;               // datagrams applied as commands
-  long ignored = 0;                // datagrams that were not a command
-  std::string first_problem;       // why the first ignored one was, with its text (shortened)
-  std::string last_problem;        // and the latest
-  long foreign = 0;                // datagrams from a sender other than settings.from
-  std::string foreign_sender;      // "ip:port" of the latest
-  std::string sender;              // "ip:port" of the latest command's sender
-  long interleaved = 0;            // commands from a sender that came back after another
-  std::string interleaving;        // the two senders of the latest such, "ip:port and ip:port"
-  double seconds_since_last = -1;  // since the latest applied command; -1 before the first
-  double per_second = 0;           // commands a second, over the last whole second or two
+  long received = 0;           // datagrams applied as commands
+  long ignored = 0;            // datagrams that were not a command
+  std::string first_problem;   // why the first ignored one was, with its text (shortened)
+  std::string last_problem;    // and the latest
+  long foreign = 0;            // datagrams from a sender other than settings.from
+  std::string foreign_sender;  // "ip:port" of the latest
+  std::string sender;          // "ip:port" of the latest command's sender
+  long interleaved = 0;        // commands from a sender that came back after another
+  std::string interleaving;    // the two senders of the latest such, "ip:port and ip:port"
+  double seconds_since_interleaved = -1;  // since the latest such; -1 before the first
+  double seconds_since_last = -1;         // since the latest applied command; -1 before the first
+  double per_second = 0;                  // commands a second, over the last whole second or two
 };
 
 class UdpCommandStream {
@@ -87,6 +88,7 @@ class UdpCommandStream {
   Clock::time_point last_at_;
   std::string previous_sender_;  // the sender before the latest one, and its last command's time
   Clock::time_point previous_at_;
+  Clock::time_point interleaved_at_;
   Clock::time_point window_start_;  // of the count behind per_second
   long window_count_ = 0;
   std::thread thread_;

@@ -237,7 +237,8 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
   // The controls first, where a hurried hand finds them whatever the lines below say.
   const bool held = !view.ended && paused && !d.resume_blocked.empty();  // Resume waits
   if (view.ended) {
-    ImGui::TextColored(ImColor(gui_colors::kGood),
+    // Stopped (aborted, or by an error) is not a success: amber.
+    ImGui::TextColored(ImColor(view.finished ? gui_colors::kGood : gui_colors::kWarn),
                        view.finished ? "Session finished." : "Session stopped.");
   } else {
     ImGui::BeginDisabled(held);

@@ -201,7 +201,7 @@ int run_replay_app(const ReplayAppOptions& o) {
     const ReplayItem& item = s.index.items[s.current];
     const SessionRecord& session = s.index.session;
     ImGui::Text("Participant %d, task %s, order %s, %s", session.participant, session.task.c_str(),
-                session.phase_order.c_str(), session.status.c_str());
+                session.phase_order.c_str(), s.index.state.c_str());
     const int count = static_cast<int>(s.frames.scenes.size());
     if (count == 0) {
       ImGui::TextColored(ImColor(gui_colors::kWarn), "Episode %d cannot be shown:", item.number);

@@ -103,7 +103,9 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
     r.session->post_event("stream_found", nlohmann::json({{"received", s.received}}).dump());
     r.stream_lost = false;
   }
-  dash.input_warning = r.stream_lost || s.interleaved > 0;
+  // Two senders at once is a warning while it goes on (within the last 10 s), then a count.
+  const bool interleaving_now = s.interleaved > 0 && s.seconds_since_interleaved < 10;
+  dash.input_warning = r.stream_lost || interleaving_now;
   dash.input_status = fmt::format(
       "Commands: UDP {}{}, {} received{}", r.udp->address(),
       r.udp->only_from().empty() ? "" : " (from " + r.udp->only_from() + " alone)", s.received,
@@ -115,8 +117,12 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
   if (s.foreign)
     dash.input_status += fmt::format("; {} from other senders ignored (the last from {})",
                                      s.foreign, s.foreign_sender);
-  if (s.interleaved)
+  if (interleaving_now)
     dash.input_status += fmt::format("; two programs are sending at once ({})", s.interleaving);
+  else if (s.interleaved)
+    dash.input_status += fmt::format(
+        "; two programs sent at once {} time{}, the last {:.0f} s ago ({})", s.interleaved,
+        s.interleaved == 1 ? "" : "s", s.seconds_since_interleaved, s.interleaving);
 }
 
 void post_frame_times(RunningSession& r, const FrameStats& frames) {

@@ -36,7 +36,7 @@ struct SetupForm {
   double text_scale = 0;              // the participant screens' text size; 0: the config's
   int display = 0;                    // the participant's window is on this display...
   std::vector<std::string> displays;  // ...one of these (display_names); chosen only from two
-  std::string message;                // the last validation error
+  std::string message;                // why the last Start or Resume failed, until the next
   // The data folder's recordings, read on a thread of its own (a folder of large recordings takes
   // a second): folder_ready while folder is the scan of the folder the form names now.
   StudyFolder folder;

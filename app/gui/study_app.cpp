@@ -395,13 +395,16 @@ int run_study_app(const StudyAppOptions& o) {
         window.move_to_display(placed_on);
         if (dash_window) dash_window->move_to_display(display_beside(placed_on));
       }
+      // The recording could not be made or resumed (no camera, a port in use): say why, and stay
+      // on the setup screen with it until the next try.
       try {
+        if (choice.start || !choice.resume_path.empty()) form.message.clear();
         if (choice.start) running = start_new_session(form, o);
         if (!choice.resume_path.empty()) running = resume_session(choice.resume_path, o);
-        form.message.clear();
       } catch (const std::exception& e) {
-        form.message =
-            e.what();  // the recording could not be made: say why, stay on the setup screen
+        form.message = e.what();
+        spdlog::warn("the session could not be {}: {}", choice.start ? "started" : "resumed",
+                     e.what());
         running.reset();
       }
     } else {
@@ -416,8 +419,8 @@ int run_study_app(const StudyAppOptions& o) {
       watch_display(*running, view, window, seconds());
       WebcamInput* webcam = running->webcam.get();
       if (webcam) {
-        webcam->poll(*running->session);  // a failed camera pauses the session
-      } else if (running->udp) {
+        webcam->poll(*running->session);         // a failed camera pauses the session
+      } else if (running->udp && !view.ended) {  // once ended, the dashboard keeps the last word
         watch_stream(*running, view, dash);
       } else if (running->feed && running->device == "keyboard") {
         // The letters of a note being typed are not the participant's: the command rests.
@@ -580,7 +583,9 @@ int run_study_app(const StudyAppOptions& o) {
       spdlog::warn("the frame times were not recorded: {}", e.what());
     }
     report["recording"] = running->path;
-    report["status"] = recorder.session().status;
+    // The runner has stopped: a session still "running" in its file stopped before its end.
+    const std::string status = recorder.session().status;
+    report["status"] = status == "running" ? "interrupted" : status;
     report["episodes"] = recorder.episode_count();
   }
   if (o.json) print_report(report, true);

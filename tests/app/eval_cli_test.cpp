@@ -97,9 +97,10 @@ TEST(EvalCli, ABlockWhoseDataCannotBeScoredIsSaidAndTheOthersAreScored) {
   const auto dir = testing::scratch_dir("eval_unscorable");
   const std::string rec = testing::simulate_short_session(dir, "s", 4);
   const int block = Recorder::open_to_read(rec).blocks()[1].id;
-  ASSERT_EQ(testing::exec_sql(rec, "UPDATE steps SET command = '[1e39, 0.0]' WHERE t = 1 AND "
-                                   "episode_id = (SELECT MIN(id) FROM episodes WHERE block_id = " +
-                                       std::to_string(block) + ")"),
+  ASSERT_EQ(testing::exec_sql(rec,
+                              "UPDATE steps SET command = '[1e39, 0.0]' WHERE t = 1 AND "
+                              "episode_id = (SELECT MIN(id) FROM episodes WHERE block_id = " +
+                                  std::to_string(block) + ")"),
             1);
   const auto j = eval_json(rec + kFast);
   ASSERT_EQ(j["blocks"].size(), 5u);

@@ -184,6 +184,35 @@ TEST(StudySession, ABlockTheEstimatorCannotTakeIsUnscoredAndTheSessionGoesOn) {
   EXPECT_NE(why.find("command is NaN or Inf"), std::string::npos) << why;
 }
 
+// A device that fails mid-session (a camera unplugged, a driver error).
+class FailingSource final : public CommandSource {
+ public:
+  std::string name() const override { return "failing"; }
+  Eigen::VectorXd command(const Task&, const Interface&) override {
+    if (++calls_ == 30) throw std::runtime_error("the device stopped answering");
+    return Eigen::Vector2d(1.0, 0.0);
+  }
+  bool simulated() const override { return true; }
+
+ private:
+  int calls_ = 0;
+};
+
+TEST(StudySession, AnErrorThatStopsTheSessionIsRecordedAndTheSessionStaysResumable) {
+  const auto dir = testing::scratch_dir("session_error_event");
+  const std::string path = (dir / "s.sqlite").string();
+  FailingSource device;
+  auto session = StudySession::create(path, short_setup(), device);
+  EXPECT_THROW(session->run(), std::runtime_error);
+  session.reset();
+  const Recorder r = Recorder::open(path);
+  EXPECT_EQ(r.session().status, "running");
+  const auto events = r.events();
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().first, "error");
+  EXPECT_EQ(events.back().second, "the device stopped answering");
+}
+
 TEST(StudySession, OddParticipantStartsWithPhaseB) {
   const auto dir = testing::scratch_dir("session_order");
   const std::string path = (dir / "s.sqlite").string();

@@ -73,8 +73,8 @@ TEST(UdpCommandStream, FeedsTheNewestCommandAndCountsWhatItIgnores) {
             std::string::npos);
   sender.send("left\n");
   ASSERT_TRUE(wait_for(stream, 2, 3));
-  EXPECT_EQ(stream.status().last_problem, "'left' is not 2 numbers");
-  EXPECT_EQ(stream.status().first_problem, "'0.6 0.8 1.0' is not 2 numbers");
+  EXPECT_EQ(stream.status().last_problem, "'left' is not 2 decimal numbers of at most 1e6");
+  EXPECT_EQ(stream.status().first_problem, "'0.6 0.8 1.0' is not 2 decimal numbers of at most 1e6");
   EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(-1, 0));  // the last command holds
 }
 

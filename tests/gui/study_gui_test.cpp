@@ -1632,7 +1632,8 @@ TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {
   const auto events = r.events();
   EXPECT_NE(std::find(events.begin(), events.end(),
                       std::pair<std::string, std::string>(
-                          "stream_ignored", R"({"problem":"'left' is not 2 numbers"})")),
+                          "stream_ignored",
+                          R"({"problem":"'left' is not 2 decimal numbers of at most 1e6"})")),
             events.end());
   EXPECT_NE(std::find(events.begin(), events.end(),
                       std::pair<std::string, std::string>(
@@ -2033,7 +2034,7 @@ TEST(StudyGui, AFullDiskStopsTheSessionOnScreenAndTheAppEndsWithStatusOne) {
   EXPECT_NE(r.err.find("the session stopped: cannot write"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("database or disk is full"), std::string::npos) << r.err;
   const auto report = nlohmann::json::parse(r.out);  // the report still comes, on one line
-  EXPECT_EQ(report["status"], "running");            // stopped mid-way: resumable
+  EXPECT_EQ(report["status"], "interrupted");        // stopped mid-way: resumable
   EXPECT_GE(report["episodes"].get<int>(), 1);
   EXPECT_EQ(Recorder::open(report["recording"].get<std::string>()).episode_count(),
             report["episodes"].get<int>());
