@@ -1382,6 +1382,32 @@ TEST(StudyGui, TheSetupScreenAsksBeforeAParticipantIdIsUsedAgain) {
       << started.err;
 }
 
+// Start that cannot make the session (no such camera) says why on the setup screen, where it now
+// stays (it was cleared the next frame), and in the log; nothing is recorded.
+TEST(StudyGui, TheSetupScreenSaysWhyStartFailedAndRecordsNothing) {
+  VirtualDisplay display;
+  REQUIRE_DISPLAY(display);
+  REQUIRE_XDOTOOL();
+  const auto dir = scratch_dir("gui_start_fails");
+  const auto data = dir / "data";
+  std::filesystem::create_directories(data);
+  const std::string camera = (dir / "no_such_video.mp4").string();
+  BackgroundStudy app(
+      display, dir,
+      "--task lander --device webcam --camera " + camera + " --data-dir " + data.string());
+  ASSERT_TRUE(app.wait_for_window("mousemove --window %1 260 652")) << app.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(app.click("^MIMI Studio$", 260, 652), 0);  // Start
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_TRUE(app.running());
+  EXPECT_TRUE(app.close());
+  EXPECT_NE(app.output().find("the session could not be started: camera '" + camera +
+                              "' is neither a camera index nor a video file"),
+            std::string::npos)
+      << app.output();
+  EXPECT_TRUE(std::filesystem::is_empty(data));
+}
+
 TEST(StudyGui, TheSetupScreenMovesTheParticipantsWindowToTheDisplayChosen) {
   const auto dir = scratch_dir("gui_two_monitors_setup");
   const VirtualDisplay display = VirtualDisplay::two_monitors(dir);
