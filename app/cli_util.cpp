@@ -32,7 +32,10 @@ std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return "-";
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
+  // -0.0001 at 3 digits is "-0.000": a zero has no sign.
+  const std::string text = buf;
+  if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) return text.substr(1);
+  return text;
 }
 
 nlohmann::json number(double v) {

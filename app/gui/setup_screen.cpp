@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -108,12 +109,13 @@ void folder_summary(const SetupForm& form) {
                      orders.at("AB"), orders.at("BA"));
   const TaskResults results = finished_results(form.folder, form.task);
   if (results.sessions > 0)
-    ImGui::TextColored(ImColor(gui_colors::kMuted),
-                       "Their means: true reward %s in phase A and %s in phase B's last 50 "
-                       "episodes; rho(MI, reward) %s.",
-                       fixed(results.a_true_reward, 3).c_str(),
-                       fixed(results.b_last50_true_reward, 3).c_str(),
-                       fixed(results.spearman_mi_true, 3).c_str());
+    ImGui::TextColored(
+        ImColor(gui_colors::kMuted),
+        "Their means: true reward %s in phase A and %s in phase B's last 50 "
+        "episodes; rho(MI, reward) %s.",
+        fixed(results.a_true_reward, 3).c_str(), fixed(results.b_last50_true_reward, 3).c_str(),
+        std::isfinite(results.spearman_mi_true) ? fixed(results.spearman_mi_true, 3).c_str()
+                                                : "undefined");
   ImGui::PushStyleColor(ImGuiCol_Text, gui_colors::kWarn);
   ImGui::PushTextWrapPos(0);
   for (const UnreadableRecording& u : form.folder.unreadable)
@@ -358,8 +360,12 @@ SetupChoice draw_setup(SetupForm& form, const GuiFonts& fonts, double now) {
     ImGui::TextColored(ImColor(gui_colors::kMuted), "None.");
   } else if (ImGui::BeginTable("##unfinished", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg,
                                ImVec2(width, 0))) {
-    for (const char* h : {"participant", "task", "device", "episodes", "started", ""})
-      ImGui::TableSetupColumn(h);
+    // The start time is the longest cell ("2026-12-22T15:46:07.474Z"): it gets the most room.
+    const std::pair<const char*, float> columns[] = {{"participant", 1.0f}, {"task", 0.8f},
+                                                     {"device", 1.0f},      {"episodes", 0.8f},
+                                                     {"started", 2.0f},     {"", 0.9f}};
+    for (const auto& [header, weight] : columns)
+      ImGui::TableSetupColumn(header, ImGuiTableColumnFlags_WidthStretch, weight);
     ImGui::TableHeadersRow();
     for (const FolderSession* u : unfinished) {
       ImGui::TableNextRow();
