@@ -251,10 +251,14 @@ Scene LunarLander::scene() const {
   }
   for (double x : {pad_x1_, pad_x2_}) {
     const float fx = x, y = pad_y_;
+    // A flag on the world's right edge (the pad at the last chunk) flies inward, to be seen.
+    const float pennant = fx + float(25 / kS) > kWorldW ? -float(25 / kS) : float(25 / kS);
     s.add(ScenePolyline{{{fx, y}, {fx, y + float(50 / kS)}}, pole, float(1.5 / kS)});
-    s.add(ScenePolygon{{{fx, y + float(50 / kS)},
-                        {fx, y + float(40 / kS)},
-                        {fx + float(25 / kS), y + float(45 / kS)}},
+    const Eigen::Vector2f top(fx, y + float(50 / kS)), bottom(fx, y + float(40 / kS));
+    // The same winding either way (ImGui's anti-aliased fill depends on it).
+    s.add(ScenePolygon{{pennant > 0 ? top : bottom,
+                        pennant > 0 ? bottom : top,
+                        {fx + pennant, y + float(45 / kS)}},
                        flag,
                        true,
                        {},

@@ -1,5 +1,6 @@
 #include "app/gui/scene_draw.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace mimi {
@@ -12,8 +13,14 @@ ImU32 im_color(Color c) {
 
 SceneFit draw_scene(ImDrawList* list, const Scene& scene, ImVec2 min, ImVec2 max, ImFont* font) {
   const SceneFit fit = fit_scene(scene, max.x - min.x, max.y - min.y);
-  list->AddRectFilled(min, max, im_color(scene.background));
-  list->PushClipRect(min, max, true);
+  // The world's own rectangle, not the letterbox around it: the lander's sky beside its ground
+  // looked like more of the world, and a flag at its edge ran past the ground.
+  const ImVec2 a = scene_point(fit, min, scene.world_min),
+               b = scene_point(fit, min, scene.world_max);
+  const ImVec2 world_min(std::min(a.x, b.x), std::min(a.y, b.y));
+  const ImVec2 world_max(std::max(a.x, b.x), std::max(a.y, b.y));
+  list->AddRectFilled(world_min, world_max, im_color(scene.background));
+  list->PushClipRect(world_min, world_max, true);
   std::vector<ImVec2> points;
   const auto to_screen = [&](const std::vector<Eigen::Vector2f>& world) {
     points.clear();
