@@ -419,9 +419,9 @@ int run_study_app(const StudyAppOptions& o) {
       watch_display(*running, view, window, seconds());
       WebcamInput* webcam = running->webcam.get();
       if (webcam) {
-        webcam->poll(*running->session);         // a failed camera pauses the session
-      } else if (running->udp && !view.ended) {  // once ended, the dashboard keeps the last word
-        watch_stream(*running, view, dash);
+        webcam->poll(*running->session);  // a failed camera pauses the session
+      } else if (running->udp) {
+        if (!view.ended) watch_stream(*running, view, dash);  // then it keeps the last word
       } else if (running->feed && running->device == "keyboard") {
         // The letters of a note being typed are not the participant's: the command rests.
         running->feed->set(dash.typing_note ? Eigen::VectorXd(Eigen::VectorXd::Zero(4))
