@@ -168,12 +168,18 @@ bool begin_own_window(const char* id) {
 }  // namespace
 
 void watch_session(Dashboard& d, const std::string& recording, const std::string& task,
-                   const LiveView& view, double now) {
+                   const LiveView& view, bool paused, double now) {
   if (d.run_started_at < 0 && view.started) {
     d.run_started_at = now;
     d.episodes_before_run = view.progress.episodes_done;
   }
   if (d.run_ended_at < 0 && view.ended && d.run_started_at >= 0) d.run_ended_at = now;
+  const bool paused_now = paused && d.run_started_at >= 0 && d.run_ended_at < 0;
+  if (paused_now && d.paused_since < 0) d.paused_since = now;
+  if (!paused_now && d.paused_since >= 0) {
+    d.paused_seconds += now - d.paused_since;
+    d.paused_since = -1;
+  }
   if (now - d.disk_read_at < 2.0) return;
   d.disk =
       session_disk_use(recording, task, view.progress.episodes_done, view.progress.episodes_total);
@@ -311,8 +317,10 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
           .c_str());
   if (d.run_started_at >= 0) {
     const double elapsed = (d.run_ended_at >= 0 ? d.run_ended_at : now) - d.run_started_at;
-    const std::optional<double> to_go = seconds_to_go(
-        elapsed, p.episodes_done - d.episodes_before_run, p.episodes_total - p.episodes_done);
+    const double paused_for = d.paused_seconds + (d.paused_since >= 0 ? now - d.paused_since : 0);
+    const std::optional<double> to_go =
+        seconds_to_go(elapsed - paused_for, p.episodes_done - d.episodes_before_run,
+                      p.episodes_total - p.episodes_done);
     // A resumed session's clock counts from the resume: the recording has no time for the gap.
     const char* span = d.episodes_before_run > 0 ? " since the resume"
                        : view.ended              ? ""

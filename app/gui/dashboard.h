@@ -30,6 +30,10 @@ struct Dashboard {
   double run_started_at = -1;
   double run_ended_at = -1;  // the clock stops when the session ends
   int episodes_before_run = 0;
+  // Time paused (the experimenter's pause, a lost camera): not the session's pace, so the time
+  // still to go leaves it out.
+  double paused_seconds = 0;
+  double paused_since = -1;
   SessionDiskUse disk;
   double disk_read_at = -1e9;
   bool disk_low_logged = false;
@@ -80,7 +84,7 @@ enum class DashboardAction {
 // its pace, and every 2 s the recording's disk; the moment the disk runs low is logged, since the
 // experimenter may not be looking.
 void watch_session(Dashboard& dash, const std::string& recording, const std::string& task,
-                   const LiveView& view, double now);
+                   const LiveView& view, bool paused, double now);
 // Refreshes the cached blocks from the link and draws the window; a note written there goes to
 // notes, stamped with where the session is. device_panel, when given, draws the input device's
 // section (the camera) under the status lines.

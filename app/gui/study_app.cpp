@@ -502,7 +502,8 @@ int run_study_app(const StudyAppOptions& o) {
         if (!shows.empty()) spdlog::info("the participant's screen shows {}", shows);
       }
       shown_screen = screen;
-      watch_session(dash, running->path, running->session->setup().config.task, view, seconds());
+      watch_session(dash, running->path, running->session->setup().config.task, view,
+                    running->session->paused(), seconds());
       if (dash_window)
         dash_view = view;
       else
