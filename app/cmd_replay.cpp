@@ -51,10 +51,13 @@ int run_replay(const ReplayCliOptions& o) {
                  d.number, d.step);
     departed.push_back({{"episode", d.number}, {"step", d.step}});
   }
+  for (const std::string& why : r.camera_problems)
+    spdlog::warn("camera frames left out of the video: {}", why);
   print_report({{"video", o.video},
                 {"episodes", r.episodes},
                 {"frames", r.frames},
                 {"camera_frames", r.camera_frames},
+                {"camera_problems", r.camera_problems},
                 {"fps", r.fps},
                 {"damaged_episodes", damaged},
                 {"departed_episodes", departed}},

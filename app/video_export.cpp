@@ -41,15 +41,31 @@ std::string params_caption(const BlockRecord& block) {
 }
 
 namespace {
+// Text broken at spaces into lines of at most `per_line` characters (at most `max_lines` of
+// them), the first at `at`, each `step` pixels under the last.
+void put_lines(cv::Mat& frame, const std::string& text, cv::Point at, std::size_t per_line,
+               int max_lines, int step, double scale, cv::Scalar color) {
+  std::size_t from = 0;
+  for (int line = 0; from < text.size() && line < max_lines; ++line) {
+    std::size_t n = std::min(per_line, text.size() - from);
+    const std::size_t space = text.rfind(' ', from + n);
+    if (from + n < text.size() && space != std::string::npos && space > from) n = space - from + 1;
+    cv::putText(frame, text.substr(from, n), {at.x, at.y + step * line}, cv::FONT_HERSHEY_SIMPLEX,
+                scale, color, 1, cv::LINE_AA);
+    from += n;
+  }
+}
+
 // The camera frame a step's reading names, fitted into the top of `area` with its caption under
-// it, or why there is none; true when a frame was drawn.
+// it, or why there is none (kept in problems, once each); true when a frame was drawn.
 bool draw_camera_frame(CameraFrames& camera, const nlohmann::json& reading, cv::Mat& frame,
-                       cv::Rect area) {
+                       cv::Rect area, std::vector<std::string>& problems) {
   cv::Mat image;
-  const cv::Point text_at(area.x + 8, area.y + 20);
   if (!camera.read(reading, image)) {
-    cv::putText(frame, camera.why().substr(0, 48), text_at, cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                {40, 180, 240}, 1, cv::LINE_AA);
+    put_lines(frame, camera.why(), {area.x + 8, area.y + 20}, std::max(10, (area.width - 16) / 7),
+              6, 18, 0.4, {40, 180, 240});
+    if (std::find(problems.begin(), problems.end(), camera.why()) == problems.end())
+      problems.push_back(camera.why());
     return false;
   }
   const int w = area.width - 8;
@@ -65,18 +81,9 @@ bool draw_camera_frame(CameraFrames& camera, const nlohmann::json& reading, cv::
 void write_damaged_card(cv::VideoWriter& writer, VideoReport& report, const ReplayItem& item,
                         const std::string& why, cv::Size size) {
   cv::Mat frame(size, CV_8UC3, cv::Scalar(24, 20, 20));
-  const int per_line = std::max(20, (size.width - 20) / 9);
   cv::putText(frame, "episode " + std::to_string(item.number) + " cannot be shown:", {10, 40},
               cv::FONT_HERSHEY_SIMPLEX, 0.6, {40, 180, 240}, 1, cv::LINE_AA);
-  std::size_t at = 0;
-  for (int line = 0; at < why.size() && line < 8; ++line) {
-    std::size_t n = std::min<std::size_t>(per_line, why.size() - at);
-    const std::size_t space = why.rfind(' ', at + n);
-    if (at + n < why.size() && space != std::string::npos && space > at) n = space - at + 1;
-    cv::putText(frame, why.substr(at, n), {10, 70 + 24 * line}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                {235, 235, 235}, 1, cv::LINE_AA);
-    at += n;
-  }
+  put_lines(frame, why, {10, 70}, std::max(20, (size.width - 20) / 9), 8, 24, 0.5, {235, 235, 235});
   const int frames = std::max(1, static_cast<int>(report.fps + 0.5));
   for (int i = 0; i < frames; ++i) writer.write(frame);
   report.frames += frames;
@@ -144,8 +151,9 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
       // The final state's frame shows the last step's camera frame.
       if (camera && !episode.steps.empty()) {
         const StepRecord& step = episode.steps[std::min<std::size_t>(t, episode.steps.size() - 1)];
-        report.camera_frames += draw_camera_frame(*camera, step.device, frame,
-                                                  cv::Rect(scene_w, header, camera_w, scene_h));
+        report.camera_frames +=
+            draw_camera_frame(*camera, step.device, frame,
+                              cv::Rect(scene_w, header, camera_w, scene_h), report.camera_problems);
       }
       cv::putText(frame, replay_caption(item, t, count), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
                   {235, 235, 235}, 1, cv::LINE_AA);

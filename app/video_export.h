@@ -25,6 +25,7 @@ struct DepartedEpisode {
 struct VideoReport {
   int episodes = 0, frames = 0;  // episodes shown, and every frame written
   int camera_frames = 0;         // frames that show a webcam session's kept camera frame
+  std::vector<std::string> camera_problems;  // why the others show none (a video moved away)
   double fps = 0;
   std::vector<DamagedEpisode> damaged;  // each shown as a second that says why, in its place
   std::vector<DepartedEpisode> departed;

@@ -286,7 +286,7 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     if (ImGui::Button(d.screen_moves[i].c_str(), ImVec2(-1, 0)))
       d.screen_move_picked = static_cast<int>(i);
   // For a participant who cannot reach the screen's Start (a BCI or eye-tracker user, say).
-  const bool may_go_on = view.waiting_for == "instructions" ||
+  const bool may_go_on = (view.waiting_for == "instructions" && !d.calibrating) ||
                          (view.waiting_for == "rest" && view.rest_seconds_left <= 0);
   if (!view.ended && !paused && may_go_on &&
       ImGui::Button(view.waiting_for == "rest" ? "End the rest for the participant"

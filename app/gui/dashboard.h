@@ -58,6 +58,9 @@ struct Dashboard {
   // moves it there (set by the app each frame), and the one picked this frame (-1: none).
   std::vector<std::string> screen_moves;
   int screen_move_picked = -1;
+  // While the participant's screen shows the camera's calibration (set by the app each frame):
+  // the phase starts when the participant ends it, so the dashboard offers no Start meanwhile.
+  bool calibrating = false;
   // While the participant's screen shows the questionnaire, its form (set by the app each frame;
   // null otherwise): the dashboard shows the answers as they are given and can give them for a
   // participant who cannot reach the screen.

@@ -103,8 +103,8 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
     r.session->post_event("stream_found", nlohmann::json({{"received", s.received}}).dump());
     r.stream_lost = false;
   }
-  // Two senders at once is a warning while it goes on (within the last 10 s), then a count.
-  const bool interleaving_now = s.interleaved > 0 && s.seconds_since_interleaved < 10;
+  // Two senders at once is a warning while it goes on (within the last 2 s), then a count.
+  const bool interleaving_now = s.interleaved > 0 && s.seconds_since_interleaved < 2;
   dash.input_warning = r.stream_lost || interleaving_now;
   dash.input_status = fmt::format(
       "Commands: UDP {}{}, {} received{}", r.udp->address(),

@@ -419,7 +419,9 @@ int run_study_app(const StudyAppOptions& o) {
       watch_display(*running, view, window, seconds());
       WebcamInput* webcam = running->webcam.get();
       if (webcam) {
-        webcam->poll(*running->session);  // a failed camera pauses the session
+        // A failed camera pauses the session; once it has ended, a camera (or video) that stops
+        // means nothing.
+        if (!view.ended) webcam->poll(*running->session);
       } else if (running->udp) {
         if (!view.ended) watch_stream(*running, view, dash);  // then it keeps the last word
       } else if (running->feed && running->device == "keyboard") {
@@ -435,6 +437,7 @@ int run_study_app(const StudyAppOptions& o) {
       const ParticipantTexts& texts = running->session->setup().config.texts;
       screen = screen_of(view);
       if (webcam && webcam->calibrating() && screen == "instructions") screen = "calibration";
+      dash.calibrating = screen == "calibration";
       if (running->session->paused() && (screen == "instructions" || screen == "task" ||
                                          screen == "between_blocks" || screen == "rest"))
         screen = "paused";

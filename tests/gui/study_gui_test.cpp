@@ -1810,7 +1810,15 @@ TEST(StudyGui, WebcamHandDrivesTheLanderAndIsRecorded) {
   ASSERT_FALSE(without.empty());
   EXPECT_LT(count_color(camera_part(without), 80, 220, 80, 40), 10);
   EXPECT_GT(count_color(camera_part(without), 240, 180, 40, 30), 100) << "no word of the video";
-  EXPECT_EQ(exported()["camera_frames"], 0);  // exported all the same, saying why in its place
+  // Exported all the same, saying why in its place and in the report.
+  const nlohmann::json without_camera = exported();
+  EXPECT_EQ(without_camera["camera_frames"], 0);
+  ASSERT_EQ(without_camera["camera_problems"].size(), 1u) << without_camera.dump();
+  EXPECT_NE(without_camera["camera_problems"][0].get<std::string>().find(
+                recording + ".camera-1.avi is not there"),
+            std::string::npos)
+      << without_camera.dump();
+  EXPECT_TRUE(with_camera["camera_problems"].empty());
 }
 
 TEST(StudyGui, CameraThatStopsPausesTheSessionAndIsRecorded) {
