@@ -171,6 +171,7 @@ void UdpCommandStream::receive_loop() {
       status_.sender = sender;
     }
     ++status_.received;
+    if (command->cwiseAbs().maxCoeff() > 1.0) ++status_.beyond_unit;
     last_at_ = now;
     if (status_.received == 1) window_start_ = now, window_count_ = 1;
     if (const double window = std::chrono::duration<double>(now - window_start_).count();

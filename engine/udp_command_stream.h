@@ -43,6 +43,7 @@ std::optional<Eigen::VectorXd> parse_command_datagram(const std::string& text, i
 
 struct UdpStreamStatus {
   long received = 0;           // datagrams applied as commands
+  long beyond_unit = 0;        // of them, with a value outside [-1, 1] (the lander's range)
   long ignored = 0;            // datagrams that were not a command
   std::string first_problem;   // why the first ignored one was, with its text (shortened)
   std::string last_problem;    // and the latest

@@ -41,7 +41,7 @@ struct RunningSession {
   bool monitors_listed = false;       // RandR has listed a lit monitor: an empty list is then news
   double display_checked_at = -1;
   bool stream_ignored_reported = false, stream_foreign_reported = false,
-       stream_interleaving_reported = false;
+       stream_interleaving_reported = false, stream_range_reported = false;
   std::unique_ptr<SessionLink> link;
   std::unique_ptr<StudySession> session;
   // The dashboard's notes; declared after session, so destroyed first: what is still queued is

@@ -77,6 +77,17 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
     r.session->post_event("stream_ignored", nlohmann::json({{"problem", s.first_problem}}).dump());
     r.stream_ignored_reported = true;
   }
+  // The lander's interface expects finger distances normalised to [-1, 1]: a decoder sending
+  // another scale (pixels, 0..255) saturates the thrusters, which it should hear of at once.
+  const bool lander = r.session->setup().config.task == "lander";
+  if (lander && s.beyond_unit > 0 && !r.stream_range_reported) {
+    spdlog::warn(
+        "UDP {}: a command has a value outside [-1, 1], the range the lander's interface "
+        "expects (is the decoder's output scaled?)",
+        r.udp->address());
+    r.session->post_event("stream_out_of_range", nlohmann::json({{"received", s.received}}).dump());
+    r.stream_range_reported = true;
+  }
   if (s.foreign > 0 && !r.stream_foreign_reported) {
     spdlog::warn("UDP {}: {} sends commands too; only {}'s are taken", r.udp->address(),
                  s.foreign_sender, r.udp->only_from());
@@ -114,6 +125,8 @@ void watch_stream(RunningSession& r, const LiveView& view, Dashboard& dash) {
                  : "");
   if (s.ignored)
     dash.input_status += fmt::format("; {} ignored, the last: {}", s.ignored, s.last_problem);
+  if (lander && s.beyond_unit)
+    dash.input_status += fmt::format("; {} outside [-1, 1]", s.beyond_unit);
   if (s.foreign)
     dash.input_status += fmt::format("; {} from other senders ignored (the last from {})",
                                      s.foreign, s.foreign_sender);

@@ -63,6 +63,7 @@ TEST(UdpCommandStream, FeedsTheNewestCommandAndCountsWhatItIgnores) {
   EXPECT_NEAR(feed.device_reading()["received_at"].get<double>(), now, 5.0);
   EXPECT_GE(stream.status().seconds_since_last, 0);
 
+  EXPECT_EQ(stream.status().beyond_unit, 0);
   sender.send("0.6 0.8 1.0");  // the lander's size, not the cursor's
   sender.send(std::string(5000, '1'));
   sender.send("[-1, 0]");
@@ -76,6 +77,11 @@ TEST(UdpCommandStream, FeedsTheNewestCommandAndCountsWhatItIgnores) {
   EXPECT_EQ(stream.status().last_problem, "'left' is not 2 decimal numbers of at most 1e6");
   EXPECT_EQ(stream.status().first_problem, "'0.6 0.8 1.0' is not 2 decimal numbers of at most 1e6");
   EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(-1, 0));  // the last command holds
+  // A command beyond [-1, 1] is a command, and counted (the lander's dashboard warns of it).
+  sender.send("1.5 0");
+  ASSERT_TRUE(wait_for(stream, 3, 3));
+  EXPECT_EQ(feed.command(task, iface), Eigen::Vector2d(1.5, 0));
+  EXPECT_EQ(stream.status().beyond_unit, 1);
 }
 
 TEST(UdpCommandStream, TwoSendersAtOnceAreReportedAndANewPortAloneIsNot) {
