@@ -36,8 +36,23 @@ std::vector<cv::Point> pixels(const WorldToPixels& w, const std::vector<Eigen::V
 }  // namespace
 
 cv::Mat rasterize_scene(const Scene& scene, int width, int height) {
-  cv::Mat image(height, width, CV_8UC3, bgr(scene.background));
-  const WorldToPixels w{fit_scene(scene, static_cast<float>(width), static_cast<float>(height))};
+  cv::Mat frame(height, width, CV_8UC3, bgr(kSceneLetterbox));
+  const SceneFit fit = fit_scene(scene, static_cast<float>(width), static_cast<float>(height));
+  // Only the world's own rectangle has the scene's background, as in the window: the lander's sky
+  // beside its ground would look like more of the world. Drawing into that view clips to it.
+  const Eigen::Vector2f a = fit.to_pixels(scene.world_min), b = fit.to_pixels(scene.world_max);
+  const auto px = [](float v) { return static_cast<int>(std::lround(v)); };
+  const cv::Rect world =
+      cv::Rect(cv::Point(px(std::min(a.x(), b.x())), px(std::min(a.y(), b.y()))),
+               cv::Point(px(std::max(a.x(), b.x())), px(std::max(a.y(), b.y())))) &
+      cv::Rect(0, 0, width, height);
+  if (world.empty()) return frame;
+  cv::Mat image = frame(world);
+  image.setTo(bgr(scene.background));
+  // The view's pixels count from the world rectangle's top-left corner.
+  const WorldToPixels w{{fit.scale, fit.offset_x - static_cast<float>(world.x),
+                         fit.offset_y - static_cast<float>(height - world.br().y),
+                         static_cast<float>(world.height)}};
   const double scale = w.fit.scale;
 
   for (const SceneItem& item : scene.items) {
@@ -68,7 +83,7 @@ cv::Mat rasterize_scene(const Scene& scene, int width, int height) {
                   std::max(1, static_cast<int>(font_scale * 2)), cv::LINE_AA);
     }
   }
-  return image;
+  return frame;
 }
 
 }  // namespace mimi

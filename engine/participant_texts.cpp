@@ -74,6 +74,8 @@ const std::map<std::string, std::string, std::less<>>& english() {
       {"paused_text", "The experimenter has paused the session. It goes on from here."},
       {"paused_camera_text",
        "The camera has stopped. The session goes on from here once the experimenter has it back."},
+      {"paused_close_text",
+       "The session waits while the question on the screen is answered. It goes on from here."},
       {"stopped_title", "Session stopped"},
       {"stopped_by_experimenter", "The experimenter stopped the session."},
       {"stopped_text",

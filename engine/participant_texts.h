@@ -23,7 +23,8 @@ class ParticipantTexts {
   // The keys added after translations were first made (and recordings kept their texts): a
   // translation, or a recording's texts, may lack them, and then shows them in English.
   static inline const std::set<std::string, std::less<>> kKeysAddedLater = {
-      "paused_title", "paused_text", "rest_title", "rest_text", "rest_wait", "paused_camera_text"};
+      "paused_title", "paused_text",        "rest_title",       "rest_text",
+      "rest_wait",    "paused_camera_text", "paused_close_text"};
 
   // A translation: an object of every key to its text. Throws std::invalid_argument naming the
   // key at fault: unknown, missing (kKeysAddedLater may be), not a string, or with other

@@ -352,6 +352,8 @@ bool StudySession::abort_session(std::size_t block, const std::string& where) {
   flush_events();
   recorder_.add_event("abort", where);
   recorder_.set_status("aborted");
+  spdlog::warn("the session is stopped {}: {} episodes recorded in {}, which can be resumed", where,
+               episodes_done_, recorder_.path());
   report(block, SessionStage::kAborted);
   return false;
 }

@@ -517,7 +517,9 @@ void draw_thank_you(const GuiFonts& fonts, const ParticipantTexts& t) {
 
 void draw_paused(const GuiFonts& fonts, const ParticipantTexts& t, PausedBy by) {
   draw_message("##paused", fonts, t("paused_title"),
-               t(by == PausedBy::kCamera ? "paused_camera_text" : "paused_text"));
+               t(by == PausedBy::kCamera        ? "paused_camera_text"
+                 : by == PausedBy::kWindowClose ? "paused_close_text"
+                                                : "paused_text"));
 }
 
 void draw_stopped(const GuiFonts& fonts, const ParticipantTexts& t, const std::string& why,

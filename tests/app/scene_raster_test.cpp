@@ -32,8 +32,22 @@ TEST(SceneRaster, KeepsAspectAndCentres) {
   scene.add(ScenePolygon{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, Color{255, 255, 255}, true, {}, 0});
   const cv::Mat image = rasterize_scene(scene, 200, 100);  // square world in a wide image
   EXPECT_EQ(pixel(image, 100, 50), cv::Vec3b(255, 255, 255));
-  EXPECT_EQ(pixel(image, 10, 50), cv::Vec3b(9, 9, 9));
-  EXPECT_EQ(pixel(image, 190, 50), cv::Vec3b(9, 9, 9));
+  EXPECT_EQ(pixel(image, 10, 50), cv::Vec3b(0, 0, 0));  // the letterbox
+  EXPECT_EQ(pixel(image, 190, 50), cv::Vec3b(0, 0, 0));
+}
+
+// The letterbox is not the scene's background, and nothing is drawn into it.
+TEST(SceneRaster, DrawsOnlyInsideTheWorldsRectangle) {
+  Scene scene;
+  scene.world_min = {0, 0};
+  scene.world_max = {1, 1};
+  scene.background = {9, 9, 9};
+  scene.add(SceneCircle{{1, 0.5f}, 0.3f, Color{0, 255, 0}, true, {}, 0});  // on the right edge
+  const cv::Mat image = rasterize_scene(scene, 200, 100);
+  EXPECT_EQ(pixel(image, 60, 50), cv::Vec3b(9, 9, 9));
+  EXPECT_EQ(pixel(image, 145, 50), cv::Vec3b(0, 255, 0));
+  EXPECT_EQ(pixel(image, 155, 50), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(pixel(image, 45, 50), cv::Vec3b(0, 0, 0));
 }
 
 TEST(SceneRaster, DrawsCirclesLinesAndText) {

@@ -26,7 +26,7 @@ TEST(TextsCli, TheEnglishTextsAreShownAsWritten) {
   const CommandResult r = run_mimi("texts " + kEnglish + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json report = nlohmann::json::parse(r.out);
-  EXPECT_EQ(report["texts"], 46);
+  EXPECT_EQ(report["texts"], 47);
   EXPECT_TRUE(report["untranslated"].empty());
   EXPECT_EQ(report["english"], true);
   EXPECT_EQ(report["shown_as_written"], true);

@@ -76,8 +76,8 @@ TEST(ParticipantTexts, AKeyAddedLaterMayBeMissingAndShowsInEnglish) {
   EXPECT_EQ(older("paused_title"), "Paused");
   EXPECT_EQ(older("block_done", {{"block", "2"}, {"blocks", "5"}}), "Block 2 von 5 geschafft");
   EXPECT_EQ(older.untranslated(),
-            (std::vector<std::string>{"paused_camera_text", "paused_text", "paused_title",
-                                      "rest_text", "rest_title", "rest_wait"}));
+            (std::vector<std::string>{"paused_camera_text", "paused_close_text", "paused_text",
+                                      "paused_title", "rest_text", "rest_title", "rest_wait"}));
   // What a recording keeps has every key: read again, nothing is missing.
   EXPECT_TRUE(ParticipantTexts::parse(older.to_json()).untranslated().empty());
   EXPECT_TRUE(ParticipantTexts::parse(german()).untranslated().empty());
