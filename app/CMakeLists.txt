@@ -13,7 +13,7 @@ target_link_libraries(imgui_backends PUBLIC imgui stb SDL2::SDL2 OpenGL::GL ${CM
 
 # What the subcommands and the GUI share, headless: CLI helpers, session files, the OpenCV scene
 # rasteriser, replayed episodes (their kept camera frames too) and their video export.
-add_library(mimi_app_core STATIC cli_util.cpp removed_on_signal.cpp session_files.cpp scene_raster.cpp episode_replay.cpp video_export.cpp
+add_library(mimi_app_core STATIC cli_util.cpp removed_on_signal.cpp partial_file.cpp session_files.cpp scene_raster.cpp episode_replay.cpp video_export.cpp
   camera_frames.cpp)
 target_include_directories(mimi_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mimi_app_core PUBLIC engine vision ${OpenCV_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "app/removed_on_signal.h"
+#include "app/partial_file.h"
 #include "engine/path_kind.h"
 
 namespace mimi {
@@ -65,18 +65,13 @@ void require_file_or_nothing_at(const std::string& flag, const std::string& path
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {
   require_file_or_nothing_at("", path);
-  const std::string tmp = path + ".part";
-  const RemovedOnSignal on_signal(tmp);
+  PartialFile partial(path);
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw UsageError("cannot write " + path);
+    std::ofstream out(partial.path(), std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw UsageError("cannot write " + path);
-    }
+    if (!out) throw UsageError("cannot write " + path);
   }
-  std::filesystem::rename(tmp, path);
+  partial.rename_to_target();
 }
 
 }  // namespace mimi

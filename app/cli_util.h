@@ -29,7 +29,7 @@ std::string fixed(double v, int digits);
 // A figure for a JSON report: JSON has no NaN, so an undefined one is null.
 nlohmann::json number(double v);
 
-// Writes text to path through a temporary file and a rename, so no partial file is left behind.
+// Writes text to path through a PartialFile and a rename, so no partial file is left behind.
 // Refuses a path that holds something other than a regular file.
 void write_file_atomically(const std::string& path, const std::string& bytes);
 

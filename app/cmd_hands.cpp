@@ -1,6 +1,8 @@
 // mimi hands: the webcam hand tracker on a still image or a video file, headless.
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -51,6 +53,51 @@ void require_file(const std::string& flag, const std::string& path) {
   if (kind != PathKind::regular_file) throw UsageError(flag + " " + path + ": not a regular file");
 }
 
+// The image, and what its decoder said of it. libjpeg and libpng write their complaints on
+// stderr themselves ("Premature end of JPEG file": a cut file, its lower part then grey); they
+// are caught here, so that mimi says them once, in its own words. Runs before any other thread.
+struct DecodedImage {
+  cv::Mat image;
+  std::string decoder_said;  // empty for a clean file
+};
+
+DecodedImage read_image(const std::string& flag, const std::string& path) {
+  DecodedImage out;
+  std::FILE* said = std::tmpfile();
+  const int kept_stderr = said ? ::dup(STDERR_FILENO) : -1;
+  if (kept_stderr >= 0) {
+    std::fflush(stderr);
+    ::dup2(::fileno(said), STDERR_FILENO);
+  }
+  std::string refused;
+  try {
+    out.image = cv::imread(path, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {  // OpenCV's own limits
+    refused = e.err.find("CV_IO_MAX_IMAGE_PIXELS") != std::string::npos
+                  ? "it is larger than the 2^30 pixels OpenCV reads"
+                  : "OpenCV refuses it: " + e.err;
+  }
+  if (kept_stderr >= 0) {
+    std::fflush(stderr);
+    ::dup2(kept_stderr, STDERR_FILENO);
+    ::close(kept_stderr);
+    std::rewind(said);
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, said)) out.decoder_said += buf;
+    while (!out.decoder_said.empty() &&
+           std::isspace(static_cast<unsigned char>(out.decoder_said.back())))
+      out.decoder_said.pop_back();
+    for (char& c : out.decoder_said)
+      if (c == '\n') c = ' ';
+  }
+  if (said) std::fclose(said);
+  if (!refused.empty()) throw UsageError(flag + " " + path + ": " + refused);
+  if (out.image.empty())
+    throw UsageError(flag + " " + path + ": not an image OpenCV can read" +
+                     (out.decoder_said.empty() ? "" : " (" + out.decoder_said + ")"));
+  return out;
+}
+
 // An output that names the input would replace what is being read.
 void require_other_than(const std::string& flag, const std::string& out, const std::string& in) {
   std::error_code ec;
@@ -63,16 +110,22 @@ int run_image(const HandsOptions& o) {
   if (!o.annotate.empty()) require_other_than("--annotate", o.annotate, o.image);
   const vision::HandTrackerOptions options =
       tracker_options(o, false);  // the flags before the file's content
-  const cv::Mat image = cv::imread(o.image, cv::IMREAD_COLOR);
-  if (image.empty()) throw UsageError("--image " + o.image + ": not an image OpenCV can read");
+  const DecodedImage decoded = read_image("--image", o.image);
+  const cv::Mat& image = decoded.image;
+  if (!decoded.decoder_said.empty())
+    spdlog::warn("--image {}: the decoder says the file is damaged: {}", o.image,
+                 decoded.decoder_said);
   vision::HandTracker tracker(options);
   const vision::HandObservation obs = tracker.process(image);
-  nlohmann::json report = {{"hands", obs.hand ? 1 : 0},
-                           {"presence", obs.presence},
-                           {"palm_score", obs.palm_score},
-                           {"landmarks", nlohmann::json::array()},
-                           {"distances", nlohmann::json::array()},
-                           {"inference_ms", obs.inference_ms}};
+  nlohmann::json report = {
+      {"hands", obs.hand ? 1 : 0},
+      {"presence", obs.presence},
+      {"palm_score", obs.palm_score},
+      {"landmarks", nlohmann::json::array()},
+      {"distances", nlohmann::json::array()},
+      {"inference_ms", obs.inference_ms},
+      {"damaged",
+       decoded.decoder_said.empty() ? nlohmann::json() : nlohmann::json(decoded.decoder_said)}};
   if (obs.hand) {
     report["landmarks"] = point_list(obs.landmarks);
     report["distances"] = {obs.distances[0], obs.distances[1], obs.distances[2], obs.distances[3]};

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   // FFmpeg writes its own lines on stderr when OpenCV cannot read a video ("moov atom not
   // found"); mimi says what failed in its one line. Setting the variable oneself shows them.
   setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  setenv("OPENCV_LOG_LEVEL", "FATAL", 0);  // OpenCV's own ("Failed to initialize VideoWriter")
 
   CLI::App app{"MIMI Studio: human-in-the-loop interface co-adaptation by mutual information"};
   app.set_version_flag("--version", MIMI_VERSION);

@@ -1,6 +1,7 @@
 #include "app/video_export.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
@@ -9,7 +10,7 @@
 
 #include "app/camera_frames.h"
 #include "app/cli_util.h"
-#include "app/removed_on_signal.h"
+#include "app/partial_file.h"
 #include "app/scene_raster.h"
 
 namespace mimi {
@@ -76,30 +77,41 @@ bool draw_camera_frame(CameraFrames& camera, const nlohmann::json& reading, cv::
   return true;
 }
 
+// The captions' size: as set at 640x480 and above, smaller in a smaller video so that they keep
+// to the frame and leave the scene in view.
+double caption_scale(cv::Size frame) {
+  return std::min({1.0, frame.width / 640.0, frame.height / 480.0});
+}
+
 // A second of frames in a damaged episode's place, saying why it cannot be shown (a bad row's
 // reason is one line; it is broken at spaces into lines that fit the width).
 void write_damaged_card(cv::VideoWriter& writer, VideoReport& report, const ReplayItem& item,
                         const std::string& why, cv::Size size) {
   cv::Mat frame(size, CV_8UC3, cv::Scalar(24, 20, 20));
-  cv::putText(frame, "episode " + std::to_string(item.number) + " cannot be shown:", {10, 40},
-              cv::FONT_HERSHEY_SIMPLEX, 0.6, {40, 180, 240}, 1, cv::LINE_AA);
-  put_lines(frame, why, {10, 70}, std::max(20, (size.width - 20) / 9), 8, 24, 0.5, {235, 235, 235});
+  const double text = caption_scale(size);
+  const auto px = [&](int at_full_size) {
+    return static_cast<int>(std::lround(at_full_size * text));
+  };
+  cv::putText(frame,
+              "episode " + std::to_string(item.number) + " cannot be shown:", {px(10), px(40)},
+              cv::FONT_HERSHEY_SIMPLEX, 0.6 * text, {40, 180, 240}, 1, cv::LINE_AA);
+  put_lines(frame, why, {px(10), px(70)}, std::max(20, (size.width - px(20)) / std::max(1, px(9))),
+            8, px(24), 0.5 * text, {235, 235, 235});
   const int frames = std::max(1, static_cast<int>(report.fps + 0.5));
   for (int i = 0; i < frames; ++i) writer.write(frame);
   report.frames += frames;
   report.damaged.push_back({item.number, why});
 }
 
-// Removes the partial file unless the export got to renaming it, also when a signal stops it.
-struct PartialFile {
-  std::string path;
-  RemovedOnSignal on_signal{path};
-  bool kept = false;
-  ~PartialFile() {
-    std::error_code ec;
-    if (!kept) std::filesystem::remove(path, ec);
-  }
-};
+// OpenCV hands FFmpeg the rate as n / 10^k, with the fewest decimals k that give it to 0.001,
+// and MPEG-4 takes no n above 65535: 1000/9 fps (111111/1000) could not be written. Fewer
+// decimals then, which puts the video's clock off by less than 0.01 %.
+double mpeg4_frame_rate(double fps) {
+  for (double scale = 1000; scale > 1; scale /= 10)
+    if (std::round(fps * scale) <= 65535) return std::round(fps * scale) / scale;
+  return std::round(fps);
+}
+
 }  // namespace
 
 VideoReport export_replay_video(const std::string& recording, const ReplayIndex& index,
@@ -108,18 +120,26 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
   const std::filesystem::path target(out);
   if (target.extension() != ".mp4")
     throw UsageError("--export-video " + out + ": the file must end in .mp4");
-  PartialFile partial{(target.parent_path() / (target.stem().string() + ".partial.mp4")).string()};
+  if (width % 2 || height % 2)
+    throw UsageError("--export-video: MPEG-4 takes only even sizes, not " + std::to_string(width) +
+                     "x" + std::to_string(height));
   VideoReport report;
-  report.fps = 1000.0 / index.step_period_ms;
-  const int header = 80;  // three caption lines above the scene, inside the height asked for
-  const int scene_h = height - header;
+  report.fps = mpeg4_frame_rate(1000.0 / index.step_period_ms);
   require_folder_of("--export-video", out);
   require_file_or_nothing_at("--export-video", out);
   if (!replace && std::filesystem::exists(target))
     throw UsageError("--export-video " + out + " exists; pass --force to replace it");
+  PartialFile partial(out);
+  const double text = caption_scale({width, height});
+  const auto px = [&](int at_full_size) {
+    return static_cast<int>(std::lround(at_full_size * text));
+  };
+  const int header = px(80);  // three caption lines above the scene, inside the height asked for
+  const int scene_h = height - header;
   // FFmpeg's MPEG-4 writer, asked for by name: OpenCV would otherwise try GStreamer first.
-  cv::VideoWriter writer(partial.path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
-                         report.fps, cv::Size(width, height));
+  cv::VideoWriter writer(partial.path(), cv::CAP_FFMPEG,
+                         cv::VideoWriter::fourcc('m', 'p', '4', 'v'), report.fps,
+                         cv::Size(width, height));
   if (!writer.isOpened())
     throw UsageError("--export-video " + out + ": cannot write a video there");
   Recorder recorder = Recorder::open_to_read(recording);
@@ -132,12 +152,17 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
     const ReplayItem& item = index.items[n - 1];
     EpisodeRecord episode;
     ReplayFrames frames;
+    std::string why;
     try {
       episode = recorder.episode(item.episode.id, true);
       frames = replay_episode(index.session.task, episode);
     } catch (const std::invalid_argument& e) {
-      // A damaged episode is said in its place; the others are still exported.
-      write_damaged_card(writer, report, item, e.what(), {width, height});
+      why = e.what();
+    } catch (const std::runtime_error& e) {  // SQLite's: the file damaged since it was indexed
+      why = e.what();
+    }
+    if (!why.empty()) {  // a damaged episode is said in its place; the others are still exported
+      write_damaged_card(writer, report, item, why, {width, height});
       continue;
     }
     const int count = static_cast<int>(frames.scenes.size());
@@ -155,25 +180,24 @@ VideoReport export_replay_video(const std::string& recording, const ReplayIndex&
             draw_camera_frame(*camera, step.device, frame,
                               cv::Rect(scene_w, header, camera_w, scene_h), report.camera_problems);
       }
-      cv::putText(frame, replay_caption(item, t, count), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                  {235, 235, 235}, 1, cv::LINE_AA);
-      cv::putText(frame, params_caption(item.block), {10, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                  {235, 235, 235}, 1, cv::LINE_AA);
-      cv::putText(frame,
-                  "command " + vector_text(frames.commands[t]) + "   action " +
-                      vector_text(frames.actions[t]),
-                  {10, 70}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {40, 180, 240}, 1, cv::LINE_AA);
+      const auto caption = [&](const std::string& line, int y, cv::Scalar color) {
+        cv::putText(frame, line, {px(10), y}, cv::FONT_HERSHEY_SIMPLEX, 0.5 * text, color, 1,
+                    cv::LINE_AA);
+      };
+      caption(replay_caption(item, t, count), px(22), {235, 235, 235});
+      caption(params_caption(item.block), px(46), {235, 235, 235});
+      caption("command " + vector_text(frames.commands[t]) + "   action " +
+                  vector_text(frames.actions[t]),
+              px(70), {40, 180, 240});
       if (frames.diverged_at >= 0 && t >= frames.diverged_at)
-        cv::putText(frame, departed, {10, header + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                    {40, 180, 240}, 1, cv::LINE_AA);
+        caption(departed, header + px(22), {40, 180, 240});
       writer.write(frame);
       ++report.frames;
     }
     ++report.episodes;
   }
   writer.release();
-  std::filesystem::rename(partial.path, target);
-  partial.kept = true;
+  partial.rename_to_target();
   return report;
 }
 

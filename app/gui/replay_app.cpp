@@ -47,8 +47,10 @@ void load_episode(ReplayState& s, const Recorder& recorder, int item) {
   } catch (const std::invalid_argument& e) {
     // A damaged episode is said in its place; the others stay there to be watched.
     s.damaged = e.what();
-    s.playing = false;
+  } catch (const std::runtime_error& e) {  // SQLite's: the file damaged while it is shown
+    s.damaged = e.what();
   }
+  if (!s.damaged.empty()) s.playing = false;
   s.current = item;
   s.frame = 0;
   s.carry = 0;

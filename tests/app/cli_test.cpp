@@ -186,7 +186,7 @@ TEST(Cli, RenderWritesAPng) {
   ASSERT_FALSE(image.empty());
   EXPECT_EQ(image.cols, 600);
   EXPECT_EQ(image.rows, 400);
-  EXPECT_FALSE(std::filesystem::exists(png + ".part"));
+  EXPECT_TRUE(testing::partial_files(dir).empty());
 
   const auto cursor = (dir / "cursor.png").string();
   ASSERT_EQ(

@@ -132,8 +132,7 @@ TEST(ExportCli, TablesHoldWhatTheRecordingHolds) {
     EXPECT_EQ(answers.at(5 * q + 4, "text"), questionnaires[q].text);
     EXPECT_EQ(answers.at(5 * q + 4, "likert"), "");
   }
-  for (const char* file : kTables)
-    EXPECT_FALSE(std::filesystem::exists(out / (std::string(file) + ".part")));
+  EXPECT_TRUE(testing::partial_files(out).empty());
 }
 
 TEST(ExportCli, EvalOfTheExportedStepsGivesTheRecordingsScores) {

@@ -29,7 +29,7 @@ int in_child(Body body) {
 
 TEST(RemovedOnSignal, ASignalThatEndsTheProcessRemovesTheFileAndStillEndsIt) {
   const auto dir = testing::scratch_dir("removed_on_signal_ends");
-  const std::string path = (dir / "v.partial.mp4").string(), kept = (dir / "kept").string();
+  const std::string path = (dir / "v.partial-1.mp4").string(), kept = (dir / "kept").string();
   for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
     std::ofstream(path) << "half";
     std::ofstream(kept) << "other";

@@ -15,12 +15,14 @@ namespace {
 using testing::run_mimi;
 using testing::scratch_dir;
 
-std::string short_recording(const std::filesystem::path& dir, const std::string& task = "cursor") {
+std::string short_recording(const std::filesystem::path& dir, const std::string& task = "cursor",
+                            const std::string& more_config = "") {
   const auto config = dir / "short.json";
   std::ofstream(config)
       << R"({"task": ")" << task
       << R"(", "practice_episodes": 1, "episodes_per_block": 2, "phase_a_interfaces": 1,
-    "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1})";
+    "phase_b_interfaces": 1, "n_initial": 1, "estimator_steps": 50, "estimator_seeds": 1)"
+      << more_config << "}";
   const std::string out = (dir / "s.sqlite").string();
   const auto r = run_mimi("sim --config " + config.string() + " --seed 4 --out " + out);
   EXPECT_EQ(r.status, 0) << r.err;
@@ -76,7 +78,7 @@ std::pair<nlohmann::json, std::string> export_video(const std::string& recording
   const auto r = run_mimi("replay " + recording + " --export-video " + (dir / "v.mp4").string() +
                           " --episodes " + episodes + " --json");
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "v.partial.mp4"));
+  EXPECT_TRUE(testing::partial_files(dir).empty());
   return {r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json(), r.err};
 }
 
@@ -102,6 +104,54 @@ TEST(ReplayCli, ExportsTheChosenEpisodesAsAVideo) {
   EXPECT_EQ(report["frames"], expected);
   // The size asked for (the default), the caption inside it (it was 56 pixels taller).
   EXPECT_EQ(video_frames(dir), std::pair(expected, std::string("960x720")));
+}
+
+// MPEG-4 takes a frame rate of at most 5 digits after OpenCV writes it to 0.001: a step of 9 ms
+// (111.111 fps) could not be written at all. It is written to 0.01 instead.
+TEST(ReplayCli, AStepRateOfManyDecimalsIsWrittenAtTheNearestRateMpeg4Takes) {
+  const auto dir = scratch_dir("replay_video_rate");
+  const std::string recording = short_recording(dir, "cursor", R"(, "step_period_ms": 9)");
+  const auto [report, err] = export_video(recording, dir, "1");
+  ASSERT_FALSE(report.is_null()) << err;
+  EXPECT_DOUBLE_EQ(report["fps"].get<double>(), 111.11);
+  EXPECT_EQ(testing::count_lines(err), 0) << err;  // no FFmpeg or OpenCV lines
+  cv::VideoCapture capture((dir / "v.mp4").string());
+  EXPECT_NEAR(capture.get(cv::CAP_PROP_FPS), 111.11, 0.01);
+  EXPECT_EQ(video_frames(dir).first, report["frames"].get<int>());
+}
+
+// The export writes beside the video under a name of its own: a file the user keeps under the
+// name an earlier version wrote to stays as it is.
+TEST(ReplayCli, AFileWithATemporaryLookingNameIsLeftAlone) {
+  const auto dir = scratch_dir("replay_video_partial_name");
+  const std::string recording = short_recording(dir);
+  std::ofstream(dir / "v.partial.mp4") << "mine";
+  const auto [report, err] = export_video(recording, dir, "1");
+  ASSERT_FALSE(report.is_null()) << err;
+  EXPECT_EQ(testing::read_text(dir / "v.partial.mp4"), "mine");
+}
+
+// A small video keeps its captions to the frame, so that the scene still shows under them.
+TEST(ReplayCli, ASmallVideoShowsTheSceneUnderSmallerCaptions) {
+  const auto dir = scratch_dir("replay_video_small");
+  const std::string recording = short_recording(dir, "lander");
+  const auto r = run_mimi("replay " + recording + " --export-video " + (dir / "v.mp4").string() +
+                          " --episodes 1 --video-width 160 --video-height 120");
+  ASSERT_EQ(r.status, 0) << r.err;
+  cv::VideoCapture capture((dir / "v.mp4").string());
+  cv::Mat frame;
+  ASSERT_TRUE(capture.read(frame));
+  EXPECT_EQ(frame.size(), cv::Size(160, 120));
+  // The lander's grey ground fills the bottom of the frame, under the captions' 20 pixels.
+  cv::Mat ground;
+  cv::inRange(frame(cv::Rect(0, 20, 160, 100)), cv::Scalar(180, 180, 180),
+              cv::Scalar(235, 235, 235), ground);
+  EXPECT_GT(cv::countNonZero(ground), 160 * 10);
+  // An odd size is refused (MPEG-4 rounded it down without a word).
+  testing::expect_refused(run_mimi("replay " + recording + " --export-video " +
+                                   (dir / "odd.mp4").string() + " --video-width 161 --json"),
+                          "only even sizes");
+  EXPECT_FALSE(std::filesystem::exists(dir / "odd.mp4"));
 }
 
 // A state edited to one the task cannot reach is still valid JSON: the episode is shown as it
@@ -165,7 +215,7 @@ TEST(ReplayCli, BadVideoRequestsLeaveNoFile) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "v.mp4"));
   EXPECT_FALSE(std::filesystem::exists(dir / "v.avi"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "folder.partial.mp4"));
+  EXPECT_TRUE(testing::partial_files(dir).empty());
 }
 
 TEST(ReplayCli, AVideoAlreadyThereIsReplacedOnlyWithForce) {
@@ -190,13 +240,13 @@ TEST(ReplayCli, AnExportEndedBySignalLeavesNoFile) {
                              "--video-width", "4096", "--video-height", "4096"});
     bool writing = false;
     for (int i = 0; i < 20000 && !writing; ++i) {
-      writing = std::filesystem::exists(dir / "v.partial.mp4");
+      writing = !testing::partial_files(dir).empty();
       if (!writing) ::usleep(1000);
     }
     ::kill(pid, signal);
     EXPECT_EQ(testing::wait_for(pid), -1) << signal;
     EXPECT_TRUE(writing) << "the export ended before the signal";
-    EXPECT_FALSE(std::filesystem::exists(dir / "v.partial.mp4")) << signal;
+    EXPECT_TRUE(testing::partial_files(dir).empty()) << signal;
     EXPECT_FALSE(std::filesystem::exists(dir / "v.mp4")) << signal;
   }
 }

@@ -28,6 +28,15 @@ inline std::string read_text(const std::filesystem::path& path) {
   return text.str();
 }
 
+// The files in dir that an output is written under until it is whole (NAME.partial-PID.EXT).
+inline std::vector<std::string> partial_files(const std::filesystem::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().filename().string().find(".partial-") != std::string::npos)
+      found.push_back(entry.path().filename().string());
+  return found;
+}
+
 // A fresh empty folder under the system temp dir, named after the running test.
 inline std::filesystem::path scratch_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("mimi_test_" + name);

@@ -1,7 +1,10 @@
 // mimi hands through the executable: an image, a video with its features CSV, and bad input.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 #include "support/csv_table.h"
 #include "support/run_mimi.h"
@@ -82,6 +85,14 @@ TEST(HandsCli, BadInputIsOneLineAndExit2) {
   const auto dir = mimi::testing::scratch_dir("hands_cli_bad");
   std::ofstream(dir / "text.jpg") << "not an image";
   std::ofstream(dir / "text.avi") << "not a video";
+  // A header of 60000 x 60000 pixels: more than OpenCV reads (it asserted: status 1).
+  std::ofstream(dir / "huge.pgm") << "P5\n60000 60000\n255\n" << std::string(64, '\0');
+  // A PNG cut short: libpng said so on stderr itself, a second line.
+  std::vector<unsigned char> png;
+  cv::imencode(".png", cv::Mat(64, 64, CV_8UC3, cv::Scalar(10, 200, 30)), png);
+  std::ofstream(dir / "cut.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()),
+             static_cast<std::streamsize>(png.size() / 2));
   const std::string photo = std::filesystem::exists(testing::palm_photo())
                                 ? testing::palm_photo().string()
                                 : (dir / "text.jpg").string();
@@ -91,6 +102,8 @@ TEST(HandsCli, BadInputIsOneLineAndExit2) {
       {"hands --image " + (dir / "none.jpg").string(), "no such file"},
       {"hands --video " + (dir / "none.avi").string(), "no such file"},
       {"hands --image " + (dir / "text.jpg").string(), "not an image"},
+      {"hands --image " + (dir / "huge.pgm").string(), "larger than the 2^30 pixels"},
+      {"hands --image " + (dir / "cut.png").string(), "not an image OpenCV can read"},
       {"hands --video " + (dir / "text.avi").string() + models_flag(), "cannot read a video"},
       {"hands --image " + photo + " --out x.csv", "--out goes with --video"},
       {"hands --image " + photo + " --models " + (dir / "nowhere").string(), "no such folder"},
@@ -110,6 +123,29 @@ TEST(HandsCli, BadInputIsOneLineAndExit2) {
     EXPECT_TRUE(r.out.empty()) << args;
   }
   EXPECT_EQ(mimi::testing::read_text(dir / "text.avi"), "not a video");
+}
+
+// A JPEG cut short still decodes (its lower part grey): the tracker runs, and the report and one
+// warning say the file is damaged, in mimi's words rather than libjpeg's own line.
+TEST(HandsCli, ACutJpegIsTrackedAndSaidToBeDamaged) {
+  SKIP_WITHOUT_HAND_DATA();
+  const auto dir = mimi::testing::scratch_dir("hands_cli_cut_jpeg");
+  const std::string whole = mimi::testing::read_text(testing::palm_photo());
+  std::ofstream(dir / "cut.jpg", std::ios::binary) << whole.substr(0, whole.size() * 2 / 3);
+  const auto r =
+      run_mimi("hands --image " + (dir / "cut.jpg").string() + models_flag() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["damaged"].is_string()) << r.out;
+  EXPECT_NE(j["damaged"].get<std::string>().find("JPEG"), std::string::npos) << r.out;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("damaged"), std::string::npos) << r.err;
+  // The whole photo is not.
+  const auto clean =
+      run_mimi("hands --image " + testing::palm_photo().string() + models_flag() + " --json");
+  ASSERT_EQ(clean.status, 0) << clean.err;
+  EXPECT_TRUE(nlohmann::json::parse(clean.out)["damaged"].is_null());
+  EXPECT_EQ(count_lines(clean.err), 0) << clean.err;
 }
 
 TEST(HandsCli, MissingModelsNameTheFileAndTheFix) {
