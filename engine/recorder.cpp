@@ -375,7 +375,10 @@ Recorder::~Recorder() {
 }
 
 Recorder::Recorder(Recorder&& other) noexcept
-    : db_(other.db_), path_(std::move(other.path_)), sizes_(other.sizes_) {
+    : db_(other.db_),
+      path_(std::move(other.path_)),
+      sizes_(other.sizes_),
+      write_guard_(std::move(other.write_guard_)) {
   other.db_ = nullptr;
 }
 
@@ -412,6 +415,7 @@ SessionRecord Recorder::session() const {
 }
 
 void Recorder::set_status(const std::string& status) {
+  guard_write();
   Statement q(db_, "UPDATE session SET status = ?, ended_at = ? WHERE id = 1");
   q.bind(1, status);
   if (status == "running")
@@ -422,6 +426,7 @@ void Recorder::set_status(const std::string& status) {
 }
 
 int Recorder::add_block(const BlockRecord& b) {
+  guard_write();
   Statement q(db_,
               "INSERT INTO blocks(phase, phase_index, params, acquisition, predicted_mean,"
               " predicted_std, optimizer_state, proposal_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
@@ -439,6 +444,7 @@ int Recorder::add_block(const BlockRecord& b) {
 
 void Recorder::set_block_score(int block_id, std::optional<double> mi, std::optional<double> mi_std,
                                double true_reward, double wait_seconds) {
+  guard_write();
   Statement q(
       db_,
       "UPDATE blocks SET mi = ?, mi_std = ?, true_reward = ?, wait_seconds = ?, scored_at = ?"
@@ -453,6 +459,7 @@ void Recorder::set_block_score(int block_id, std::optional<double> mi, std::opti
 }
 
 void Recorder::add_episode(const EpisodeRecord& e) {
+  guard_write();
   exec("BEGIN IMMEDIATE");
   try {
     Statement ep(db_,
@@ -509,6 +516,7 @@ std::string QuestionnaireRecord::question(std::size_t item) const {
 }
 
 void Recorder::add_questionnaire(const QuestionnaireRecord& a) {
+  guard_write();
   exec("BEGIN IMMEDIATE");
   try {
     Statement q(db_,
@@ -537,6 +545,7 @@ void Recorder::add_questionnaire(const QuestionnaireRecord& a) {
 
 void Recorder::add_event(const std::string& kind, const std::string& detail,
                          const std::string& time) {
+  guard_write();
   Statement q(db_, "INSERT INTO events(time, kind, detail) VALUES (?, ?, ?)");
   q.bind(1, time.empty() ? utc_now() : time).bind(2, kind).bind(3, detail);
   q.run();

@@ -22,6 +22,7 @@
 #include <sqlite3.h>
 
 #include <Eigen/Core>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -120,6 +121,10 @@ class Recorder {
   Recorder(const Recorder&) = delete;
 
   const std::string& path() const { return path_; }
+  // Runs before each write below, and may refuse it by throwing: the session's check that its
+  // lock still guards the file. None by default.
+  void set_write_guard(std::function<void()> guard) { write_guard_ = std::move(guard); }
+
   SessionRecord session() const;
   void set_status(const std::string& status);  // also stamps ended_at unless "running"
 
@@ -157,9 +162,14 @@ class Recorder {
   // The episodes `where` (an SQL condition on one bound key) picks, in its order.
   std::vector<EpisodeRecord> read_episodes(const char* where, long long key, bool with_steps) const;
 
+  void guard_write() const {
+    if (write_guard_) write_guard_();
+  }
+
   sqlite3* db_ = nullptr;
   std::string path_;
   VectorSizes sizes_;
+  std::function<void()> write_guard_;
 };
 
 // Current UTC time as ISO 8601 with milliseconds.

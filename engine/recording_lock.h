@@ -4,6 +4,9 @@
 // its own: opening and closing the database file outside SQLite would drop SQLite's own locks.
 // The kernel releases the lock when the process dies, SIGKILL included, so a killed session can
 // always be resumed. The empty lock file stays beside the recording.
+// The lock is on the lock file's path, so a session checks before each write that it still
+// guards the recording (check()): a lock file deleted by hand, or a recording moved with its
+// -wal, would otherwise let a second session in beside it.
 #pragma once
 
 #include <string>
@@ -23,8 +26,17 @@ class RecordingLock {
   RecordingLock& operator=(const RecordingLock&) = delete;
   RecordingLock& operator=(RecordingLock&&) = delete;
 
+  // Empty while the lock still guards the recording where it was; else why not: the recording
+  // was moved, replaced or deleted, or its lock file was deleted and another session has taken
+  // it. A lock file deleted or replaced that no other session holds is made again and locked.
+  std::string check();
+
  private:
+  std::string recording_;
   int fd_ = -1;
+  // The recording's file, once it exists (a new session's is made after its lock).
+  bool pinned_ = false;
+  unsigned long long device_ = 0, inode_ = 0;
 };
 
 // True when a session holds the recording now (for listing it as in use).

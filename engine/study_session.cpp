@@ -102,6 +102,14 @@ StudySession::StudySession(RecordingLock lock, Recorder recorder, SessionSetup s
       interface_(make_task_interface(setup_.config.task)),
       plan_(plan_blocks(setup_.config, setup_.phase_order)) {
   for (const PlannedBlock& b : plan_) episodes_total_ += b.episodes;
+  // The recording's file as it is now: moved or replaced later, or its lock taken, the session
+  // writes no more.
+  if (const std::string lost = lock_.check(); !lost.empty()) throw RecordingWriteError(lost);
+  recorder_.set_write_guard([this] {
+    if (const std::string lost = lock_.check(); !lost.empty())
+      throw RecordingWriteError(lost + ": the session stops before it writes more, so that no " +
+                                "second session writes beside it");
+  });
 }
 
 std::unique_ptr<StudySession> StudySession::create(const std::string& path, SessionSetup setup,

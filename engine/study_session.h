@@ -114,6 +114,9 @@ class StudySession {
   // rethrown; the recording stays resumable.
   bool run();
   void request_abort() { abort_ = true; }
+  // Empty while the session's lock still guards its recording where it was; else why not (the
+  // file moved away, or taken by another session). Not while the runner runs.
+  std::string recording_lost() { return lock_.check(); }
   // Paces a simulated source like a person (see SessionSetup::paced); set before run().
   void set_paced(bool paced) { setup_.paced = paced; }
   // Shows simulated users the between-block screen (SessionSetup::between_block_pauses); set

@@ -574,23 +574,29 @@ int run_study_app(const StudyAppOptions& o) {
   if (running) {
     running->stop();
     stopped_on_error = !running->link->snapshot().error.empty();
-    // The runner has stopped: what it could not record any more goes in through a connection of
-    // our own (the frame times since the last block, and those of the whole run).
-    Recorder recorder = Recorder::open(running->path);
-    const auto& all = window.frames().intervals_ms;
-    try {
-      if (static_cast<int>(all.size()) > running->frames_posted)
-        recorder.add_event("frame_times",
-                           window.frames().since(running->frames_posted).summary().dump());
-      recorder.add_event("frame_times_session", window.frames().summary().dump());
-    } catch (const RecordingWriteError& e) {  // a full disk: the episodes are what matters
-      spdlog::warn("the frame times were not recorded: {}", e.what());
-    }
     report["recording"] = running->path;
-    // The runner has stopped: a session still "running" in its file stopped before its end.
-    const std::string status = recorder.session().status;
-    report["status"] = status == "running" ? "interrupted" : status;
-    report["episodes"] = recorder.episode_count();
+    // A recording moved away, or taken by another session, while this one ran gets no more.
+    if (const std::string lost = running->session->recording_lost(); !lost.empty()) {
+      spdlog::warn("the frame times were not recorded: {}", lost);
+      report["status"] = "interrupted";
+    } else {
+      // The runner has stopped: what it could not record any more goes in through a connection
+      // of our own (the frame times since the last block, and those of the whole run).
+      Recorder recorder = Recorder::open(running->path);
+      const auto& all = window.frames().intervals_ms;
+      try {
+        if (static_cast<int>(all.size()) > running->frames_posted)
+          recorder.add_event("frame_times",
+                             window.frames().since(running->frames_posted).summary().dump());
+        recorder.add_event("frame_times_session", window.frames().summary().dump());
+      } catch (const RecordingWriteError& e) {  // a full disk: the episodes are what matters
+        spdlog::warn("the frame times were not recorded: {}", e.what());
+      }
+      // The runner has stopped: a session still "running" in its file stopped before its end.
+      const std::string status = recorder.session().status;
+      report["status"] = status == "running" ? "interrupted" : status;
+      report["episodes"] = recorder.episode_count();
+    }
   }
   if (o.json) print_report(report, true);
   return stopped_on_error ? 1 : 0;  // for the scripts that run the app

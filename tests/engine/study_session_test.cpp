@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "engine/offline_eval.h"
+#include "engine/recording_lock.h"
 #include "engine/session_summary.h"
 #include "estimator/dense.h"
 #include "support/recording_text.h"
@@ -606,6 +607,49 @@ TEST(StudySession, TheDeviceSyncsItsFilesBeforeEachEpisodeIsCommitted) {
     EXPECT_EQ(user.committed[k], static_cast<int>(k)) << "episode " << k << " committed first";
     EXPECT_EQ(user.steps[k], lengths[k]) << "episode " << k << " not yet over";
   }
+}
+
+// A user whose recording is moved away (with its -wal and -shm) before its third episode is
+// committed, as by hand in a file manager while the session runs.
+class MovedAwayUser final : public CommandSource {
+ public:
+  explicit MovedAwayUser(std::string path) : path_(std::move(path)) {}
+  std::string name() const override { return "moved"; }
+  Eigen::VectorXd command(const Task& task, const Interface& iface) override {
+    return user_.command(task, iface);
+  }
+  void before_commit() override {
+    if (++commits_ != 3) return;
+    for (const char* tail : {"", "-wal", "-shm"})
+      if (std::filesystem::exists(path_ + tail))
+        std::filesystem::rename(path_ + tail, path_ + ".moved" + tail);
+  }
+  bool simulated() const override { return true; }
+
+ private:
+  CursorSimSource user_{"adaptive", 0.0, 99};
+  std::string path_;
+  int commits_ = 0;
+};
+
+// Nothing guards a recording moved while its session runs, so the session stops before it
+// writes more: a second session resuming it under its new name is then its only writer.
+TEST(StudySession, ARecordingMovedWhileItsSessionRunsStopsTheSession) {
+  const auto dir = testing::scratch_dir("session_moved_away");
+  const std::string path = (dir / "s.sqlite").string();
+  MovedAwayUser user(path);
+  auto session = StudySession::create(path, short_setup(), user);
+  try {
+    session->run();
+    FAIL() << "the session went on";
+  } catch (const RecordingWriteError& e) {
+    EXPECT_NE(std::string(e.what()).find("was moved or deleted"), std::string::npos) << e.what();
+  }
+  session.reset();
+  const Recorder moved = Recorder::open(path + ".moved");
+  EXPECT_EQ(moved.episode_count(), 2);
+  EXPECT_EQ(moved.session().status, "running");  // stopped, not finished: resumable
+  EXPECT_FALSE(recording_in_use(path + ".moved"));
 }
 
 TEST(LatestCommandSource, BeforeCommitRunsTheDevicesHookUntilItIsCleared) {
