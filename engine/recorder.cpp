@@ -1,8 +1,13 @@
 #include "engine/recorder.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <sstream>
@@ -310,7 +315,11 @@ Recorder Recorder::open(const std::string& path) {
   if (kind != PathKind::regular_file)
     throw std::invalid_argument("recording " + path +
                                 " is not a regular file (a device or a pipe)");
-  Recorder r(open_db(path, SQLITE_OPEN_READWRITE), path);
+  return open_checked(path, path, SQLITE_OPEN_READWRITE);
+}
+
+Recorder Recorder::open_checked(const std::string& path, const std::string& name, int flags) {
+  Recorder r(open_db(name, flags), path);
   try {
     long long v = 0;
     {
@@ -363,11 +372,47 @@ Recorder Recorder::open(const std::string& path) {
   return r;
 }
 
+namespace {
+// Neither the file nor its folder can be written (a read-only mount, chattr +i): SQLite can then
+// make no -shm index, which a WAL file needs even to be read.
+bool on_unwritable_storage(const std::string& path) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  return ::access(path.c_str(), W_OK) != 0 ||
+         ::access(folder.empty() ? "." : folder.c_str(), W_OK) != 0;
+}
+
+// file:PATH?immutable=1, the path's bytes other than letters, digits, "/-._~" percent-encoded.
+std::string immutable_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (const unsigned char c : std::filesystem::absolute(path).string()) {
+    if (std::isalnum(c) || std::strchr("/-._~", c)) {
+      uri += static_cast<char>(c);
+    } else {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", c);
+      uri += hex;
+    }
+  }
+  return uri + "?immutable=1";
+}
+}  // namespace
+
 Recorder Recorder::open_to_read(const std::string& path) {
   const bool wal_left = std::filesystem::exists(path + "-wal");
-  Recorder r = open(path);
-  if (wal_left) sqlite3_db_config(r.db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
-  return r;
+  try {
+    Recorder r = open(path);
+    if (wal_left) sqlite3_db_config(r.db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
+    return r;
+  } catch (const std::invalid_argument&) {
+    if (path_kind(path) != PathKind::regular_file || !on_unwritable_storage(path)) throw;
+    std::error_code ec;
+    if (wal_left && std::filesystem::file_size(path + "-wal", ec) > 0)
+      throw std::invalid_argument("recording " + path +
+                                  " is on storage that cannot be written, with its -wal beside "
+                                  "it: copy the two to a writable folder to read it");
+    // Nobody can write there, so nothing changes the file while it is read.
+    return open_checked(path, immutable_uri(path), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+  }
 }
 
 Recorder::~Recorder() {
@@ -549,6 +594,16 @@ void Recorder::add_event(const std::string& kind, const std::string& detail,
   Statement q(db_, "INSERT INTO events(time, kind, detail) VALUES (?, ?, ?)");
   q.bind(1, time.empty() ? utc_now() : time).bind(2, kind).bind(3, detail);
   q.run();
+}
+
+std::string Recorder::merge_wal() {
+  guard_write();
+  int logged = 0, merged = 0;
+  const int rc =
+      sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, &logged, &merged);
+  if (rc == SQLITE_BUSY) return "";  // a reader is in the way: merged when the last one closes
+  if (rc != SQLITE_OK) return sqlite3_errmsg(db_);
+  return "";
 }
 
 std::vector<BlockRecord> Recorder::blocks() const {

@@ -113,7 +113,9 @@ class Recorder {
   static Recorder open(const std::string& path);
   // The same, to read: the WAL a killed session left beside its file is left as it was found
   // (closing would otherwise fold it into the file and delete it), so reading a recording never
-  // changes its files.
+  // changes its files. A recording on storage that cannot be written (a read-only share, a
+  // write-protected folder), where SQLite cannot make the index a WAL file needs, is read as an
+  // immutable file, unless a WAL is beside it (then the error says to copy the two).
   static Recorder open_to_read(const std::string& path);
   ~Recorder();
   Recorder(Recorder&& other) noexcept;
@@ -138,6 +140,11 @@ class Recorder {
   // time: when it happened (utc_now() format); now if empty.
   void add_event(const std::string& kind, const std::string& detail, const std::string& time = {});
 
+  // Merges the WAL into the file itself (SQLite does it too when the last connection closes),
+  // so that the file alone holds the session. Empty, or why it could not be merged (a full
+  // disk): then the file needs its FILE-wal beside it.
+  std::string merge_wal();
+
   std::vector<BlockRecord> blocks() const;
   std::vector<EpisodeRecord> episodes(int block_id, bool with_steps) const;
   // One episode by its id; throws std::invalid_argument when there is none.
@@ -156,6 +163,8 @@ class Recorder {
   static VectorSizes task_vector_sizes(const std::string& task);
 
   Recorder(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+  // open()'s checks on a connection to `name` (the path, or an SQLite URI of it) with flags.
+  static Recorder open_checked(const std::string& path, const std::string& name, int flags);
   // Ends the open transaction, if SQLite has not already (it rolls back itself on a full disk).
   void rollback() noexcept;
   void exec(const char* sql) const;

@@ -368,7 +368,13 @@ bool StudySession::abort_session(std::size_t block, const std::string& where) {
 
 bool StudySession::run() {
   try {
-    return run_protocol();
+    const bool finished = run_protocol();
+    if (const std::string why = recorder_.merge_wal(); !why.empty())
+      spdlog::warn(
+          "{} alone does not hold the whole session ({}): keep its -wal file beside it, "
+          "and copy or move the two together",
+          recorder_.path(), why);
+    return finished;
   } catch (const std::exception& e) {
     try {  // a full disk may be why it stopped: then the log alone says so
       flush_events();

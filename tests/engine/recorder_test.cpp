@@ -8,6 +8,7 @@
 
 #include "support/recording_text.h"
 #include "support/run_mimi.h"
+#include "support/small_disk.h"
 
 namespace mimi {
 namespace {
@@ -369,6 +370,39 @@ TEST(Recorder, FailedEpisodeLeavesNothingBehind) {
   EXPECT_EQ(r.episodes(id, true)[0].steps.size(), 2u);
   r.add_episode(episode(id, 1));  // and the recorder still works
   EXPECT_EQ(r.episodes(id, false).size(), 2u);
+}
+
+// A recording on storage that cannot be written (a read-only share): SQLite can make no -shm
+// index there, which a WAL file needs, and reading it failed as "damaged".
+TEST(Recorder, ARecordingOnReadOnlyStorageIsReadAsItIs) {
+  const auto dir = testing::small_disk_scratch_dir("recorder_read_only");
+  const testing::SmallDisk disk(dir / "small", "2m");
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a small tmpfs here (needs root)";
+  const std::string path = (disk.dir / "a b?#%.sqlite").string();  // also a name to escape
+  {
+    Recorder writer = Recorder::create(path, session_record());
+    EpisodeRecord e = episode(0, 0);
+    e.block_id = writer.add_block(cursor_block());
+    writer.add_episode(e);
+  }
+  ASSERT_FALSE(std::filesystem::exists(path + "-wal"));  // merged on closing
+  ASSERT_TRUE(testing::SmallDisk::shell("mount -o remount,ro " + disk.dir.string()));
+  const Recorder r = Recorder::open_to_read(path);
+  EXPECT_EQ(r.episode_count(), 1);
+  EXPECT_EQ(r.session().participant, session_record().participant);
+  // A WAL beside it could not be read there: the error says what to do.
+  ASSERT_TRUE(testing::SmallDisk::shell("mount -o remount,rw " + disk.dir.string()));
+  std::ofstream(path + "-wal") << "pages";
+  ASSERT_TRUE(testing::SmallDisk::shell("mount -o remount,ro " + disk.dir.string()));
+  try {
+    Recorder::open_to_read(path);
+    FAIL() << "read without its WAL";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("copy the two to a writable folder"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(Recorder::open(path), std::invalid_argument);  // to write: refused as before
+  ASSERT_TRUE(testing::SmallDisk::shell("mount -o remount,rw " + disk.dir.string()));
 }
 
 }  // namespace
