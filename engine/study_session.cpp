@@ -171,6 +171,24 @@ std::unique_ptr<StudySession> StudySession::resume(const std::string& path, Comm
         "scores and proposals from here on will not be those of an uninterrupted run "
         "(MIMI_ISA={} picks the recording's, where this CPU runs them)",
         path, recorded, used, recorded);
+  // Still "running" in its file: the run before ended without a word (a kill, a crash, a power
+  // cut), which only this resume can record, with when it last wrote.
+  if (s.status == "running") {
+    std::string last = s.started_at, last_kind;
+    for (const EventRecord& e : recorder.event_records()) {
+      last = std::max(last, e.time);
+      last_kind = e.kind;
+    }
+    for (const BlockRecord& b : recorder.blocks())
+      for (const EpisodeRecord& e : recorder.episodes(b.id, false))
+        last = std::max(last, e.ended_at);
+    const std::string how = last_kind == "error"
+                                ? "on the error recorded before this"
+                                : "without ending the session (killed, a crash or a power cut)";
+    recorder.add_event("interrupted", "the run before stopped " + how +
+                                          " after its last record at " + last +
+                                          "; an episode then in progress is not recorded");
+  }
   recorder.set_status("running");
   recorder.add_event("resume", "source " + source.name() + kKernelsTag + used);
   return std::unique_ptr<StudySession>(

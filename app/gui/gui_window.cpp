@@ -611,6 +611,15 @@ void centered_text(ImFont* font, ImU32 color, const std::string& text) {
     return;
   }
   const float wrap = ImGui::GetContentRegionAvail().x;
+  // A word wider than the line would be broken inside ("question / s", a title at a large text
+  // size in a small window): the text is made smaller until its longest word fits.
+  float widest = 0;
+  for (std::size_t from = 0; from < text.size();) {
+    const std::size_t end = std::min(text.find(' ', from), text.size());
+    widest = std::max(widest, ImGui::CalcTextSize(text.data() + from, text.data() + end).x);
+    from = end + 1;
+  }
+  if (widest > wrap && wrap > 0) ImGui::SetWindowFontScale(wrap / widest);
   const ImVec2 size = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap);
   ImGui::SetCursorPosX(ImGui::GetCursorPosX() + std::max(0.0f, (wrap - size.x) / 2));
   ImGui::PushStyleColor(ImGuiCol_Text, color);
@@ -618,6 +627,7 @@ void centered_text(ImFont* font, ImU32 color, const std::string& text) {
   ImGui::TextUnformatted(text.c_str());
   ImGui::PopTextWrapPos();
   ImGui::PopStyleColor();
+  ImGui::SetWindowFontScale(1.0f);
   ImGui::PopFont();
 }
 

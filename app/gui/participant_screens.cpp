@@ -301,8 +301,9 @@ void draw_task(const GuiFonts& fonts, const ParticipantTexts& t, const LiveView&
                                              {"blocks", std::to_string(p.phase_blocks)}});
   ImGui::SetCursorPos(ImVec2(0, 14));
   centered_text(fonts.large, gui_colors::kMuted, status);
-  // The task area: as large as fits under the status line, centred on the window's centre.
-  const float top = 38.0f + fonts.large->FontSize;  // under the status line
+  // The task area: as large as fits under the status line (on as many lines as it took, at a
+  // large text size in a small window), centred on the window's centre.
+  const float top = ImGui::GetCursorPosY() + 10.0f;
   const float half_h = std::min(size.y / 2 - top, size.y / 2 - 20.0f);
   const float aspect = view.scene.items.empty()
                            ? 1.0f
@@ -402,8 +403,11 @@ bool draw_questionnaire(const GuiFonts& fonts, const ParticipantTexts& t, Questi
       ImGui::PushStyleColor(ImGuiCol_ButtonHovered,
                             chosen ? IM_COL32(60, 135, 230, 255) : IM_COL32(75, 78, 90, 255));
       ImGui::PushID(v);
-      if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button)) && !simulated)
+      if (ImGui::Button(std::to_string(v).c_str(), ImVec2(button, button)) && !simulated) {
         form.likert[item] = v;
+        // A digit key then answers the next statement, as after a key: it overwrote this one.
+        form.keyboard_item = std::min(3, item + 1);
+      }
       if (i == 1) first = ImGui::GetItemRectMin();
       if (i == 7) last = ImGui::GetItemRectMax();
       ImGui::PopID();

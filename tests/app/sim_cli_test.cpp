@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -273,7 +274,12 @@ TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {
   const std::string config = write_short_config(dir);
   const std::string whole = (dir / "whole.sqlite").string(),
                     killed = (dir / "killed.sqlite").string();
+  const auto started = std::chrono::steady_clock::now();
   ASSERT_EQ(run_mimi("sim --config " + config + " --seed 4 --out " + whole).status, 0);
+  // Kills within a third of a whole run's time, however fast this machine is: a few at least.
+  const int whole_ms = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                            std::chrono::steady_clock::now() - started)
+                                            .count());
 
   // The recording's status says when the session is done: a kill can land after it is committed
   // as finished but before the process exits, and resuming a finished recording is refused.
@@ -286,7 +292,8 @@ TEST(SimCli, SigkillAtRandomMomentsThenResumeGivesTheSameRecording) {
     }
   };
   std::mt19937 rng(2024);
-  std::uniform_int_distribution<int> delay_ms(20, 400);
+  std::uniform_int_distribution<int> delay_ms(std::max(5, whole_ms / 20),
+                                              std::max(10, whole_ms / 3));
   int kills = 0;
   for (int attempt = 0; attempt < 60 && !finished(); ++attempt) {
     const pid_t pid = testing::spawn_mimi(

@@ -253,6 +253,44 @@ TEST(StudySession, ResumeAfterAbortEndsLikeAnUninterruptedRun) {
   EXPECT_EQ(recorded_kernels(Recorder::open(path)), dense_kernels().isa);
 }
 
+// A run killed (its file still says "running") cannot record that it stopped: its resume does,
+// with when the run before last wrote, and whether an error stopped it.
+TEST(StudySession, AResumeAfterAKillRecordsTheInterruption) {
+  const auto dir = testing::scratch_dir("session_interrupted");
+  const std::string path = (dir / "s.sqlite").string();
+  const auto run_until = [&](int episodes) {
+    CursorSimSource user("adaptive", 0.0, 99);
+    auto session = std::filesystem::exists(path) ? StudySession::resume(path, user)
+                                                 : StudySession::create(path, short_setup(), user);
+    StudySession* s = session.get();
+    session->on_progress = [s, episodes](const SessionProgress& p) {
+      if (p.episodes_done >= episodes) s->request_abort();
+    };
+    session->run();
+  };
+  const auto interruptions = [&] {
+    std::vector<std::string> found;
+    for (const auto& [kind, detail] : Recorder::open(path).events())
+      if (kind == "interrupted") found.push_back(detail);
+    return found;
+  };
+  run_until(2);
+  EXPECT_TRUE(interruptions().empty());        // aborted: it said so itself
+  Recorder::open(path).set_status("running");  // as a kill leaves it
+  run_until(4);
+  ASSERT_EQ(interruptions().size(), 1u);
+  EXPECT_NE(interruptions()[0].find("without ending the session"), std::string::npos);
+  {
+    Recorder w = Recorder::open(path);
+    w.set_status("running");
+    w.add_event("error", "disk full");
+  }
+  run_until(6);
+  ASSERT_EQ(interruptions().size(), 2u);
+  EXPECT_NE(interruptions()[1].find("on the error recorded before this"), std::string::npos)
+      << interruptions()[1];
+}
+
 // One oracle episode a block is 23 steps, 3 validation samples where the estimator needs 5: such a
 // block is recorded with its rewards and no score, and the session goes on (it stopped there, and
 // every resume stopped again). Phase B's GP, told nothing, goes on proposing initial points.

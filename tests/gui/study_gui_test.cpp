@@ -720,6 +720,25 @@ TEST(StudyGui, APersonAnswersTheQuestionnaireWithThePointerOrTheKeyboardAlone) {
   ASSERT_EQ(by_keys.size(), 1u);  // the early Enters, with answers missing, submitted nothing
   EXPECT_EQ(by_keys[0].likert, (std::vector<int>{4, 5, 1, 3}));
   EXPECT_EQ(by_keys[0].text, "aimed 2 the right x");
+  // The pointer, then the keys: a digit answers the statement after the one clicked.
+  const auto mixed = recorded("mixed", [&](const BackgroundStudy& app,
+                                           const std::filesystem::path& data, const std::string&) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the form shows
+    const auto [x, y] = form.choice(0, 3);
+    if (app.click(form.window, x, y) != 0 ||
+        app.xdotool("search --name '^MIMI Studio$' windowfocus --sync %1") != 0)
+      return std::string();
+    for (const char* k : {"5", "6", "2"})
+      if (app.xdotool(std::string("keydown ") + k + " sleep 0.12 keyup " + k + " sleep 0.1") != 0)
+        return std::string();
+    if (app.click(form.window, form.strategy.first, form.strategy.second) != 0 ||
+        app.xdotool("type --delay 40 'mixed'") != 0 ||
+        app.click(form.window, form.submit.first, form.submit.second) != 0)
+      return std::string();
+    return wait_for_recording(data, [](const Recorder& r) { return !r.questionnaires().empty(); });
+  });
+  ASSERT_EQ(mixed.size(), 1u);
+  EXPECT_EQ(mixed[0].likert, (std::vector<int>{3, 5, 6, 2}));
 }
 
 // The experimenter passes the instructions and the rest from the dashboard's own window, for a
