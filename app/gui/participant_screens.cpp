@@ -13,9 +13,12 @@
 namespace mimi {
 
 namespace {
-constexpr ImGuiWindowFlags kFullWindow = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
-                                         ImGuiWindowFlags_NoSavedSettings |
-                                         ImGuiWindowFlags_NoBringToFrontOnFocus;
+// Each screen is a window of its own, which appears as the session moves on: it must not take
+// the keyboard then, or the experimenter's note line lost it and the rest of the note went to
+// the participant's screen (digits answered the questionnaire).
+constexpr ImGuiWindowFlags kFullWindow =
+    ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+    ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoFocusOnAppearing;
 
 // A centred column of readable width (max_width at the usual text size, scaled with the text),
 // from a fraction of the window height down; a child window, so that wrapping and centring

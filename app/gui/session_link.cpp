@@ -11,7 +11,9 @@ void SessionLink::attach(StudySession& session) {
     set_stage_locked(p);
   };
   session.on_step = [this](const Task& task, const StepRecord& step) {
-    Scene scene = task.scene(step.command, step.action);  // built outside the lock
+    // What the participant sees: the command's arrow, not the action's (the angle between the
+    // two is the interface's rotation). Built outside the lock.
+    Scene scene = task.scene(step.command, Eigen::VectorXd::Zero(step.action.size()));
     std::lock_guard lock(mutex_);
     view_.scene = std::move(scene);
     view_.command = step.command;

@@ -1588,19 +1588,32 @@ TEST(StudyGui, NotesTypedOnTheDashboardAreRecordedAtOnceAndTheirKeysAreTheNotes)
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ASSERT_EQ(app.xdotool("keydown space sleep 0.15 keyup space"), 0);
   EXPECT_FALSE(wait_for_committed_episode(data, 1).empty()) << app.output();
+  // A note typed while the practice ends and phase A's instructions appear: the new screen
+  // takes no keys from the note line (it took them all, and a space started the phase).
+  ASSERT_EQ(app.xdotool("search --name '^MIMI Studio$' mousemove --window %1 900 121 click 1"), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string across = "the practice ended while this was typed";
+  ASSERT_EQ(app.xdotool("type --delay 120 '" + across + "'"), 0);
+  ASSERT_EQ(app.xdotool(enter), 0);
+  EXPECT_FALSE(wait_for_notes(data, 3).empty()) << app.output();
   EXPECT_TRUE(app.close()) << "the app did not close within 15 s of SIGTERM";
 
   const std::vector<SessionNote> notes = notes_of(Recorder::open(recording));
-  ASSERT_EQ(notes.size(), 2u);
+  ASSERT_EQ(notes.size(), 3u);
   EXPECT_EQ(notes[0].text, "sneezed, twice");
   EXPECT_EQ(notes[1].text, "asked a question");
-  for (const SessionNote& n : notes) {
-    EXPECT_EQ(n.where["stage"], "instructions") << n.where;  // the spaces did not start it
-    EXPECT_EQ(n.where["block"], 1);
-    EXPECT_EQ(n.where["episodes_done"], 0);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(notes[i].where["stage"], "instructions")
+        << notes[i].where;  // the spaces did not start it
+    EXPECT_EQ(notes[i].where["block"], 1);
+    EXPECT_EQ(notes[i].where["episodes_done"], 0);
   }
+  EXPECT_EQ(notes[2].text, across);
+  EXPECT_EQ(notes[2].where["stage"], "instructions") << notes[2].where;  // phase A's, not begun
+  EXPECT_EQ(notes[2].where["episodes_done"], 2);
   const Recorder r = Recorder::open(recording);
   EXPECT_LT(notes[1].time, r.episodes(r.blocks()[0].id, false).at(0).started_at);
+  EXPECT_EQ(r.episode_count(), 2);
 }
 
 TEST(StudyGui, UdpStreamSteersTheCursorAndIsRecorded) {

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
+#include <variant>
 
 #include "support/run_mimi.h"
 
@@ -148,10 +150,16 @@ TEST(SessionLink, ARunningSessionIsSeenWholeByThePollingLoop) {
   long version = -1;
   std::vector<BlockRecord> blocks;
   bool saw_scene = false, saw_gate = false;
+  std::size_t most_arrows = 0;  // the scene's lines: the command's arrow, never the action's
   LiveView view;
   const auto deadline = std::chrono::steady_clock::now() + 120s;
   while (!(view = link.snapshot()).ended && std::chrono::steady_clock::now() < deadline) {
     saw_scene |= !view.scene.items.empty();
+    most_arrows = std::max<std::size_t>(
+        most_arrows,
+        std::count_if(view.scene.items.begin(), view.scene.items.end(), [](const SceneItem& item) {
+          return std::holds_alternative<ScenePolyline>(item);
+        }));
     saw_gate |= !view.waiting_for.empty();
     link.blocks_if_newer(version, blocks);
     std::this_thread::sleep_for(1ms);
@@ -161,6 +169,7 @@ TEST(SessionLink, ARunningSessionIsSeenWholeByThePollingLoop) {
   EXPECT_TRUE(view.finished);
   EXPECT_EQ(view.progress.stage, SessionStage::kFinished);
   EXPECT_TRUE(saw_scene);
+  EXPECT_EQ(most_arrows, 1u);
   EXPECT_TRUE(saw_gate);
   link.blocks_if_newer(version, blocks);
   const auto recorded = session->recorder().blocks();
