@@ -256,7 +256,12 @@ EpisodeRecord StudySession::run_episode(const BlockRecord& block, int index) {
   auto next_tick = Clock::now();
   while (!task_->done()) {
     if (realtime) {
-      while (paused_ && !abort_) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      while (paused_ && !abort_) {
+        // A pause may last (a camera that failed, a participant away): what it posts is
+        // recorded now, not when the episode is committed, so a kill meanwhile loses none of it.
+        flush_events();
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
       std::this_thread::sleep_until(next_tick);
       // More than a step late (after a pause, or a stall): the clock starts again from now, so
       // the missed steps are not taken in one burst with the command held at that moment.

@@ -245,6 +245,8 @@ int run_study_app(const StudyAppOptions& o) {
               "back, or move it to a lit monitor, to resume."
         : webcam && webcam->camera_failed()
             ? "The camera has failed: restart it (Camera) to resume."
+        : webcam && webcam->waiting_for_first_frame()
+            ? "The camera is starting again: the session goes on at its first frame."
             : "";
     dash.screen_moves.clear();
     if (running->display_lost)

@@ -135,8 +135,16 @@ void WebcamInput::start_tracking() {
 void WebcamInput::poll(StudySession& session) {
   snapshot_ = tracking_->snapshot();
   const vision::TrackingStatus status = snapshot_.status;
-  if (status == last_status_) return;
   using vision::TrackingStatus;
+  // A restarted camera lets the session go on at its first frame, whose command the feed then
+  // holds (the tracker feeds it before it publishes): before it, steps took the last command
+  // of the camera that had failed.
+  if (resume_at_first_frame_ && (status == TrackingStatus::ok || status == TrackingStatus::lost)) {
+    resume_at_first_frame_ = false;
+    if (session.paused() && session.paused_by() == PausedBy::kCamera)
+      session.set_paused(false, PausedBy::kCamera);
+  }
+  if (status == last_status_) return;
   const nlohmann::json detail = {{"frame", snapshot_.frame_index}, {"message", snapshot_.message}};
   if (status == TrackingStatus::lost) session.post_event("hand_lost", detail.dump());
   if (status == TrackingStatus::ok && last_status_ == TrackingStatus::lost)
@@ -157,8 +165,9 @@ bool WebcamInput::camera_failed() const {
 void WebcamInput::restart(StudySession& session) {
   try {
     start_tracking();
+    snapshot_ = tracking_->snapshot();  // the new camera's: starting
     session.post_event("camera_restarted", nlohmann::json({{"camera", settings_.camera}}).dump());
-    if (session.paused_by() == PausedBy::kCamera) session.set_paused(false, PausedBy::kCamera);
+    resume_at_first_frame_ = session.paused() && session.paused_by() == PausedBy::kCamera;
   } catch (const std::exception& e) {
     snapshot_.message = e.what();
     session.post_event("camera_failed", nlohmann::json({{"message", e.what()}}).dump());

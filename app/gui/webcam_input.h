@@ -49,8 +49,10 @@ class WebcamInput {
   void poll(StudySession& session);
   const vision::HandSnapshot& snapshot() const { return snapshot_; }
   bool camera_failed() const;
-  // Opens the camera again after a failure and lets the session go on.
+  // Opens the camera again after a failure; the session goes on at the new camera's first frame.
   void restart(StudySession& session);
+  // Restarted, and no frame from the new camera yet: the session waits for it.
+  bool waiting_for_first_frame() const { return resume_at_first_frame_; }
 
   // The participant opens the hand wide and pinches each finger while this runs.
   void begin_calibration();
@@ -75,6 +77,7 @@ class WebcamInput {
   vision::HandSnapshot snapshot_;
   vision::TrackingStatus last_status_ = vision::TrackingStatus::starting;
   bool calibrating_ = false, calibrated_ = false;
+  bool resume_at_first_frame_ = false;
   ImageTexture texture_;
   std::uint64_t texture_sequence_ = 0;
 };

@@ -574,6 +574,40 @@ TEST(StudySession, APausedEpisodeGoesOnAtItsPaceWithoutMakingUpTheMissedSteps) {
   EXPECT_LE(longest_run, 1) << "steps less than 2 ms apart in a row at a 5 ms step period";
 }
 
+// What a pause in an episode posts is in the recording while the pause lasts (it waited for the
+// episode's commit, and a kill during a long pause lost the camera's failure and the pause).
+TEST(StudySession, WhatAPauseInAnEpisodePostsIsRecordedDuringThePause) {
+  const auto dir = testing::scratch_dir("session_pause_events");
+  const std::string path = (dir / "s.sqlite").string();
+  SessionSetup setup = short_setup();
+  setup.config.step_period_ms = 5;
+  setup.paced = true;
+  CursorSimSource wanderer("random", 0.0, 99);
+  auto session = StudySession::create(path, setup, wanderer);
+  bool recorded_while_paused = false;
+  std::thread watcher;
+  session->on_step = [&](const Task&, const StepRecord& s) {
+    if (s.t == 5) {
+      session->post_event("camera_failed", "{}");
+      session->set_paused(true, PausedBy::kCamera);
+      watcher = std::thread([&] {
+        for (int i = 0; i < 400 && !recorded_while_paused; ++i) {
+          int found = 0;
+          for (const auto& [kind, detail] : Recorder::open_to_read(path).events())
+            found += kind == "camera_failed" || kind == "pause";
+          recorded_while_paused = found == 2;
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        session->set_paused(false, PausedBy::kCamera);
+      });
+    }
+    if (s.t == 10) session->request_abort();
+  };
+  EXPECT_FALSE(session->run());
+  watcher.join();
+  EXPECT_TRUE(recorded_while_paused);
+}
+
 // A simulated user whose device reports the step number with each command.
 class ReadingUser final : public CommandSource {
  public:
