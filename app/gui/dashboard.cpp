@@ -258,10 +258,12 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
     }
     draw_text_scale_choice(d);
   }
+  // As wide as its text, or as the window where that is narrower (its text was cut off).
+  ImGui::SetNextWindowSize(ImVec2(std::min(600.0f, ImGui::GetIO().DisplaySize.x - 40), 0));
   if (ImGui::BeginPopupModal("Abort the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::TextUnformatted(
-        "The episode in progress is dropped; every finished episode stays recorded,");
-    ImGui::TextUnformatted("and the session can be resumed from the setup screen.");
+    ImGui::TextWrapped(
+        "The episode in progress is dropped; every finished episode stays recorded, and the "
+        "session can be resumed from the setup screen.");
     if (ImGui::Button("Abort session", ImVec2(160, 0))) {
       action = DashboardAction::kAbort;
       ImGui::CloseCurrentPopup();

@@ -51,11 +51,13 @@ void resume_after_asking(StudySession& session, PausedBy question) {
 CloseAnswer draw_close_question() {
   ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing,
                           ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(std::min(600.0f, ImGui::GetIO().DisplaySize.x - 40), 0));
   if (!ImGui::BeginPopupModal("Stop the session?", nullptr, ImGuiWindowFlags_AlwaysAutoResize))
     return CloseAnswer::kNone;
-  ImGui::TextUnformatted("A session is running, and closing this window stops it.");
-  ImGui::TextUnformatted("The episode in progress is dropped; every finished episode stays");
-  ImGui::TextUnformatted("recorded, and the session can be resumed from the setup screen.");
+  ImGui::TextWrapped(
+      "A session is running, and closing this window stops it. The episode in progress is "
+      "dropped; every finished episode stays recorded, and the session can be resumed from the "
+      "setup screen.");
   CloseAnswer answer = CloseAnswer::kNone;
   if (ImGui::Button("Stop the session and close", ImVec2(260, 0))) answer = CloseAnswer::kStop;
   ImGui::SameLine();
@@ -186,7 +188,16 @@ int run_study_app(const StudyAppOptions& o) {
   const auto keys_back_from_dashboard = [&] {
     if (dash_window && dash_window->has_keyboard()) SDL_SetWindowInputFocus(window.sdl());
   };
+  // The notes' characters are drawn as what is typed is (a note that `mimi note` added before a
+  // resume, or one typed before the dashboard had a window of its own, showed as "?").
+  std::size_t notes_in_fonts = 0, notes_in_dash_fonts = 0;
+  const auto add_note_glyphs = [&](GuiWindow& w, std::size_t& done) {
+    if (!running || !running->notes) return;
+    const std::vector<NoteWriter::Entry> entries = running->notes->entries();
+    for (; done < entries.size(); ++done) w.add_glyphs(entries[done].note.text);
+  };
   const auto own_dashboard_window = [&](bool on) {
+    notes_in_dash_fonts = 0;
     if (!on) keys_back_from_dashboard();
     dash_window =
         on ? std::make_unique<GuiWindow>("MIMI Studio: experimenter dashboard", 640, 900, window)
@@ -375,7 +386,10 @@ int run_study_app(const StudyAppOptions& o) {
       const nlohmann::json texts = running->session->setup().config.texts.to_json();
       for (const auto& [key, text] : texts.items()) window.add_glyphs(text.get<std::string>());
       window.add_glyphs(running->path);  // the stopped screen names the recording
+      notes_in_fonts = notes_in_dash_fonts = 0;
     }
+    add_note_glyphs(window, notes_in_fonts);
+    if (dash_window) add_note_glyphs(*dash_window, notes_in_dash_fonts);
     if (running) window.set_text_scale(static_cast<float>(running->text_scale));
     window.begin_frame();
     if (new_texts) {  // the fonts hold the texts' characters now, as far as they have them
