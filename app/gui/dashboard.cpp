@@ -302,8 +302,10 @@ DashboardAction draw_dashboard(Dashboard& d, const SessionLink& link, const Live
 
   const SessionProgress& p = view.progress;
   ImGui::TextWrapped("Recording: %s", recording.c_str());
-  ImGui::Text("Stage: %s   phase %s   block %d of %d", stage_name(p.stage), p.phase.c_str(),
-              p.block + 1, p.blocks_total);
+  // The camera's calibration shows before a phase's instructions, at their stage.
+  ImGui::Text("Stage: %s   phase %s   block %d of %d",
+              d.calibrating ? "calibration" : stage_name(p.stage), p.phase.c_str(), p.block + 1,
+              p.blocks_total);
   if (view.waiting_for == "rest") {
     ImGui::SameLine();
     if (view.rest_seconds_left > 0)
