@@ -42,8 +42,9 @@ std::string where_text(const nlohmann::json& where) {
 int run_note(const NoteOptions& o) {
   const bool adding = o.text_option->count() > 0;
   const std::string text = adding ? checked_note_text(o.text) : "";
-  // Opened first: a recording that is not there gets no lock file beside it.
-  Recorder recorder = Recorder::open(o.recording);
+  // Opened first: a recording that is not there gets no lock file beside it. Only listed, it is
+  // read as it is (on read-only storage too).
+  Recorder recorder = adding ? Recorder::open(o.recording) : Recorder::open_to_read(o.recording);
   std::optional<RecordingLock> lock;
   try {
     lock.emplace(o.recording);

@@ -200,6 +200,14 @@ nlohmann::json parse_json_or_null(const std::string& text, const std::string& pa
   return text.empty() ? nlohmann::json() : parse_json(text, path, column);
 }
 
+// Neither the file nor its folder can be written (a read-only mount, chattr +i): SQLite can then
+// make no -shm index, which a WAL file needs even to be read.
+bool on_unwritable_storage(const std::string& path) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  return ::access(path.c_str(), W_OK) != 0 ||
+         ::access(folder.empty() ? "." : folder.c_str(), W_OK) != 0;
+}
+
 sqlite3* open_db(const std::string& path, int flags) {
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
@@ -315,6 +323,10 @@ Recorder Recorder::open(const std::string& path) {
   if (kind != PathKind::regular_file)
     throw std::invalid_argument("recording " + path +
                                 " is not a regular file (a device or a pipe)");
+  if (on_unwritable_storage(path))
+    throw std::invalid_argument("recording " + path +
+                                " is on storage that cannot be written (read-only), so it cannot "
+                                "take more: copy it to a writable folder");
   return open_checked(path, path, SQLITE_OPEN_READWRITE);
 }
 
@@ -373,14 +385,6 @@ Recorder Recorder::open_checked(const std::string& path, const std::string& name
 }
 
 namespace {
-// Neither the file nor its folder can be written (a read-only mount, chattr +i): SQLite can then
-// make no -shm index, which a WAL file needs even to be read.
-bool on_unwritable_storage(const std::string& path) {
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-  return ::access(path.c_str(), W_OK) != 0 ||
-         ::access(folder.empty() ? "." : folder.c_str(), W_OK) != 0;
-}
-
 // file:PATH?immutable=1, the path's bytes other than letters, digits, "/-._~" percent-encoded.
 std::string immutable_uri(const std::string& path) {
   std::string uri = "file:";

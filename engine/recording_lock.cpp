@@ -67,7 +67,9 @@ std::string RecordingLock::check() {
   } else if (!pinned_) {
     pinned_ = true, device_ = now.st_dev, inode_ = now.st_ino;
   } else if (now.st_dev != device_ || now.st_ino != inode_) {
-    return recording_ + " was replaced by another file while the session ran";
+    return recording_ + " was replaced by another file while the session ran (a " + recording_ +
+           "-wal and -shm beside it are this session's: move them away before the new file is "
+           "opened, or they are read into it)";
   }
   const std::string path = lock_path_for(recording_);
   struct stat held {
